@@ -1,0 +1,348 @@
+//! Native wgpu runner for the WGSL compute kernels of `web/` (native builds only).
+//!
+//! The same `.wgsl` files that the browser imports are compiled here with `include_str!` and
+//! dispatched on whatever adapter exists: a real GPU, or Mesa's lavapipe on a CPU-only machine.
+//!
+//! The generic path is small: [`GpuContext::kernel`] compiles an entry point,
+//! [`GpuContext::uniform`] / [`GpuContext::storage`] make buffers from plain data,
+//! [`GpuContext::dispatch`] binds buffer i to `@group(0) @binding(i)` and runs one or more
+//! dispatches, and [`GpuContext::read`] copies a buffer back. Buffers stay on the device
+//! between dispatches, so a multi-pass solver uploads once and reads back once.
+//!
+//! wgpu reports validation errors through a callback; every call here captures them in error
+//! scopes and returns them as `Err(String)`, so a bad shader or a bad binding never panics.
+
+use std::sync::mpsc;
+use std::time::Instant;
+
+use bytemuck::Pod;
+use wgpu::util::DeviceExt;
+
+use crate::sweep::check_sweep;
+pub use crate::sweep::SweepParams;
+
+/// The stability-sweep kernel, shared with the browser.
+pub const SWEEP_WGSL: &str = include_str!("../../web/src/demos/integrators/sweep.wgsl");
+
+/// Workgroup size of `sweep_step` (`@workgroup_size(64)` in sweep.wgsl).
+pub const SWEEP_WORKGROUP_SIZE: u32 = 64;
+
+/// Hint appended to every "no adapter" error.
+const INSTALL_HINT: &str = "install mesa-vulkan-drivers (Debian) or a GPU driver";
+
+/// A wgpu device and queue on the first adapter found (hardware preferred, fallback allowed).
+pub struct GpuContext {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    info: wgpu::AdapterInfo,
+}
+
+/// A compiled compute entry point whose bindings all live in `@group(0)`.
+pub struct Kernel {
+    pipeline: wgpu::ComputePipeline,
+    entry: String,
+}
+
+/// One dispatch: `buffers[i]` is bound to `@group(0) @binding(i)` of `kernel`.
+pub struct Dispatch<'a> {
+    /// The entry point to run.
+    pub kernel: &'a Kernel,
+    /// Buffers in binding order.
+    pub buffers: &'a [&'a wgpu::Buffer],
+    /// Number of workgroups along x, y, z.
+    pub workgroups: [u32; 3],
+}
+
+/// What a GPU run reports besides its results.
+#[derive(Clone, Debug)]
+pub struct GpuRunInfo {
+    /// The adapter that ran it, as [`GpuContext::adapter_info`] prints it.
+    pub adapter: String,
+    /// Wall time of the dispatches, from submission to completion (s); excludes shader
+    /// compilation, uploads and read-back.
+    pub seconds: f64,
+}
+
+impl GpuContext {
+    /// Opens the first adapter that wgpu finds on any backend (environment variables such as
+    /// `WGPU_BACKEND` are honoured), falling back to a software adapter such as lavapipe.
+    /// The device gets the WebGPU default limits, so a kernel that runs here fits a browser.
+    pub fn new() -> Result<GpuContext, String> {
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapter =
+            pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions::default()))
+                .or_else(|_| {
+                    pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+                        force_fallback_adapter: true,
+                        ..Default::default()
+                    }))
+                })
+                .map_err(|e| format!("no GPU adapter found ({e}): {INSTALL_HINT}"))?;
+        let info = adapter.get_info();
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("pantin"),
+            required_limits: wgpu::Limits::default(),
+            ..Default::default()
+        }))
+        .map_err(|e| {
+            format!(
+                "adapter {} refused a device with WebGPU default limits: {e}",
+                info.name
+            )
+        })?;
+        // Errors outside our error scopes (there should be none) are reported, not panicked on.
+        device.on_uncaptured_error(std::sync::Arc::new(|e| eprintln!("wgpu error: {e}")));
+        Ok(GpuContext {
+            device,
+            queue,
+            info,
+        })
+    }
+
+    /// The adapter as one line: name, backend, device type and driver.
+    pub fn adapter_info(&self) -> String {
+        let i = &self.info;
+        format!(
+            "{} ({:?}, {:?}, driver {} {})",
+            i.name, i.backend, i.device_type, i.driver, i.driver_info
+        )
+    }
+
+    /// The wgpu device, for what the helpers below do not cover.
+    pub fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+
+    /// Runs `f`, returning the first validation, out-of-memory or internal error it raised.
+    fn catch<R>(&self, what: &str, f: impl FnOnce() -> R) -> Result<R, String> {
+        let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let internal = self.device.push_error_scope(wgpu::ErrorFilter::Internal);
+        let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let r = f();
+        let errors = [
+            pollster::block_on(validation.pop()),
+            pollster::block_on(internal.pop()),
+            pollster::block_on(oom.pop()),
+        ];
+        match errors.into_iter().flatten().next() {
+            Some(e) => Err(format!("{what}: {e}")),
+            None => Ok(r),
+        }
+    }
+
+    /// Compiles entry point `entry` of the WGSL source `wgsl` (layout deduced from the shader).
+    pub fn kernel(&self, wgsl: &str, entry: &str) -> Result<Kernel, String> {
+        self.catch(&format!("compiling compute entry point {entry}"), || {
+            let module = self
+                .device
+                .create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some(entry),
+                    source: wgpu::ShaderSource::Wgsl(wgsl.into()),
+                });
+            let pipeline = self
+                .device
+                .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some(entry),
+                    layout: None,
+                    module: &module,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    cache: None,
+                });
+            Kernel {
+                pipeline,
+                entry: entry.to_string(),
+            }
+        })
+    }
+
+    /// A uniform buffer holding `value` (a `#[repr(C)]` struct laid out like the WGSL one).
+    pub fn uniform<T: Pod>(&self, value: &T) -> Result<wgpu::Buffer, String> {
+        self.buffer(
+            "uniform",
+            bytemuck::bytes_of(value),
+            wgpu::BufferUsages::UNIFORM,
+        )
+    }
+
+    /// A storage buffer initialised with `data`, bindable as `read` or `read_write`, and
+    /// readable with [`GpuContext::read`].
+    pub fn storage<T: Pod>(&self, data: &[T]) -> Result<wgpu::Buffer, String> {
+        self.buffer(
+            "storage",
+            bytemuck::cast_slice(data),
+            wgpu::BufferUsages::STORAGE,
+        )
+    }
+
+    fn buffer(
+        &self,
+        kind: &str,
+        bytes: &[u8],
+        usage: wgpu::BufferUsages,
+    ) -> Result<wgpu::Buffer, String> {
+        if bytes.is_empty() {
+            return Err(format!(
+                "{kind} buffer: no data (WebGPU cannot bind an empty buffer)"
+            ));
+        }
+        // create_buffer_init pads the size to 4 bytes (COPY_BUFFER_ALIGNMENT) with zeros.
+        self.catch(
+            &format!("creating a {kind} buffer of {} bytes", bytes.len()),
+            || {
+                self.device
+                    .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                        label: Some(kind),
+                        contents: bytes,
+                        usage: usage | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
+                    })
+            },
+        )
+    }
+
+    /// Records `dispatches` in one compute pass, submits them and waits for completion.
+    /// Returns the wall time from submission to completion (s).
+    pub fn dispatch(&self, dispatches: &[Dispatch]) -> Result<f64, String> {
+        let commands = self.catch("recording dispatches", || {
+            let mut encoder = self.device.create_command_encoder(&Default::default());
+            {
+                let mut pass = encoder.begin_compute_pass(&Default::default());
+                for d in dispatches {
+                    let entries: Vec<wgpu::BindGroupEntry> = d
+                        .buffers
+                        .iter()
+                        .enumerate()
+                        .map(|(i, b)| wgpu::BindGroupEntry {
+                            binding: i as u32,
+                            resource: b.as_entire_binding(),
+                        })
+                        .collect();
+                    let bind_group = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                        label: Some(&d.kernel.entry),
+                        layout: &d.kernel.pipeline.get_bind_group_layout(0),
+                        entries: &entries,
+                    });
+                    pass.set_pipeline(&d.kernel.pipeline);
+                    pass.set_bind_group(0, &bind_group, &[]);
+                    let [gx, gy, gz] = d.workgroups;
+                    pass.dispatch_workgroups(gx, gy, gz);
+                }
+            }
+            encoder.finish()
+        })?;
+        let start = Instant::now();
+        self.catch("running dispatches", || self.queue.submit([commands]))?;
+        self.wait()?;
+        Ok(start.elapsed().as_secs_f64())
+    }
+
+    fn wait(&self) -> Result<(), String> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(|_| ())
+            .map_err(|e| format!("waiting for the device: {e}"))
+    }
+
+    /// Copies `buffer` back to the host as a `Vec<T>` (its whole size must be a multiple of
+    /// the size of `T`).
+    pub fn read<T: Pod>(&self, buffer: &wgpu::Buffer) -> Result<Vec<T>, String> {
+        let size = buffer.size();
+        let item = std::mem::size_of::<T>() as u64;
+        if item == 0 || !size.is_multiple_of(item) {
+            return Err(format!(
+                "read: a buffer of {size} bytes is not a whole number of {item}-byte items"
+            ));
+        }
+        let staging = self.catch("read-back", || {
+            let staging = self.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("read-back"),
+                size,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let mut encoder = self.device.create_command_encoder(&Default::default());
+            encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, size);
+            self.queue.submit([encoder.finish()]);
+            staging
+        })?;
+        let (tx, rx) = mpsc::channel();
+        staging.map_async(wgpu::MapMode::Read, .., move |r| {
+            let _ = tx.send(r);
+        });
+        self.wait()?;
+        rx.recv()
+            .map_err(|_| "read-back: the map callback never ran".to_string())?
+            .map_err(|e| format!("read-back: mapping failed: {e}"))?;
+        let mut out = vec![T::zeroed(); (size / item) as usize];
+        {
+            let view = staging
+                .get_mapped_range(..)
+                .map_err(|e| format!("read-back: {e}"))?;
+            // Copy bytes rather than cast the mapping, which need not be aligned for T.
+            bytemuck::cast_slice_mut::<T, u8>(&mut out).copy_from_slice(&view[..]);
+        }
+        staging.unmap();
+        Ok(out)
+    }
+}
+
+/// Number of workgroups of `size` threads that cover `n` threads along one axis.
+pub fn workgroups_for(n: usize, size: u32) -> Result<u32, String> {
+    // WebGPU default maxComputeWorkgroupsPerDimension
+    const MAX_GROUPS: usize = 65_535;
+    let groups = n.div_ceil(size.max(1) as usize);
+    if groups > MAX_GROUPS {
+        return Err(format!(
+            "{n} threads need {groups} workgroups of {size}, more than {MAX_GROUPS} per dimension"
+        ));
+    }
+    Ok(groups as u32)
+}
+
+/// Runs `sweep_step` of sweep.wgsl on a new [`GpuContext`]: oscillator i goes from
+/// (x[i], v[i]) with step dt[i] (s) for nsteps[i] steps; x and v are overwritten with the
+/// end states. Same contract as [`crate::sweep::sweep_cpu`].
+pub fn run_sweep(
+    p: &SweepParams,
+    dt: &[f32],
+    nsteps: &[u32],
+    x: &mut [f32],
+    v: &mut [f32],
+) -> Result<GpuRunInfo, String> {
+    run_sweep_on(&GpuContext::new()?, p, dt, nsteps, x, v)
+}
+
+/// [`run_sweep`] on an existing context.
+pub fn run_sweep_on(
+    ctx: &GpuContext,
+    p: &SweepParams,
+    dt: &[f32],
+    nsteps: &[u32],
+    x: &mut [f32],
+    v: &mut [f32],
+) -> Result<GpuRunInfo, String> {
+    check_sweep(p, dt, nsteps, x, v)?;
+    let adapter = ctx.adapter_info();
+    if p.n == 0 {
+        return Ok(GpuRunInfo {
+            adapter,
+            seconds: 0.0,
+        });
+    }
+    let groups = workgroups_for(p.n as usize, SWEEP_WORKGROUP_SIZE)?;
+    let kernel = ctx.kernel(SWEEP_WGSL, "sweep_step")?;
+    let params = ctx.uniform(p)?;
+    let dt_buf = ctx.storage(dt)?;
+    let nsteps_buf = ctx.storage(nsteps)?;
+    let x_buf = ctx.storage(x)?;
+    let v_buf = ctx.storage(v)?;
+    let seconds = ctx.dispatch(&[Dispatch {
+        kernel: &kernel,
+        buffers: &[&params, &dt_buf, &nsteps_buf, &x_buf, &v_buf],
+        workgroups: [groups, 1, 1],
+    }])?;
+    x.copy_from_slice(&ctx.read::<f32>(&x_buf)?);
+    v.copy_from_slice(&ctx.read::<f32>(&v_buf)?);
+    Ok(GpuRunInfo { adapter, seconds })
+}

@@ -1,0 +1,9 @@
+//! Pantin core: plain Rust simulation code shared by the WASM build and the native CLI.
+pub mod collisions;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod gpu;
+pub mod hash;
+pub mod integrators;
+pub mod sweep;
+#[cfg(feature = "wasm")]
+pub mod wasm;

@@ -1,0 +1,113 @@
+// The app shell: index, URL state, clamping, keyboard, language, errors, offline.
+import { test, expect, load, openPaused, noErrors } from './fixtures';
+
+test('the index lists every chapter in course order with its state', async ({ page, watch }) => {
+  await load(page, './');
+  const items = page.locator('#chapters > li');
+  const demos = await page.evaluate(() => window.pantin.demos());
+  expect(demos.length).toBeGreaterThanOrEqual(10);
+  await expect(items).toHaveCount(demos.length);
+  const ids = await items.evaluateAll((els) => els.map((e) => (e as HTMLElement).dataset.demo));
+  expect(ids.slice(0, 4)).toEqual(['integrators', 'collisions', 'cloth', 'shallow_water']);
+  const chapters = demos.map((d) => d.chapter);
+  expect(chapters).toEqual([...chapters].sort((a, b) => a - b));
+  await expect(page.locator('li[data-demo=integrators] .badge')).toHaveText(/ready/i);
+  await expect(page.locator('li[data-demo=simbicon] .badge')).toHaveText(/planned/i);
+  // French
+  await page.locator('[data-act=lang]').click();
+  await expect(page.locator('li[data-demo=integrators] .title')).toHaveText('Intégrateurs de particules');
+  expect(page.url()).toContain('lang=fr');
+  // a ready chapter opens from the index
+  await page.locator('li[data-demo=collisions] a.title').click();
+  await page.evaluate(() => window.pantin.ready());
+  await expect(page.locator('.demo-page h1')).toContainText('Collisions');
+  expect(page.url()).toContain('demo=collisions');
+  noErrors(watch);
+});
+
+test('moving a slider changes the URL and the state', async ({ page, watch }) => {
+  await load(page, './?demo=integrators');
+  await openPaused(page, 'integrators');
+  const before = await page.evaluate(() => window.pantin.dt());
+  // drive the real lil-gui control: type into the number box of the damping slider
+  const c = page.locator('[data-param=c] input').first();
+  await c.fill('0.5');
+  await c.press('Enter');
+  await expect.poll(() => page.url()).toContain('c=0.5');
+  expect((await page.evaluate(() => window.pantin.params())).c).toBe(0.5);
+  // the state follows: with damping the energy after 200 steps is lower than without
+  const e1 = await page.evaluate(() => {
+    window.pantin.step(200);
+    return Array.from(window.pantin.state().energy as Float64Array);
+  });
+  await page.evaluate(() => window.pantin.set('c', 0));
+  await expect.poll(() => page.url()).not.toContain('c=');
+  const e0 = await page.evaluate(() => {
+    window.pantin.reset();
+    window.pantin.step(200);
+    return Array.from(window.pantin.state().energy as Float64Array);
+  });
+  expect(e1[4]!).toBeLessThan(0.9 * e0[4]!);
+  expect(before).toBe(0.02);
+  // a link restores the demo exactly
+  await page.evaluate(() => window.pantin.set('dt', 0.0123456789));
+  const url = page.url();
+  await load(page, url);
+  expect(await page.evaluate(() => window.pantin.dt())).toBe(0.0123456789);
+  noErrors(watch);
+});
+
+test('out-of-range URL values are clamped, with a visible notice', async ({ page, watch }) => {
+  await load(page, './?demo=integrators&dt=99&k=-5&system=banana&x0=abc');
+  const p = await page.evaluate(() => window.pantin.params());
+  expect(p.dt).toBe(1.5);
+  expect(p.k).toBe(0.1);
+  expect(p.system).toBe('spring');
+  expect(p.x0).toBe(1);
+  const notices = await page.evaluate(() => window.pantin.notices());
+  expect(notices.join('\n')).toMatch(/dt=99 is outside/);
+  expect(notices.join('\n')).toMatch(/clamped to 0.1/);
+  expect(notices.join('\n')).toMatch(/banana/);
+  await expect(page.locator('#pantin-notices')).toContainText('clamped');
+  // the clamped values are what the URL now says
+  expect(page.url()).toContain('dt=1.5');
+  noErrors(watch);
+});
+
+test('keyboard: space plays/pauses, s steps, r resets', async ({ page, watch }) => {
+  await load(page, './?demo=collisions');
+  await openPaused(page, 'collisions');
+  await page.locator('#pantin-canvas').click();
+  expect(await page.evaluate(() => window.pantin.playing())).toBe(false);
+  await page.keyboard.press('s');
+  await page.keyboard.press('s');
+  expect(await page.evaluate(() => window.pantin.timings().steps)).toBe(2);
+  await page.keyboard.press(' ');
+  expect(await page.evaluate(() => window.pantin.playing())).toBe(true);
+  await page.keyboard.press(' ');
+  await page.keyboard.press('r');
+  expect(await page.evaluate(() => window.pantin.time())).toBe(0);
+  noErrors(watch);
+});
+
+test('without WebGPU the page says what to do', async ({ page }) => {
+  await page.addInitScript(() => {
+    Object.defineProperty(Navigator.prototype, 'gpu', { get: () => undefined, configurable: true });
+  });
+  await page.goto('./?demo=integrators');
+  await expect(page.locator('#no-webgpu')).toBeVisible();
+  await expect(page.locator('#no-webgpu')).toContainText('enable-unsafe-webgpu');
+  await expect(page.locator('#no-webgpu')).toContainText('Chrome');
+});
+
+test('the built site works from a plain static server and makes no request outside localhost', async ({ page, watch }) => {
+  await load(page, './');
+  for (const id of ['integrators', 'collisions']) {
+    await page.evaluate((id) => window.pantin.open(id), id);
+    await page.waitForTimeout(500);
+  }
+  // KaTeX fonts and the WASM module are served locally
+  expect(await page.evaluate(() => document.querySelectorAll('.katex').length)).toBeGreaterThan(3);
+  expect(watch.externalRequests).toEqual([]);
+  noErrors(watch);
+});

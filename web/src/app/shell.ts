@@ -1,0 +1,315 @@
+// The demo page: canvas, transport bar, parameter panel, plots, readouts and the slide.
+// It owns the fixed-step loop: simulated time advances in steps of demo.dt(), decoupled from
+// the display rate (accumulator), with a per-frame time budget so the tab never freezes.
+import type { Gpu } from '../gpu';
+import { Renderer } from '../gpu';
+import { renderMath } from './formulas';
+import { lang, onLang, t, tr } from './i18n';
+import { ParamPanel } from './panel';
+import { coerce, toQuery } from './params';
+import { PlotHost } from './plots';
+import type { DemoInstance, DemoMeta, DemoModule, ParamValue, ParamValues, Text } from './types';
+
+export interface Timings {
+  /** Mean wall time of one fixed step over the last frames (ms). */
+  stepMs: number;
+  /** Mean wall time of a displayed frame's simulation part (ms). */
+  simMsPerFrame: number;
+  /** Mean wall time between displayed frames (ms). */
+  frameMs: number;
+  /** Fixed steps taken since open/reset. */
+  steps: number;
+  /** Steps dropped because the frame budget was exceeded (the simulation then runs slower than real time). */
+  droppedSteps: number;
+}
+
+const FRAME_BUDGET_MS = 25;
+
+export class DemoPage {
+  demo!: DemoInstance;
+  renderer!: Renderer;
+  playing = true;
+  speed = 1;
+  private acc = 0;
+  private last = 0;
+  private raf = 0;
+  private plots!: PlotHost;
+  private panel!: ParamPanel;
+  private stepMsAvg = 0;
+  private simMsAvg = 0;
+  private frameMsAvg = 16;
+  private steps = 0;
+  private dropped = 0;
+  private explosion: HTMLElement | null = null;
+  private noticeEl!: HTMLElement;
+  private playBtn!: HTMLButtonElement;
+  private clock!: HTMLElement;
+  private perf!: HTMLElement;
+  readonly notices: string[] = [];
+  exploded: string | null = null;
+  private keyHandler = (e: KeyboardEvent) => this.onKey(e);
+  private disposed = false;
+  private crashed = false;
+
+  constructor(
+    private root: HTMLElement,
+    readonly meta: DemoMeta,
+    readonly params: ParamValues,
+    private gpu: Gpu,
+    private mod: DemoModule,
+    private onUrl: () => void,
+  ) {}
+
+  async mount(initialNotices: string[]): Promise<void> {
+    const m = this.meta;
+    this.root.innerHTML = '';
+    const page = el('div', 'demo-page');
+    page.innerHTML = `
+      <header class="bar">
+        <a class="back" href="./">${t('index')}</a>
+        <h1><span class="chap">${t('chapter')} ${m.chapter}</span> ${tr(m.title)}</h1>
+        <span class="spacer"></span>
+        <button class="link" data-act="link">${t('copyLink')}</button>
+        <button class="lang" data-act="lang">${lang() === 'en' ? 'FR' : 'EN'}</button>
+      </header>
+      <div class="body">
+        <div class="stage">
+          <canvas id="pantin-canvas" tabindex="0"></canvas>
+          <div class="notices" id="pantin-notices"></div>
+          <div class="transport">
+            <button data-act="play" title="space"></button>
+            <button data-act="step" title="s">${t('step')}</button>
+            <button data-act="reset" title="r">${t('reset')}</button>
+            <label>${t('speed')} <select data-act="speed">
+              <option value="0.1">0.1×</option><option value="0.25">0.25×</option><option value="0.5">0.5×</option>
+              <option value="1" selected>1×</option><option value="2">2×</option><option value="4">4×</option></select></label>
+            <span class="clock"></span>
+            <span class="perf"></span>
+            <span class="keys">${t('keys')}</span>
+          </div>
+        </div>
+        <aside class="side">
+          <div class="panel"></div>
+          <div class="plots"></div>
+          <div class="info"></div>
+          <details class="slide" open><summary>${t('explanation')} <small>(${t('slides')} ${m.slides})</small></summary>
+            <div class="explanation"></div></details>
+        </aside>
+      </div>`;
+    this.root.appendChild(page);
+    const canvas = page.querySelector('canvas') as HTMLCanvasElement;
+    this.noticeEl = page.querySelector('.notices') as HTMLElement;
+    this.playBtn = page.querySelector('[data-act=play]') as HTMLButtonElement;
+    this.clock = page.querySelector('.clock') as HTMLElement;
+    this.perf = page.querySelector('.perf') as HTMLElement;
+    (page.querySelector('.explanation') as HTMLElement).innerHTML = m.explanation ? renderMath(tr(m.explanation)) : '';
+    page.querySelector('[data-act=play]')!.addEventListener('click', () => this.setPlaying(!this.playing));
+    page.querySelector('[data-act=step]')!.addEventListener('click', () => this.stepN(1));
+    page.querySelector('[data-act=reset]')!.addEventListener('click', () => this.reset());
+    page.querySelector('[data-act=speed]')!.addEventListener('change', (e) => {
+      this.speed = Number((e.target as HTMLSelectElement).value);
+    });
+    page.querySelector('[data-act=link]')!.addEventListener('click', () => {
+      void navigator.clipboard?.writeText(location.href).then(
+        () => this.notice(t('copied')),
+        () => this.notice(location.href),
+      );
+    });
+    page.querySelector('[data-act=lang]')!.addEventListener('click', () => {
+      window.pantin.lang(lang() === 'en' ? 'fr' : 'en');
+    });
+    window.addEventListener('keydown', this.keyHandler);
+
+    this.renderer = new Renderer(this.gpu, canvas);
+    this.plots = new PlotHost(page.querySelector('.plots') as HTMLElement);
+    this.panel = new ParamPanel(
+      page.querySelector('.panel') as HTMLElement,
+      m.params,
+      this.params,
+      (k, v) => this.setParam(k, v),
+      t('parameters'),
+    );
+    const info = page.querySelector('.info') as HTMLElement;
+    this.demo = await this.mod.create({
+      gpu: this.gpu,
+      renderer: this.renderer,
+      canvas,
+      params: this.params,
+      lang,
+      addPlot: (spec) => this.plots.add(spec),
+      info,
+      explode: (reason) => this.explode(reason),
+      notice: (msg) => this.notice(tr(msg)),
+      invalidate: () => {},
+    });
+    this.notices.push(...initialNotices);
+    if (initialNotices.length) this.notice(`${t('clamped')}: ${initialNotices.join('; ')}`);
+    this.updatePlayButton();
+    this.last = performance.now();
+    this.raf = requestAnimationFrame((now) => this.loop(now));
+    onLang(() => {
+      /* the page is rebuilt by the router on language change */
+    });
+  }
+
+  private onKey(e: KeyboardEvent): void {
+    const tag = (e.target as HTMLElement | null)?.tagName;
+    if (tag === 'INPUT' || tag === 'SELECT' || tag === 'TEXTAREA') return;
+    if (e.key === ' ') {
+      e.preventDefault();
+      this.setPlaying(!this.playing);
+    } else if (e.key === 's') this.stepN(1);
+    else if (e.key === 'r') this.reset();
+  }
+
+  setPlaying(p: boolean): void {
+    if (p && this.exploded) return; // reset first
+    this.playing = p;
+    this.acc = 0;
+    this.updatePlayButton();
+  }
+
+  private updatePlayButton(): void {
+    this.playBtn.textContent = this.playing ? `‖ ${t('pause')}` : `▶ ${t('play')}`;
+  }
+
+  /** Advance exactly n fixed steps (transport "step" button and the automation API). */
+  stepN(n: number): number {
+    if (this.exploded) return 0;
+    const t0 = performance.now();
+    this.demo.step(n);
+    const ms = performance.now() - t0;
+    this.steps += n;
+    if (n > 0) this.stepMsAvg = ms / n;
+    this.demo.frame();
+    return n;
+  }
+
+  reset(): void {
+    this.demo.reset();
+    this.steps = 0;
+    this.dropped = 0;
+    this.acc = 0;
+    this.exploded = null;
+    this.explosion?.remove();
+    this.explosion = null;
+    this.demo.frame();
+  }
+
+  /** Set a parameter as the slider would: validated, clamped (with a notice), URL updated. */
+  setParam(key: string, raw: unknown): ParamValue {
+    const spec = this.meta.params.find((p) => p.key === key);
+    if (!spec) throw new Error(`unknown parameter ${key} for demo ${this.meta.id}`);
+    const c = coerce(spec, raw);
+    if (c.notice) this.notice(c.notice, true);
+    this.params[key] = c.value;
+    this.panel.sync();
+    this.demo.paramChanged(key, c.value);
+    this.onUrl();
+    return c.value;
+  }
+
+  notice(msg: string, record = false): void {
+    if (record) this.notices.push(msg);
+    const n = el('div', 'notice');
+    n.textContent = msg;
+    n.setAttribute('role', 'status');
+    this.noticeEl.appendChild(n);
+    setTimeout(() => n.remove(), 9000);
+  }
+
+  explode(reason: Text): void {
+    if (this.exploded) return;
+    this.exploded = tr(reason);
+    this.playing = false;
+    this.updatePlayButton();
+    console.warn(`[pantin] ${this.meta.id}: ${this.exploded}`);
+    const box = el('div', 'explosion');
+    box.id = 'pantin-explosion';
+    box.setAttribute('role', 'alert');
+    const h = el('b');
+    h.textContent = t('exploded');
+    const p = el('p');
+    p.textContent = this.exploded;
+    const b = el('button');
+    b.textContent = t('resetNow');
+    b.onclick = () => this.reset();
+    box.append(h, p, b);
+    this.root.querySelector('.stage')!.appendChild(box);
+    this.explosion = box;
+  }
+
+  timings(): Timings {
+    return {
+      stepMs: this.stepMsAvg,
+      simMsPerFrame: this.simMsAvg,
+      frameMs: this.frameMsAvg,
+      steps: this.steps,
+      droppedSteps: this.dropped,
+    };
+  }
+
+  query(): string {
+    return toQuery(this.meta.id, this.meta.params, this.params, lang());
+  }
+
+  private loop(now: number): void {
+    if (this.disposed) return;
+    const wall = Math.min(0.1, (now - this.last) / 1000);
+    this.frameMsAvg = 0.9 * this.frameMsAvg + 0.1 * (now - this.last);
+    this.last = now;
+    try {
+      if (this.playing && !this.exploded) {
+        const dt = this.demo.dt();
+        this.acc += wall * this.speed;
+        let n = Math.floor(this.acc / dt);
+        // Budget: never spend more than FRAME_BUDGET_MS simulating in one frame.
+        const maxN = Math.max(1, Math.floor(FRAME_BUDGET_MS / Math.max(1e-4, this.stepMsAvg)));
+        if (n > maxN) {
+          this.dropped += n - maxN;
+          n = maxN;
+          this.acc = 0;
+        } else this.acc -= n * dt;
+        if (n > 0) {
+          const t0 = performance.now();
+          this.demo.step(n);
+          const ms = performance.now() - t0;
+          this.steps += n;
+          this.stepMsAvg = 0.8 * this.stepMsAvg + 0.2 * (ms / n);
+          this.simMsAvg = 0.9 * this.simMsAvg + 0.1 * ms;
+        }
+      }
+      this.demo.frame();
+      this.plots.flush();
+      this.renderer.beginFrame();
+      this.demo.render();
+      this.renderer.endFrame();
+      this.clock.textContent = `t = ${this.demo.time().toFixed(3)} s`;
+      this.perf.textContent = `${t('stepMs')} ${this.stepMsAvg.toFixed(3)} ms`;
+    } catch (e) {
+      // Stop the loop (no flood of identical errors); the global handler shows the banner.
+      this.playing = false;
+      this.updatePlayButton();
+      this.crashed = true;
+      throw e;
+    } finally {
+      if (!this.crashed) this.raf = requestAnimationFrame((t2) => this.loop(t2));
+    }
+  }
+
+  dispose(): void {
+    this.disposed = true;
+    cancelAnimationFrame(this.raf);
+    window.removeEventListener('keydown', this.keyHandler);
+    this.demo?.dispose();
+    this.plots?.destroy();
+    this.panel?.destroy();
+    this.renderer?.destroy();
+  }
+}
+
+function el(tag: string, cls?: string): HTMLElement {
+  const e = document.createElement(tag);
+  if (cls) e.className = cls;
+  return e;
+}

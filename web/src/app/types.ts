@@ -1,0 +1,125 @@
+// The contract between the shell and a demo. A demo folder web/src/demos/<id>/ holds
+// meta.ts (exports `meta: DemoMeta`, no heavy imports) and, for ready demos, main.ts
+// (exports `create(ctx): Promise<DemoInstance>`).
+import type { Gpu, Renderer } from '../gpu';
+
+export type Lang = 'en' | 'fr';
+/** A string in both course languages. */
+export interface Text {
+  en: string;
+  fr: string;
+}
+
+export type ParamValue = number | boolean | string;
+
+export interface ParamSpec {
+  /** Query-string key, also the key in ctx.params. */
+  key: string;
+  label: Text;
+  /** SI unit shown next to the label ('' for none). */
+  unit: string;
+  kind: 'float' | 'int' | 'bool' | 'enum';
+  min?: number;
+  max?: number;
+  step?: number;
+  /** Slider on a log scale (float only). */
+  log?: boolean;
+  default: ParamValue;
+  options?: { value: string; label: Text }[];
+  /** Changing it rebuilds the simulation (reset) instead of a live update. */
+  resets?: boolean;
+  help?: Text;
+  /** Folder in the panel. */
+  group?: Text;
+}
+
+export interface DemoMeta {
+  id: string;
+  /** Position in the course (the index is sorted by it). */
+  chapter: number;
+  /** Slides of the course this demo covers, e.g. "3–6, 11–13". */
+  slides: string;
+  title: Text;
+  summary: Text;
+  status: 'ready' | 'planned';
+  params: ParamSpec[];
+  /** Explanation panel: HTML with KaTeX between $...$ (inline) or $$...$$ (display). */
+  explanation?: Text;
+  /** WGSL compute kernels (file stem in the demo folder) that must have a kernels-cl/<id>/<stem>.cl port. */
+  kernels?: string[];
+}
+
+export type ParamValues = Record<string, ParamValue>;
+
+export interface PlotSeries {
+  label: string;
+  color: string;
+  dash?: number[];
+}
+
+export interface PlotSpec {
+  title: Text;
+  xLabel: string;
+  yLabel: string;
+  series: PlotSeries[];
+  /** 'time': x grows, keep the last `window` points; 'xy': scatter/phase; 'static': data replaced wholesale. */
+  mode: 'time' | 'xy' | 'static';
+  window?: number;
+  logY?: boolean;
+  logX?: boolean;
+  /** Vertical marker (static/xy plots): x value or null. */
+  marker?: boolean;
+}
+
+export interface Plot {
+  /** time mode: one x and one y per series. */
+  push(x: number, ys: number[]): void;
+  /** static/xy mode: replace all data: xs shared by all series for static; for xy each series has [xs, ys]. */
+  set(data: number[][] | [number[], number[]][]): void;
+  setMarker(x: number | null): void;
+  clear(): void;
+}
+
+export interface DemoContext {
+  gpu: Gpu;
+  renderer: Renderer;
+  canvas: HTMLCanvasElement;
+  /** Live, validated parameter values (the shell writes them before calling paramChanged). */
+  params: ParamValues;
+  lang(): Lang;
+  addPlot(spec: PlotSpec): Plot;
+  /** Area under the plots for tables and readouts; the demo owns its content. */
+  info: HTMLElement;
+  /** Pause the demo and explain why (non-finite or runaway state); the panel offers reset. */
+  explode(reason: Text): void;
+  /** A transient notice. */
+  notice(msg: Text | string): void;
+  /** Ask the shell to render a frame even when paused. */
+  invalidate(): void;
+}
+
+export type StateValue = Float64Array | Float32Array | Uint32Array | number;
+export type DemoState = Record<string, StateValue>;
+
+export interface DemoInstance {
+  /** Fixed simulation step (s). */
+  dt(): number;
+  /** Advance n fixed steps. */
+  step(n: number): void;
+  reset(): void;
+  paramChanged(key: string, value: ParamValue): void;
+  /** Draw the current state; called between renderer.beginFrame() and endFrame(). */
+  render(): void;
+  /** Called once per displayed frame after stepping (plots, readouts). */
+  frame(): void;
+  time(): number;
+  getState(): DemoState;
+  setState(s: Record<string, ArrayLike<number> | number>): void;
+  /** Demo-specific automation actions (pantin.call(name, ...args)). */
+  actions?: Record<string, (...args: unknown[]) => unknown>;
+  dispose(): void;
+}
+
+export interface DemoModule {
+  create(ctx: DemoContext): Promise<DemoInstance>;
+}

@@ -1,0 +1,96 @@
+// WebGPU adapter and device set-up, with device loss and uncaptured errors routed to the caller.
+
+/** Thrown by `initGpu` when this browser or machine offers no WebGPU adapter. */
+export class NoWebGPUError extends Error {
+  /** Why WebGPU is unavailable, in words a student can act on. */
+  readonly reason: string;
+  constructor(reason: string) {
+    super(`WebGPU is not available: ${reason}`);
+    this.name = 'NoWebGPUError';
+    this.reason = reason;
+  }
+}
+
+export interface Gpu {
+  adapter: GPUAdapter;
+  device: GPUDevice;
+  /** The canvas format preferred by this browser (bgra8unorm or rgba8unorm). */
+  format: GPUTextureFormat;
+  /** Vendor, architecture and device of the adapter, for the about box and bug reports. */
+  adapterInfo: string;
+}
+
+/** Limits raised to what the adapter offers: large grids and cloths need big storage buffers. */
+const RAISED_LIMITS = [
+  'maxStorageBufferBindingSize',
+  'maxBufferSize',
+  'maxStorageBuffersPerShaderStage',
+  'maxComputeWorkgroupStorageSize',
+  'maxComputeInvocationsPerWorkgroup',
+  'maxComputeWorkgroupSizeX',
+  'maxComputeWorkgroupSizeY',
+  'maxComputeWorkgroupsPerDimension',
+] as const;
+
+/** Optional features requested when the adapter has them (GPU timings for the benchmarks). */
+const WANTED_FEATURES: GPUFeatureName[] = ['timestamp-query'];
+
+function describeAdapter(adapter: GPUAdapter): string {
+  const info = adapter.info;
+  const parts = [info.vendor, info.architecture, info.device, info.description].filter((s) => s.length > 0);
+  return parts.length > 0 ? parts.join(' / ') : 'unknown adapter';
+}
+
+function messageOf(e: unknown): string {
+  return e instanceof Error ? e.message : String(e);
+}
+
+/**
+ * Opens the GPU. `onLost` is called once if the device is lost for any reason other than
+ * `device.destroy()`; `onError` receives every validation / out-of-memory / internal error that
+ * no error scope caught.
+ */
+export async function initGpu(onLost: (msg: string) => void, onError: (msg: string) => void): Promise<Gpu> {
+  if (typeof navigator === 'undefined' || !('gpu' in navigator) || !navigator.gpu) {
+    throw new NoWebGPUError('navigator.gpu is missing: this browser has no WebGPU, or the page is not served from a secure context (https or localhost)');
+  }
+  let adapter: GPUAdapter | null;
+  try {
+    adapter = await navigator.gpu.requestAdapter({ powerPreference: 'high-performance' });
+  } catch (e) {
+    throw new NoWebGPUError(`requestAdapter failed: ${messageOf(e)}`);
+  }
+  if (!adapter) {
+    throw new NoWebGPUError('no GPU adapter was found (WebGPU may be disabled, or the GPU is blocklisted)');
+  }
+
+  const requiredLimits: Record<string, number> = {};
+  const offered = adapter.limits as unknown as Record<string, unknown>;
+  for (const name of RAISED_LIMITS) {
+    const v = offered[name];
+    if (typeof v === 'number') requiredLimits[name] = v;
+  }
+  const requiredFeatures = WANTED_FEATURES.filter((f) => adapter.features.has(f));
+
+  let device: GPUDevice;
+  try {
+    device = await adapter.requestDevice({ requiredLimits, requiredFeatures, label: 'pantin' });
+  } catch (e) {
+    throw new NoWebGPUError(`requestDevice failed: ${messageOf(e)}`);
+  }
+
+  void device.lost.then((info) => {
+    if (info.reason !== 'destroyed') onLost(`GPU device lost (${info.reason}): ${info.message || 'no message'}`);
+  });
+  device.addEventListener('uncapturederror', (ev: GPUUncapturedErrorEvent) => {
+    const kind =
+      ev.error instanceof GPUValidationError
+        ? 'validation error'
+        : ev.error instanceof GPUOutOfMemoryError
+          ? 'out of memory'
+          : 'GPU error';
+    onError(`${kind}: ${ev.error.message}`);
+  });
+
+  return { adapter, device, format: navigator.gpu.getPreferredCanvasFormat(), adapterInfo: describeAdapter(adapter) };
+}

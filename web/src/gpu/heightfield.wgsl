@@ -1,0 +1,163 @@
+// Height fields read straight from the simulation's storage buffers: terrain height g and water
+// depth eta, both f32 arrays of nx·ny values, index = j·nx + i, cell size dx. Vertex (i, j) lies
+// at x = x0 + i·dx, z = z0 + j·dx. No vertex buffer: the vertex index names the grid corner.
+
+struct Frame {
+  view_proj: mat4x4f,
+  eye: vec4f,            // xyz: eye position (m)
+  light_dir: vec4f,      // xyz: unit vector toward the light
+  light_color: vec4f,    // rgb: directional light, linear
+  sky: vec4f,            // rgb: ambient light from above, linear
+  ground_ambient: vec4f, // rgb: ambient light from below, linear
+  ground: vec4f,         // x: ground side (m), y: ground height (m), z: grid step (m)
+  output: vec4f,         // x: 1 if the shader applies the sRGB curve (target is not an -srgb format)
+}
+
+// Layout mirrors `writeFieldParams` in renderer.ts.
+struct Field {
+  nx: u32,
+  ny: u32,
+  dx: f32,                // cell size (m)
+  eps: f32,               // water thinner than this (m) is not drawn
+  origin: vec2f,          // (x0, z0) of vertex (0, 0) (m)
+  height_range: vec2f,    // terrain heights mapped to terrain_low .. terrain_high (m)
+  terrain_low: vec4f,     // sRGB
+  terrain_high: vec4f,    // sRGB
+  water_shallow: vec4f,   // sRGB, alpha = opacity
+  water_deep: vec4f,      // sRGB, alpha = opacity
+  misc: vec4f,            // x: depth (m) at which water takes the deep colour
+}
+
+@group(0) @binding(0) var<uniform> frame: Frame;
+@group(1) @binding(0) var<uniform> field: Field;
+@group(1) @binding(1) var<storage, read> g: array<f32>;
+@group(1) @binding(2) var<storage, read> eta: array<f32>;
+
+fn srgb_to_linear(c: vec3f) -> vec3f {
+  let lo = c / 12.92;
+  let hi = pow((c + 0.055) / 1.055, vec3f(2.4));
+  return select(hi, lo, c <= vec3f(0.04045));
+}
+
+// Linear light -> the value to write: sRGB-encoded unless the target format encodes itself.
+fn to_target(c: vec3f) -> vec3f {
+  let x = clamp(c, vec3f(0.0), vec3f(1.0));
+  let lo = x * 12.92;
+  let hi = 1.055 * pow(x, vec3f(1.0 / 2.4)) - 0.055;
+  return select(x, select(hi, lo, x <= vec3f(0.0031308)), frame.output.x > 0.5);
+}
+
+// Hemispheric ambient + Lambert diffuse + Blinn-Phong specular (ks · (n·h)^shininess).
+fn shade(albedo: vec3f, n: vec3f, p: vec3f, shininess: f32, ks: f32) -> vec3f {
+  let l = frame.light_dir.xyz;
+  let v = normalize(frame.eye.xyz - p);
+  let h = normalize(l + v);
+  let ndl = max(dot(n, l), 0.0);
+  let ambient = mix(frame.ground_ambient.rgb, frame.sky.rgb, 0.5 + 0.5 * n.y);
+  let spec = ks * pow(max(dot(n, h), 1e-4), shininess) * select(0.0, 1.0, ndl > 0.0);
+  return albedo * (ambient + frame.light_color.rgb * ndl) + frame.light_color.rgb * spec;
+}
+
+// Grid corner (i, j) of vertex `vi`: 6 vertices per cell, two triangles counter-clockwise from above.
+fn corner_of(vi: u32) -> vec2i {
+  var corner = array<vec2u, 6>(
+    vec2u(0u, 0u), vec2u(0u, 1u), vec2u(1u, 0u),
+    vec2u(1u, 0u), vec2u(0u, 1u), vec2u(1u, 1u),
+  );
+  let cells_x = field.nx - 1u;
+  let cell = vi / 6u;
+  return vec2i(vec2u(cell % cells_x, cell / cells_x) + corner[vi % 6u]);
+}
+
+// Array index of grid point (i, j), clamped to the grid.
+fn index_of(i: i32, j: i32) -> u32 {
+  let ic = u32(clamp(i, 0, i32(field.nx) - 1));
+  let jc = u32(clamp(j, 0, i32(field.ny) - 1));
+  return jc * field.nx + ic;
+}
+
+fn terrain_at(i: i32, j: i32) -> f32 {
+  return g[index_of(i, j)];
+}
+
+// Free surface h = g + eta.
+fn surface_at(i: i32, j: i32) -> f32 {
+  let k = index_of(i, j);
+  return g[k] + eta[k];
+}
+
+fn world_xz(c: vec2i) -> vec2f {
+  return field.origin + vec2f(c) * field.dx;
+}
+
+struct FieldOut {
+  @builtin(position) clip: vec4f,
+  @location(0) world: vec3f,
+  @location(1) normal: vec3f,
+  @location(2) value: f32, // terrain: height g (m); water: depth eta (m)
+}
+
+@vertex
+fn vs_terrain(@builtin(vertex_index) vi: u32) -> FieldOut {
+  let c = corner_of(vi);
+  let y = terrain_at(c.x, c.y);
+  // Normal from central differences: n ∝ (−∂g/∂x, 1, −∂g/∂z).
+  let dgdx = (terrain_at(c.x + 1, c.y) - terrain_at(c.x - 1, c.y)) / (2.0 * field.dx);
+  let dgdz = (terrain_at(c.x, c.y + 1) - terrain_at(c.x, c.y - 1)) / (2.0 * field.dx);
+  let xz = world_xz(c);
+  let world = vec3f(xz.x, y, xz.y);
+  var out: FieldOut;
+  out.clip = frame.view_proj * vec4f(world, 1.0);
+  out.world = world;
+  out.normal = vec3f(-dgdx, 1.0, -dgdz);
+  out.value = y;
+  return out;
+}
+
+@fragment
+fn fs_terrain(in: FieldOut) -> @location(0) vec4f {
+  let span = max(field.height_range.y - field.height_range.x, 1e-6);
+  let t = clamp((in.value - field.height_range.x) / span, 0.0, 1.0);
+  let albedo = mix(srgb_to_linear(field.terrain_low.rgb), srgb_to_linear(field.terrain_high.rgb), t);
+  var n = normalize(in.normal);
+  if (n.y < 0.0) {
+    n = -n;
+  }
+  return vec4f(to_target(shade(albedo, n, in.world, 16.0, 0.05)), 1.0);
+}
+
+@vertex
+fn vs_water(@builtin(vertex_index) vi: u32) -> FieldOut {
+  let c = corner_of(vi);
+  let k = index_of(c.x, c.y);
+  let depth = eta[k];
+  var y = g[k] + depth;
+  if (depth <= field.eps) {
+    // Dry corner: sink it below the terrain so the shoreline cuts the triangle.
+    y = g[k] - 0.1 * field.dx;
+  }
+  let dhdx = (surface_at(c.x + 1, c.y) - surface_at(c.x - 1, c.y)) / (2.0 * field.dx);
+  let dhdz = (surface_at(c.x, c.y + 1) - surface_at(c.x, c.y - 1)) / (2.0 * field.dx);
+  let xz = world_xz(c);
+  let world = vec3f(xz.x, y, xz.y);
+  var out: FieldOut;
+  out.clip = frame.view_proj * vec4f(world, 1.0);
+  out.world = world;
+  out.normal = vec3f(-dhdx, 1.0, -dhdz);
+  out.value = depth;
+  return out;
+}
+
+@fragment
+fn fs_water(in: FieldOut) -> @location(0) vec4f {
+  if (in.value <= field.eps) {
+    discard;
+  }
+  let t = clamp(in.value / max(field.misc.x, 1e-6), 0.0, 1.0);
+  let c = mix(field.water_shallow, field.water_deep, t);
+  var n = normalize(in.normal);
+  if (n.y < 0.0) {
+    n = -n;
+  }
+  return vec4f(to_target(shade(srgb_to_linear(c.rgb), n, in.world, 96.0, 0.6)), c.a);
+}

@@ -1,0 +1,153 @@
+// Router: ?demo=<id>&<param>=<value>...&lang=fr. No demo → the course index.
+import './app/style.css';
+import { initGpu, NoWebGPUError, type Gpu } from './gpu';
+import { pixelStats, requirePage, type PantinApi } from './app/api';
+import { deviceLost, errors, installGlobalHandlers, noWebGPUPage, showError } from './app/errors';
+import { initialLang, lang, setLang, t } from './app/i18n';
+import { renderIndex } from './app/index-page';
+import { fromQuery } from './app/params';
+import { demos, findDemo, loadDemo } from './app/registry';
+import { DemoPage } from './app/shell';
+import type { Lang, ParamValue } from './app/types';
+
+installGlobalHandlers();
+const root = document.getElementById('app')!;
+let page: DemoPage | null = null;
+let gpu: Gpu | null = null;
+let readyPromise: Promise<void> = Promise.resolve();
+
+async function getGpu(): Promise<Gpu> {
+  if (!gpu) {
+    gpu = await initGpu(
+      (msg) => {
+        gpu = null;
+        deviceLost(msg);
+      },
+      (msg) => showError(`GPU validation: ${msg}`),
+    );
+  }
+  return gpu;
+}
+
+function writeUrl(query: string, push: boolean): void {
+  const url = `${location.pathname}?${query}`;
+  if (push) history.pushState(null, '', url);
+  else history.replaceState(null, '', url);
+}
+
+function showIndex(push: boolean): void {
+  page?.dispose();
+  page = null;
+  document.title = `Pantin — ${t('course')}`;
+  renderIndex(root, demos, openFromIndex);
+  if (push) writeUrl(lang() === 'en' ? '' : `lang=${lang()}`, true);
+}
+
+function openFromIndex(id: string): void {
+  readyPromise = openDemo(id, {}, true).then(() => undefined);
+}
+
+async function openDemo(
+  id: string,
+  query: URLSearchParams | Record<string, unknown>,
+  push: boolean,
+): Promise<{ id: string; params: Record<string, ParamValue>; notices: string[] }> {
+  const meta = findDemo(id);
+  if (!meta) {
+    showIndex(false);
+    showError(`unknown demo "${id}"; known: ${demos.map((d) => d.id).join(', ')}`);
+    throw new Error(`unknown demo ${id}`);
+  }
+  const { values, notices } = fromQuery(meta.params, query);
+  page?.dispose();
+  page = null;
+  document.title = `Pantin — ${meta.title[lang()]}`;
+  const mod = meta.status === 'ready' ? await loadDemo(id) : null;
+  if (!mod) {
+    renderIndex(root, demos, openFromIndex, id);
+    return { id, params: values, notices };
+  }
+  let g: Gpu;
+  try {
+    g = await getGpu();
+  } catch (e) {
+    noWebGPUPage(root, e instanceof NoWebGPUError ? e.reason : String(e));
+    throw e;
+  }
+  const p = new DemoPage(root, meta, values, g, mod, () => writeUrl(p.query(), false));
+  page = p;
+  await p.mount(notices);
+  writeUrl(p.query(), push);
+  return { id, params: { ...values }, notices };
+}
+
+function route(push: boolean): Promise<void> {
+  const q = new URLSearchParams(location.search);
+  const id = q.get('demo');
+  if (!id) {
+    showIndex(push);
+    return Promise.resolve();
+  }
+  return openDemo(id, q, push).then(
+    () => undefined,
+    (e: unknown) => {
+      if (!(e instanceof NoWebGPUError)) console.error(e);
+    },
+  );
+}
+
+const api: PantinApi = {
+  version: __PANTIN_VERSION__,
+  ready: () => readyPromise,
+  demos: () =>
+    demos.map((d) => ({ id: d.id, chapter: d.chapter, title: d.title[lang()], status: d.status, slides: d.slides })),
+  open: (id, params = {}) => {
+    const r = openDemo(id, params, true);
+    readyPromise = r.then(() => undefined);
+    return r;
+  },
+  index: () => showIndex(true),
+  current: () => page?.meta.id ?? null,
+  params: () => ({ ...requirePage(page).params }),
+  set: (k, v) => requirePage(page).setParam(k, v),
+  play: () => requirePage(page).setPlaying(true),
+  pause: () => requirePage(page).setPlaying(false),
+  playing: () => requirePage(page).playing,
+  step: (n = 1) => requirePage(page).stepN(n),
+  reset: () => requirePage(page).reset(),
+  time: () => requirePage(page).demo.time(),
+  dt: () => requirePage(page).demo.dt(),
+  state: () => requirePage(page).demo.getState(),
+  setState: (s) => requirePage(page).demo.setState(s),
+  timings: () => requirePage(page).timings(),
+  call: async (name, ...args) => {
+    const a = requirePage(page).demo.actions?.[name];
+    if (!a) throw new Error(`demo ${page?.meta.id} has no action "${name}"`);
+    return await a(...args);
+  },
+  actions: () => Object.keys(requirePage(page).demo.actions ?? {}),
+  pixels: () => pixelStats(requirePage(page)),
+  errors,
+  notices: () => [...(page?.notices ?? [])],
+  exploded: () => page?.exploded ?? null,
+  lang: (l?: Lang) => {
+    if (l && l !== lang()) {
+      setLang(l);
+      const q = new URLSearchParams(location.search);
+      if (l === 'en') q.delete('lang');
+      else q.set('lang', l);
+      writeUrl(q.toString(), false);
+      readyPromise = route(false);
+    }
+    return lang();
+  },
+  url: () => location.href,
+};
+window.pantin = api;
+
+setLang(initialLang(new URLSearchParams(location.search)));
+document.documentElement.lang = lang();
+window.addEventListener('popstate', () => {
+  readyPromise = route(false);
+});
+readyPromise = route(false);
