@@ -24,7 +24,7 @@ export default defineConfig({
     screenshot: 'only-on-failure',
   },
   webServer: {
-    command: `python3 -m http.server ${PORT} --bind 127.0.0.1 --directory dist`,
+    command: `python3 -m http.server ${PORT} --bind 127.0.0.1 --directory ${process.env.PANTIN_DIST ?? 'dist'}`,
     cwd: '..',
     url: `http://127.0.0.1:${PORT}/index.html`,
     reuseExistingServer: false,

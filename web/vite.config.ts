@@ -12,7 +12,8 @@ export default defineConfig({
   publicDir: 'public',
   define: { __PANTIN_VERSION__: JSON.stringify(pkg.version) },
   build: {
-    outDir: fileURLToPath(new URL('../dist', import.meta.url)),
+    // PANTIN_DIST lets parallel builds (e.g. two checkouts' tests) use their own output folder
+    outDir: process.env.PANTIN_DIST ?? fileURLToPath(new URL('../dist', import.meta.url)),
     emptyOutDir: true,
     target: 'es2022',
     assetsInlineLimit: 0,

@@ -1,0 +1,151 @@
+//! JS wrapper of [`crate::collisions::CollisionLab`].
+
+use wasm_bindgen::prelude::*;
+
+use super::*;
+use crate::collisions::{CollisionLab, CollisionParams};
+
+fn lane_err(lane: u32) -> JsError {
+    js_err(format!("lane must be 0..=4, got {lane}"))
+}
+
+/// [`CollisionLab`] for JS.
+#[wasm_bindgen]
+pub struct CollisionLabJs {
+    lab: CollisionLab,
+}
+
+/// Default collision parameters, in the order of the `CollisionLabJs` constructor:
+/// g, dt, r, k_pen, c_pen, friction, h0, mass, radius, wall_x, wall_w, wall_u.
+#[wasm_bindgen]
+pub fn collision_default_params() -> Vec<f64> {
+    CollisionParams::default().to_array().to_vec()
+}
+
+#[wasm_bindgen]
+impl CollisionLabJs {
+    /// Parameters in the order of `CollisionParams` (units there). Throws when out of range.
+    #[wasm_bindgen(constructor)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        g: f64,
+        dt: f64,
+        r: f64,
+        k_pen: f64,
+        c_pen: f64,
+        friction: f64,
+        h0: f64,
+        mass: f64,
+        radius: f64,
+        wall_x: f64,
+        wall_w: f64,
+        wall_u: f64,
+    ) -> Result<CollisionLabJs, JsError> {
+        let p = CollisionParams::from_slice(&[
+            g, dt, r, k_pen, c_pen, friction, h0, mass, radius, wall_x, wall_w, wall_u,
+        ])
+        .map_err(js_err)?;
+        CollisionLab::new(p)
+            .map(|lab| CollisionLabJs { lab })
+            .map_err(js_err)
+    }
+
+    /// Replaces the parameters (same order as the constructor), keeping the state.
+    #[allow(clippy::too_many_arguments)]
+    pub fn set_params(
+        &mut self,
+        g: f64,
+        dt: f64,
+        r: f64,
+        k_pen: f64,
+        c_pen: f64,
+        friction: f64,
+        h0: f64,
+        mass: f64,
+        radius: f64,
+        wall_x: f64,
+        wall_w: f64,
+        wall_u: f64,
+    ) -> Result<(), JsError> {
+        let p = CollisionParams::from_slice(&[
+            g, dt, r, k_pen, c_pen, friction, h0, mass, radius, wall_x, wall_w, wall_u,
+        ])
+        .map_err(js_err)?;
+        self.lab.set_params(p).map_err(js_err)
+    }
+
+    /// The parameters, in constructor order.
+    pub fn params(&self) -> Vec<f64> {
+        self.lab.params().to_array().to_vec()
+    }
+
+    /// Back to t = 0.
+    pub fn reset(&mut self) {
+        self.lab.reset();
+    }
+
+    /// Advances n steps.
+    pub fn step(&mut self, n: u32) {
+        self.lab.step(u64::from(n));
+    }
+
+    /// 38 entries: positions (15), velocities (15), energies (5), t, tunnel counts discrete and
+    /// swept (see `CollisionLab::state`).
+    pub fn state(&self) -> Vec<f64> {
+        self.lab.state()
+    }
+
+    /// Sets the state (same layout). Throws on bad input.
+    pub fn set_state(&mut self, s: &[f64]) -> Result<(), JsError> {
+        self.lab.set_state(s).map_err(js_err)
+    }
+
+    /// Tunnelling events of the discrete lane.
+    pub fn tunnel_count_discrete(&self) -> f64 {
+        self.lab.tunnel_count_discrete() as f64
+    }
+
+    /// Tunnelling events of the swept lane.
+    pub fn tunnel_count_swept(&self) -> f64 {
+        self.lab.tunnel_count_swept() as f64
+    }
+
+    /// Highest y (m) since the last ground contact of ground lane 0..=2. Throws otherwise.
+    pub fn max_rebound(&self, lane: u32) -> Result<f64, JsError> {
+        self.lab
+            .max_rebound(lane as usize)
+            .ok_or_else(|| js_err(format!("max_rebound: lane must be 0..=2, got {lane}")))
+    }
+
+    /// Highest y (m) of the last completed arc of ground lane 0..=2; NaN before the first
+    /// contact. Throws for other lanes.
+    pub fn last_rebound(&self, lane: u32) -> Result<f64, JsError> {
+        if lane > 2 {
+            return Err(js_err(format!(
+                "last_rebound: lane must be 0..=2, got {lane}"
+            )));
+        }
+        Ok(self.lab.last_rebound(lane as usize).unwrap_or(f64::NAN))
+    }
+
+    /// `[]` while `lane` runs, `[t, step]` once it broke. Throws on a lane > 4.
+    pub fn broken(&self, lane: u32) -> Result<Vec<f64>, JsError> {
+        if lane as usize >= crate::collisions::LANES {
+            return Err(lane_err(lane));
+        }
+        Ok(match self.lab.broken(lane as usize) {
+            Some((t, step)) => vec![t, step as f64],
+            None => Vec::new(),
+        })
+    }
+
+    /// Trace hash as 16 lowercase hex digits.
+    pub fn trace_hash(&self) -> String {
+        format!("{:016x}", self.lab.trace_hash())
+    }
+
+    /// Simulated time (s).
+    pub fn t(&self) -> f64 {
+        self.lab.t()
+    }
+}

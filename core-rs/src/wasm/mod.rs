@@ -1,0 +1,23 @@
+//! The wasm-bindgen façade (feature `wasm`): thin wrappers, no logic. Every error of the core
+//! becomes a thrown JS `Error` with the core's message. `Vec<f64>` results arrive in JS as
+//! `Float64Array` copies (no view of WASM memory is handed out).
+//!
+//! One file per chapter: `wasm/<topic>.rs` wraps `crate::<topic>`.
+
+use wasm_bindgen::prelude::*;
+
+/// Version of the core crate (Cargo's package version).
+#[wasm_bindgen]
+pub fn version() -> String {
+    env!("CARGO_PKG_VERSION").to_string()
+}
+
+pub(crate) fn js_err(msg: String) -> JsError {
+    JsError::new(&msg)
+}
+
+mod collisions;
+mod integrators;
+
+pub use collisions::*;
+pub use integrators::*;
