@@ -40,7 +40,51 @@ for (const sys of ['spring', 'pendulum'] as const) {
   });
 }
 
-test('the WGSL stability sweep in the browser matches the CPU twin and the analytic limits', async ({ page, watch }) => {
+const METHODS = ['explicit_euler', 'symplectic_euler', 'verlet', 'rk2_midpoint', 'rk4'];
+for (const sys of ['spring', 'pendulum'] as const) {
+  test(`sweep.wgsl in the browser matches the native CPU twin (${sys})`, async ({ page, watch }) => {
+    await load(page, './?demo=integrators');
+    await openPaused(page, 'integrators');
+    const k = 4, m = 1.5, g = 9.81, l = 0.8, x0 = 1.1, v0 = 0.3, n = 64, steps = 300;
+    const omega = sys === 'spring' ? Math.sqrt(k / m) : Math.sqrt(g / l);
+    for (let mi = 0; mi < 5; mi++) {
+      const cpu = pantinCli([
+        'sweep', '--system', sys, '--method', METHODS[mi]!, '--k', String(k), '--m', String(m), '--g', String(g), '--l', String(l),
+        '--x0', String(x0), '--v0', String(v0), '--n', String(n), '--steps', String(steps), '--dt-max', String(0.5 / omega), '--backend', 'cpu',
+      ]) as { dt: number[]; results: { x: number[]; v: number[] }[] };
+      const gpu = (await page.evaluate(
+        (spec) => window.pantin.call('sweepWith', spec),
+        { method: mi, system: sys === 'spring' ? 0 : 1, k_over_m: Math.fround(k / m), c_over_m: 0, g_over_l: Math.fround(g / l), x0, v0, dt: cpu.dt, nsteps: cpu.dt.map(() => steps) },
+      )) as { x: number[]; v: number[] };
+      const ref = cpu.results[0]!;
+      // ω·dt ≤ 0.5 and 300 steps: well-conditioned runs; f32 on both sides (SwiftShader's sin
+      // may differ from libm's sinf by a few ulps), so compare on the orbit's scale
+      // (measured on SwiftShader: spring 0 for four methods, 1e-5 for RK4)
+      const scale = Math.abs(x0) + Math.abs(v0 / omega);
+      // pendulum: SwiftShader's f32 sin is a few ulps from libm's sinf and the phase error
+      // grows linearly over the 300 steps (measured ≤ 7e-4 of the orbit); a wrong update is O(1)
+      const tol = (sys === 'spring' ? 5e-5 : 2e-3) * scale;
+      let worst = 0;
+      if (sys === 'pendulum' && (mi === 0 || mi === 3)) {
+        // explicit Euler and RK2 pump energy into the pendulum until it goes over the top: a
+        // chaotic map where f32 sin differences decorrelate the angle; compare energies instead
+        const e = (x: number, v: number) => (0.5 * v * v) / (omega * omega) + 1 - Math.cos(x);
+        for (let i = 0; i < n; i++) worst = Math.max(worst, Math.abs(e(gpu.x[i]!, gpu.v[i]!) / e(ref.x[i]!, ref.v[i]!) - 1));
+        console.log(`sweep pendulum ${METHODS[mi]}: max |E_GPU/E_CPU − 1| = ${worst.toExponential(2)}`);
+        expect(worst).toBeLessThan(0.05);
+        continue;
+      }
+      for (let i = 0; i < n; i++) {
+        worst = Math.max(worst, Math.abs(gpu.x[i]! - ref.x[i]!), Math.abs(gpu.v[i]! - ref.v[i]!) / omega);
+      }
+      console.log(`sweep ${sys} ${METHODS[mi]}: max |GPU − CPU| / orbit = ${(worst / scale).toExponential(2)}`);
+      expect(worst, `${sys} ${METHODS[mi]}`).toBeLessThan(tol);
+    }
+    noErrors(watch);
+  });
+}
+
+test('the WGSL stability sweep in the browser shows the analytic stability limits', async ({ page, watch }) => {
   await load(page, './?demo=integrators');
   await openPaused(page, 'integrators', { k: 4, m: 1 });
   const sw = (await page.evaluate(() => window.pantin.call('sweep'))) as { s: number[]; logE: number[][] };

@@ -111,3 +111,18 @@ test('the built site works from a plain static server and makes no request outsi
   expect(watch.externalRequests).toEqual([]);
   noErrors(watch);
 });
+
+test('uncaught errors and GPU validation errors show a banner and go to console.error', async ({ page, watch }) => {
+  await load(page, './?demo=collisions');
+  await page.evaluate(() => setTimeout(() => {
+    throw new Error('boom from a test');
+  }, 0));
+  await expect(page.locator('.banner-error').first()).toContainText('boom from a test');
+  await page.evaluate(() => window.pantin.selfTest('gpu-validation'));
+  await expect(page.locator('.banner-error', { hasText: 'GPU validation' })).toBeVisible();
+  const errs = await page.evaluate(() => window.pantin.errors());
+  expect(errs.some((e) => e.includes('boom from a test'))).toBe(true);
+  expect(errs.some((e) => e.startsWith('GPU validation'))).toBe(true);
+  expect(watch.consoleErrors.some((e) => e.includes('boom from a test'))).toBe(true);
+  expect(watch.consoleErrors.some((e) => e.includes('GPU validation'))).toBe(true);
+});

@@ -142,6 +142,14 @@ const api: PantinApi = {
     return lang();
   },
   url: () => location.href,
+  selfTest: async (kind) => {
+    if (kind !== 'gpu-validation') throw new Error(`unknown self-test ${String(kind)}`);
+    const g = await getGpu();
+    // MAP_READ may only be combined with COPY_DST: this buffer is invalid, outside any error
+    // scope, so the device raises 'uncapturederror', which must reach the banner.
+    g.device.createBuffer({ size: 16, usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.STORAGE, label: 'self-test: invalid usage' });
+    await g.device.queue.onSubmittedWorkDone();
+  },
 };
 window.pantin = api;
 

@@ -64,6 +64,8 @@ export interface PantinApi {
   exploded(): string | null;
   lang(l?: Lang): Lang;
   url(): string;
+  /** Deliberately trigger an error path, to check that it reaches the banner: 'gpu-validation' issues an invalid WebGPU call. */
+  selfTest(kind: 'gpu-validation'): Promise<void>;
 }
 
 declare global {

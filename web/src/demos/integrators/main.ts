@@ -24,9 +24,19 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
 
   let lab = build();
   const cam = ctx.renderer.camera;
-  cam.yaw = 0.25;
-  cam.pitch = 0.3;
-  cam.fit([0, 0.9, 0], 2.6);
+  function placeCamera() {
+    if (systemId() === 1) {
+      // pendulums side by side along x, swinging in the x–y plane: look along −z
+      cam.yaw = 0;
+      cam.pitch = 0.12;
+      cam.fit([0, 1.4, 0], 6.5);
+    } else {
+      cam.yaw = 0.25;
+      cam.pitch = 0.3;
+      cam.fit([0, 0.9, 0], 2.6);
+    }
+  }
+  placeCamera();
   function build() {
     return new core.IntegratorLabJs(systemId(), num('k'), num('m'), num('c'), num('g'), num('l'), num('x0'), num('v0'), num('dt'));
   }
@@ -228,6 +238,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         /* display only */
       } else {
         inst.reset();
+        if (key === 'system') placeCamera();
         void sweep();
       }
       readouts();
@@ -247,13 +258,14 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         const z = (i - 2) * 0.7;
         const x = st[i]!;
         if (pend) {
-          const L = 1.6;
-          const piv: [number, number, number] = [0, 2.3, z];
-          const b = [piv[0] + L * Math.sin(x), piv[1] - L * Math.cos(x), z];
-          r.lines(new Float32Array([...piv, ...b]), [0.8, 0.8, 0.8, 1]);
-          r.spheres(new Float32Array(b), 0.14, RGBA[i]!);
+          const L = 1.5;
+          const piv: [number, number, number] = [(i - 2) * 3.4, 2.6, 0];
+          const b = [piv[0] + L * Math.sin(x), piv[1] - L * Math.cos(x), 0];
+          r.lines(new Float32Array([...piv, ...b]), [0.25, 0.25, 0.3, 1]);
+          r.spheres(new Float32Array(piv), 0.04, [0.3, 0.3, 0.35, 1]);
+          r.spheres(new Float32Array(b), 0.16, RGBA[i]!);
           const ta = tr_[0] ?? NaN;
-          if (Number.isFinite(ta)) r.spheres(new Float32Array([L * Math.sin(ta), piv[1] - L * Math.cos(ta), z]), 0.06, [1, 1, 1, 1]);
+          if (Number.isFinite(ta)) r.spheres(new Float32Array([piv[0] + L * Math.sin(ta), piv[1] - L * Math.cos(ta), 0.2]), 0.07, [1, 1, 1, 1]);
         } else {
           const wallX = -2.5;
           const xs = Math.max(-6, Math.min(6, x)); // clamp the drawing, not the physics
@@ -309,6 +321,22 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       limits: () => KEYS.map((_k, i) => lab.stability_limit(i)),
       truth: () => truth(),
       lastSweep: () => lastSweep,
+      /** Run sweep.wgsl on a given grid (for comparisons with the native CPU twin): returns final x, v. */
+      sweepWith: async (spec: unknown) => {
+        const q = spec as { method: number; system: number; k_over_m: number; c_over_m: number; g_over_l: number; x0: number; v0: number; dt: number[]; nsteps: number[] };
+        const r = await kernel.run({
+          method: q.method,
+          system: q.system,
+          kOverM: q.k_over_m,
+          cOverM: q.c_over_m,
+          gOverL: q.g_over_l,
+          x0: q.x0,
+          v0: q.v0,
+          dt: Float32Array.from(q.dt),
+          nsteps: Uint32Array.from(q.nsteps),
+        });
+        return { x: Array.from(r.x), v: Array.from(r.v) };
+      },
     },
     dispose() {
       sweepRun++;
