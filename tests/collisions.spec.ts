@@ -30,3 +30,39 @@ test('a penalty spring too stiff for dt is detected, paused and explained', asyn
   await expect(page.locator('#pantin-explosion')).toContainText('Lower dt');
   noErrors(watch);
 });
+
+test('a ball grabbed and released at a new height rebounds to r² of it', async ({ page, watch }) => {
+  await load(page, './?demo=collisions');
+  await openPaused(page, 'collisions', { r: 0.6 });
+  const p = (await page.evaluate(() => window.pantin.call('grab', 2, 1.0, 3.0))) as number[];
+  expect(p[1]).toBe(3.0);
+  await page.evaluate(() => window.pantin.step(100)); // held: it does not fall
+  const y = await page.evaluate(() => (window.pantin.state().position as Float64Array)[7]);
+  expect(y).toBe(3.0);
+  await page.evaluate(async () => {
+    await window.pantin.call('release');
+    window.pantin.step(240 * 3);
+  });
+  const apex = ((await page.evaluate(() => window.pantin.call('apexes'))) as number[][])[2]!;
+  expect(apex[0]).toBeCloseTo(3.0, 6);
+  expect(Math.abs(apex[1]! / 3.0 - 0.36) / 0.36).toBeLessThan(0.01);
+  noErrors(watch);
+});
+
+test('the mouse grabs a ball through the picking ray and drags it up', async ({ page, watch }) => {
+  await load(page, './?demo=collisions');
+  await openPaused(page, 'collisions', { h0: 0.5 });
+  await page.evaluate(() => window.pantin.step(600)); // let the balls settle low
+  // where lane 1's ball is on screen, through the renderer's own camera
+  const box = await page.locator('#pantin-canvas').boundingBox();
+  const yBefore = await page.evaluate(() => (window.pantin.state().position as Float64Array)[4]!);
+  const hit = await page.evaluate(() => window.pantin.call('screenOf', 1));
+  const [sx, sy] = hit as [number, number];
+  await page.mouse.move(box!.x + sx, box!.y + sy);
+  await page.mouse.down();
+  await page.mouse.move(box!.x + sx, box!.y + sy - 120, { steps: 6 });
+  const held = await page.evaluate(() => (window.pantin.state().position as Float64Array)[4]!);
+  await page.mouse.up();
+  expect(held).toBeGreaterThan(yBefore + 0.3);
+  noErrors(watch);
+});

@@ -126,3 +126,24 @@ test('uncaught errors and GPU validation errors show a banner and go to console.
   expect(watch.consoleErrors.some((e) => e.includes('boom from a test'))).toBe(true);
   expect(watch.consoleErrors.some((e) => e.includes('GPU validation'))).toBe(true);
 });
+
+test('switching the language keeps the simulation state', async ({ page, watch }) => {
+  await load(page, './?demo=integrators');
+  await openPaused(page, 'integrators', { dt: 0.01 });
+  const before = await page.evaluate(() => {
+    window.pantin.step(123);
+    return Array.from(window.pantin.state().x as Float64Array);
+  });
+  await page.locator('[data-act=lang]').click();
+  await page.evaluate(() => window.pantin.ready());
+  await expect(page.locator('.demo-page h1')).toContainText('Intégrateurs');
+  const after = await page.evaluate(() => ({
+    x: Array.from(window.pantin.state().x as Float64Array),
+    playing: window.pantin.playing(),
+    dt: window.pantin.dt(),
+  }));
+  expect(after.x).toEqual(before);
+  expect(after.playing).toBe(false);
+  expect(after.dt).toBe(0.01);
+  noErrors(watch);
+});

@@ -137,7 +137,16 @@ const api: PantinApi = {
       if (l === 'en') q.delete('lang');
       else q.set('lang', l);
       writeUrl(q.toString(), false);
-      readyPromise = route(false);
+      // The page is rebuilt in the new language; the simulation state, the transport and the
+      // camera carry over (plots restart from the current state).
+      const snap = page ? { state: page.demo.getState(), playing: page.playing, cam: page.cameraPose() } : null;
+      readyPromise = route(false).then(() => {
+        if (!snap || !page) return;
+        const raw = snap.state.raw;
+        if (raw !== undefined && typeof raw !== 'number') page.demo.setState({ raw });
+        page.setCameraPose(snap.cam);
+        page.setPlaying(snap.playing);
+      });
     }
     return lang();
   },

@@ -239,6 +239,19 @@ export class DemoPage {
     this.explosion = box;
   }
 
+  cameraPose(): { target: [number, number, number]; distance: number; yaw: number; pitch: number } {
+    const c = this.renderer.camera;
+    return { target: [...c.target] as [number, number, number], distance: c.distance, yaw: c.yaw, pitch: c.pitch };
+  }
+
+  setCameraPose(p: { target: [number, number, number]; distance: number; yaw: number; pitch: number }): void {
+    const c = this.renderer.camera;
+    c.target = [...p.target];
+    c.distance = p.distance;
+    c.yaw = p.yaw;
+    c.pitch = p.pitch;
+  }
+
   timings(): Timings {
     return {
       stepMs: this.stepMsAvg,

@@ -1,5 +1,6 @@
 // Chapter 2: collisions. The physics runs in the Rust core (CollisionLab, WASM); this file
 // draws the lanes, plots energy and height, and reports rebounds against r²·h.
+import { rayPlane, raySphere } from '../../gpu';
 import type { DemoContext, DemoInstance, DemoState } from '../../app/types';
 import { loadCore } from '../../app/wasm';
 
@@ -122,6 +123,69 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       <span class="${ts > 0 ? 'bad' : 'ok'}">${fr ? 'continu' : 'swept'}: ${ts}</span></td></tr>`;
   }
 
+  // Grab and drag a ground-lane particle with the mouse (picking ray), then let it fall from
+  // where it is released: the next rebounds follow h_{n+1} = r² h_n from the new height.
+  let held: { lane: number; p: [number, number, number] } | null = null;
+  function applyHold() {
+    if (!held) return;
+    const s = lab.state();
+    const i = held.lane;
+    s[3 * i] = held.p[0];
+    s[3 * i + 1] = Math.max(0, held.p[1]);
+    s[3 * i + 2] = held.p[2];
+    for (let c = 0; c < 3; c++) s[3 * N + 3 * i + c] = 0;
+    lab.set_state(s);
+  }
+  function grab(lane: number, p: [number, number, number]) {
+    held = { lane, p };
+    applyHold();
+  }
+  function release() {
+    if (!held) return;
+    applyHold();
+    held = null;
+    apexes = [[], [], []]; // set_state restarted every lane's arc
+  }
+  const canvas = ctx.canvas;
+  const onDown = (e: PointerEvent) => {
+    if (e.button !== 0 || e.shiftKey) return;
+    const { origin, dir } = ctx.renderer.pickRay(e.clientX, e.clientY);
+    const s = lab.state();
+    let best = -1;
+    let bestT = Infinity;
+    for (let i = 0; i < 3; i++) {
+      const t = raySphere(origin, dir, [s[3 * i]!, s[3 * i + 1]! + RADIUS, s[3 * i + 2]!], 2.5 * RADIUS);
+      if (t !== null && t < bestT) {
+        bestT = t;
+        best = i;
+      }
+    }
+    if (best < 0) return;
+    ctx.renderer.camera.enabled = false;
+    canvas.setPointerCapture(e.pointerId);
+    grab(best, [s[3 * best]!, s[3 * best + 1]!, s[3 * best + 2]!]);
+  };
+  const onMove = (e: PointerEvent) => {
+    if (!held) return;
+    const { origin, dir } = ctx.renderer.pickRay(e.clientX, e.clientY);
+    // drag in the vertical plane of the lane (z = const), facing the camera
+    const t = rayPlane(origin, dir, [0, 0, held.p[2]], [0, 0, 1]);
+    if (t === null) return;
+    const y = Math.min(8, Math.max(0, origin[1] + t * dir[1] - RADIUS));
+    const x = Math.min(5, Math.max(-5, origin[0] + t * dir[0]));
+    held.p = [x, y, held.p[2]];
+    applyHold();
+  };
+  const onUp = () => {
+    if (!held) return;
+    release();
+    ctx.renderer.camera.enabled = true;
+  };
+  canvas.addEventListener('pointerdown', onDown);
+  canvas.addEventListener('pointermove', onMove);
+  canvas.addEventListener('pointerup', onUp);
+  canvas.addEventListener('pointercancel', onUp);
+
   record();
   readouts();
 
@@ -133,6 +197,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         const k = Math.min(chunk, n - done);
         lab.step(k);
         done += k;
+        applyHold();
         trackApexes(); // chunks of ≤ n/200 steps: far shorter than an arc
         if (n <= 4000) record();
       }
@@ -202,8 +267,31 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       rebounds: () => [0, 1, 2].map((i) => lab.last_rebound(i)),
       /** Apex heights of the completed arcs, per ground lane: h_{n+1}/h_n = r². */
       apexes: () => apexes.map((a) => a.slice()),
+      /** Hold ground lane `lane` at (x, y) (m) as the mouse would; release() lets it fall. */
+      grab: (lane: unknown, x: unknown, y: unknown) => {
+        const l = Number(lane);
+        if (!(l >= 0 && l < 3)) throw new Error('grab: lane must be 0, 1 or 2 (the ground lanes)');
+        const s = lab.state();
+        grab(l, [Number(x), Number(y), s[3 * l + 2]!]);
+        return Array.from(lab.state().slice(3 * l, 3 * l + 3));
+      },
+      release: () => release(),
+      /** Canvas pixel (CSS px from the top-left) of a particle's centre. */
+      screenOf: (lane: unknown) => {
+        const l = Number(lane);
+        const s = lab.state();
+        const c = ctx.canvas;
+        const m = ctx.renderer.camera.viewProj(c.clientWidth / c.clientHeight);
+        const p = [s[3 * l]!, s[3 * l + 1]! + (l < 3 ? RADIUS : 0), s[3 * l + 2]!, 1];
+        const clip = [0, 1, 2, 3].map((r) => m[r]! * p[0]! + m[4 + r]! * p[1]! + m[8 + r]! * p[2]! + m[12 + r]! * p[3]!);
+        return [((clip[0]! / clip[3]! + 1) / 2) * c.clientWidth, ((1 - clip[1]! / clip[3]!) / 2) * c.clientHeight];
+      },
     },
     dispose() {
+      canvas.removeEventListener('pointerdown', onDown);
+      canvas.removeEventListener('pointermove', onMove);
+      canvas.removeEventListener('pointerup', onUp);
+      canvas.removeEventListener('pointercancel', onUp);
       lab.free();
     },
   };
