@@ -22,9 +22,10 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     [num('g'), num('dt'), num('r'), num('k_pen'), num('c_pen'), num('friction'), num('h0'), num('mass'), RADIUS, WALL_X, num('wall_w'), num('wall_u')] as const;
   let lab = new core.CollisionLabJs(...args());
   const cam = ctx.renderer.camera;
-  cam.yaw = 0.45;
-  cam.pitch = 0.25;
-  cam.fit([0, 1, 1], 3.6);
+  // from above the ground lanes, so the wall lanes (z = 2, 3) do not hide them
+  cam.yaw = -0.35;
+  cam.pitch = 0.5;
+  cam.fit([0, 0.9, 1.2], 3.8);
 
   const hPlot = ctx.addPlot({
     title: { en: 'Height y(t) of the ground lanes; dashed: r²·h', fr: 'Hauteur y(t) des voies au sol ; pointillé : r²·h' },
