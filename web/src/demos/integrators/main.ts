@@ -6,6 +6,7 @@ import { SweepKernel, sweepGrid } from './sweep';
 
 const KEYS = ['euler', 'symplectic', 'verlet', 'rk2', 'rk4'] as const;
 const NAMES = ['explicit Euler', 'symplectic Euler', 'Verlet', 'RK2', 'RK4'];
+const SHORT = ['expl. Euler', 'sympl. Euler', 'Verlet', 'RK2', 'RK4'];
 const COLORS = ['#ff6b6b', '#5fb3ff', '#5ad17a', '#f5c542', '#c38bff'];
 const RGBA: [number, number, number, number][] = COLORS.map((c) => [
   parseInt(c.slice(1, 3), 16) / 255,
@@ -141,19 +142,21 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     const rows = KEYS.map((k, i) => {
       if (!P[k]) return '';
       const lim = lab.stability_limit(i);
-      const limTxt = lim === 0 ? (L === 'fr' ? 'aucun Δt stable' : 'no stable Δt') : `${(lim * w).toFixed(3)}`;
+      const limTxt = lim === 0 ? (L === 'fr' ? 'aucune' : 'none') : `${(lim * w).toFixed(3)}`;
       const br = lab.broken(i);
       const status =
         br.length > 0
           ? `<span class="bad">${L === 'fr' ? 'divergé à' : 'broke at'} t=${br[0]!.toFixed(2)} s</span>`
           : `<span class="ok">${L === 'fr' ? 'borné' : 'bounded'}</span>`;
       const drift = (st[2 * M + i]! - st[3 * M + 1]!) / st[3 * M + 1]!;
-      return `<tr><td><span class="swatch" style="background:${COLORS[i]}"></span>${NAMES[i]}</td>
-        <td>${fmtPct(drift)}</td><td>${fmtPct(lab.max_energy_drift(i))}</td><td>${limTxt}</td><td>${status}</td></tr>`;
+      const meas = measuredLimit(i);
+      return `<tr><td><span class="swatch" style="background:${COLORS[i]}"></span>${SHORT[i]}</td>
+        <td>${fmtPct(drift)}</td><td>${fmtPct(lab.max_energy_drift(i))}</td><td>${limTxt}</td>
+        <td>${meas === null ? '…' : meas === 0 ? '< 0.01' : meas === Infinity ? '> 3.5' : meas.toFixed(3)}</td><td>${status}</td></tr>`;
     });
     table.innerHTML = `<tr><th>${L === 'fr' ? 'méthode' : 'method'}</th><th>E/E0−1</th><th>max |ΔE|/E0</th>
-      <th>${L === 'fr' ? 'limite ω·Δt' : 'limit ω·Δt'}</th><th>${L === 'fr' ? 'état' : 'state'}</th></tr>${rows.join('')}
-      <tr><td colspan="5">ω = ${w.toFixed(4)} rad/s, ω·Δt = ${wdt.toFixed(4)}, Δt = ${num('dt')} s${
+      <th>${L === 'fr' ? 'limite ω·Δt' : 'limit ω·Δt'}</th><th title="${L === 'fr' ? 'plus petit ω·Δt du balayage GPU où E > 100·E0 après 20 périodes' : 'smallest ω·Δt of the GPU sweep where E > 100·E0 after 20 periods'}">${L === 'fr' ? 'mesurée' : 'measured'}</th><th>${L === 'fr' ? 'état' : 'state'}</th></tr>${rows.join('')}
+      <tr><td colspan="6">ω = ${w.toFixed(4)} rad/s, ω·Δt = ${wdt.toFixed(4)}, Δt = ${num('dt')} s${
         systemId() === 1 && lab.analytic().length === 0
           ? L === 'fr'
             ? ' — pas de solution analytique ici (amorti ou au-delà de la séparatrice) : référence RK4 à Δt/64'
@@ -161,9 +164,17 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
           : ''
       }</td></tr>`;
   }
+  /** The stability limit found by the GPU sweep: the first ω·Δt where E/E0 > 100 (null before the sweep ran). */
+  function measuredLimit(m: number): number | null {
+    if (!lastSweep) return null;
+    const row = lastSweep.logE[m]!;
+    const i = row.findIndex((y) => !(y <= 2));
+    if (i < 0) return Infinity;
+    return i === 0 ? 0 : lastSweep.s[i]!;
+  }
   function fmtPct(x: number) {
     if (!Number.isFinite(x)) return '∞';
-    return Math.abs(x) >= 10 ? `${(100 * x).toExponential(1)} %` : `${(100 * x).toPrecision(3)} %`;
+    return Math.abs(x) >= 10 || (x !== 0 && Math.abs(x) < 1e-4) ? `${(100 * x).toExponential(1)} %` : `${(100 * x).toPrecision(3)} %`;
   }
 
   function truth(): number[] {
