@@ -29,6 +29,7 @@ import {
   which,
 } from './lib/proc.mjs';
 import { cargoBinDir, findWasmBindgen, listWasmBindgens, readLockedWasmBindgen } from './lib/wasm-bindgen.mjs';
+import { ensureMotionLibrary } from './motion-library.mjs';
 
 /** Oldest Node.js that Vite 7 and Playwright accept. */
 export const MIN_NODE = [20, 19, 0];
@@ -509,6 +510,7 @@ export const STEPS = [
   ensureWasmTarget,
   ensureWasmBindgen,
   ensurePythonVenv,
+  ensureMotionLibrary,
   ensureDebianPackages,
   locateChromium,
   writeEnvFile,

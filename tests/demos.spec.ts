@@ -21,6 +21,14 @@ test('every ready demo opens and draws a non-blank canvas, with no errors', asyn
     expect(px.distinctColors, `${d.id}: distinct colours`).toBeGreaterThan(20);
     expect(px.nonBackground, `${d.id}: drawn fraction`).toBeGreaterThan(0.2);
     expect(await page.evaluate(() => window.pantin.errors()), d.id).toEqual([]);
+    // the defaults must be a stable scene: two simulated seconds (at most 4000 steps) without a blow-up
+    const exploded = await page.evaluate(() => {
+      window.pantin.pause();
+      const n = Math.min(4000, Math.ceil(2 / window.pantin.dt()));
+      for (let i = 0; i < n; i += 250) window.pantin.step(Math.min(250, n - i));
+      return window.pantin.exploded();
+    });
+    expect(exploded, `${d.id} with its default parameters`).toBeNull();
     await page.screenshot({ path: join(ROOT, 'test-results', `demo-${d.id}.png`) });
   }
   noErrors(watch);
@@ -49,7 +57,7 @@ test('every ready demo has a spec, every WGSL compute kernel has its OpenCL port
 });
 
 test('planned chapters show their state instead of a demo', async ({ page, watch }) => {
-  await load(page, './?demo=cloth');
+  await load(page, './?demo=ragdoll');
   await expect(page.locator('.planned-notice')).toContainText('planned');
   noErrors(watch);
 });

@@ -4,6 +4,7 @@ Commands:
   info    print the PoCL device the oracle runs on
   sweep   run the integrators' stability sweep (kernels-cl/integrators/sweep.cl) and write
           its arrays (.npy) and a JSON summary to --out
+  water   run a shallow-water scenario (kernels-cl/shallow_water/*.cl) and write its fields
 
 A new command is a function ``cmd_<name>(args) -> int`` plus one ``add_parser`` block in
 :func:`parser`.
@@ -97,6 +98,12 @@ def cmd_sweep(args) -> int:
     return 0
 
 
+def cmd_water(args) -> int:
+    from .water_cli import main_water
+
+    return main_water(args)
+
+
 def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="python -m validation", description="Pantin's oracle (pyopencl on PoCL, numpy).")
     sub = ap.add_subparsers(dest="command", required=True)
@@ -120,6 +127,15 @@ def parser() -> argparse.ArgumentParser:
     sw.add_argument("--check", action="store_true", help="also run the numpy reference and report the difference")
     sw.add_argument("--out", required=True, help="output folder (created)")
     sw.set_defaults(func=cmd_sweep)
+
+    wa = sub.add_parser("water", help="run a shallow-water scenario (kernels-cl/shallow_water) on PoCL")
+    wa.add_argument("--scenario", required=True, help="scenario JSON file (README: Scenario files)")
+    wa.add_argument("--steps", type=int, help="steps (default: the file's; replaces its checkpoints)")
+    wa.add_argument("--checkpoints", help="comma-separated step counts at which to write the fields")
+    wa.add_argument("--scheme", help="course or conservative (default: the file's)")
+    wa.add_argument("--numpy", action="store_true", help="run the numpy reference instead of OpenCL")
+    wa.add_argument("--out", required=True, help="output folder: step_<n>/{eta,g,v1,v2}.npy, result.json")
+    wa.set_defaults(func=cmd_water)
     return ap
 
 

@@ -287,6 +287,202 @@ impl GpuContext {
     }
 }
 
+/// How one binding of an explicit bind group layout is used (see
+/// [`GpuContext::kernels_with_layout`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BindingKind {
+    /// `var<uniform>`.
+    Uniform,
+    /// `var<storage, read>`.
+    StorageRead,
+    /// `var<storage, read_write>`.
+    StorageReadWrite,
+}
+
+/// A bind group made once for a kernel and reused by many dispatches.
+pub struct Bound<'a> {
+    /// The entry point to run.
+    pub kernel: &'a Kernel,
+    /// The bind group of `@group(0)`, from [`GpuContext::bind`].
+    pub group: &'a wgpu::BindGroup,
+    /// Number of workgroups along x, y, z.
+    pub workgroups: [u32; 3],
+}
+
+/// WGSL of the copy kernel that [`GpuContext::copy_bandwidth`] times.
+const COPY_WGSL: &str = "
+@group(0) @binding(0) var<storage, read> src: array<vec4<f32>>;
+@group(0) @binding(1) var<storage, read_write> dst: array<vec4<f32>>;
+@compute @workgroup_size(256)
+fn copy(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) n: vec3<u32>) {
+    let k = id.y * n.x * 256u + id.x;
+    if (k < arrayLength(&src)) {
+        dst[k] = src[k];
+    }
+}
+";
+
+impl GpuContext {
+    /// Compiles several entry points of one WGSL source against one explicit layout:
+    /// `bindings[i]` describes `@group(0) @binding(i)`, visible to compute. Unlike
+    /// [`GpuContext::kernel`] (layout deduced per entry point), every kernel then accepts the
+    /// same bind group, whichever bindings it actually uses.
+    pub fn kernels_with_layout(
+        &self,
+        wgsl: &str,
+        entries: &[&str],
+        bindings: &[BindingKind],
+    ) -> Result<Vec<Kernel>, String> {
+        self.catch("compiling compute entry points", || {
+            let module = self
+                .device
+                .create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: entries.first().copied(),
+                    source: wgpu::ShaderSource::Wgsl(wgsl.into()),
+                });
+            let layout_entries: Vec<wgpu::BindGroupLayoutEntry> = bindings
+                .iter()
+                .enumerate()
+                .map(|(i, kind)| wgpu::BindGroupLayoutEntry {
+                    binding: i as u32,
+                    visibility: wgpu::ShaderStages::COMPUTE,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: match kind {
+                            BindingKind::Uniform => wgpu::BufferBindingType::Uniform,
+                            BindingKind::StorageRead => {
+                                wgpu::BufferBindingType::Storage { read_only: true }
+                            }
+                            BindingKind::StorageReadWrite => {
+                                wgpu::BufferBindingType::Storage { read_only: false }
+                            }
+                        },
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                })
+                .collect();
+            let group_layout =
+                self.device
+                    .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                        label: Some("explicit layout"),
+                        entries: &layout_entries,
+                    });
+            let layout = self
+                .device
+                .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                    label: Some("explicit layout"),
+                    bind_group_layouts: &[Some(&group_layout)],
+                    immediate_size: 0,
+                });
+            entries
+                .iter()
+                .map(|entry| Kernel {
+                    pipeline: self.device.create_compute_pipeline(
+                        &wgpu::ComputePipelineDescriptor {
+                            label: Some(entry),
+                            layout: Some(&layout),
+                            module: &module,
+                            entry_point: Some(entry),
+                            compilation_options: Default::default(),
+                            cache: None,
+                        },
+                    ),
+                    entry: entry.to_string(),
+                })
+                .collect()
+        })
+    }
+
+    /// A bind group for `kernel` with `buffers[i]` at `@binding(i)`, for [`Bound`] dispatches.
+    pub fn bind(
+        &self,
+        kernel: &Kernel,
+        buffers: &[&wgpu::Buffer],
+    ) -> Result<wgpu::BindGroup, String> {
+        self.catch(&format!("binding buffers to {}", kernel.entry), || {
+            let entries: Vec<wgpu::BindGroupEntry> = buffers
+                .iter()
+                .enumerate()
+                .map(|(i, b)| wgpu::BindGroupEntry {
+                    binding: i as u32,
+                    resource: b.as_entire_binding(),
+                })
+                .collect();
+            self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some(&kernel.entry),
+                layout: &kernel.pipeline.get_bind_group_layout(0),
+                entries: &entries,
+            })
+        })
+    }
+
+    /// Records `passes` `repeat` times in one compute pass, submits once and waits. Returns
+    /// the wall time from submission to completion (s).
+    pub fn dispatch_bound(&self, passes: &[Bound], repeat: u32) -> Result<f64, String> {
+        let commands = self.catch("recording dispatches", || {
+            let mut encoder = self.device.create_command_encoder(&Default::default());
+            {
+                let mut pass = encoder.begin_compute_pass(&Default::default());
+                for _ in 0..repeat {
+                    for d in passes {
+                        pass.set_pipeline(&d.kernel.pipeline);
+                        pass.set_bind_group(0, d.group, &[]);
+                        let [gx, gy, gz] = d.workgroups;
+                        pass.dispatch_workgroups(gx, gy, gz);
+                    }
+                }
+            }
+            encoder.finish()
+        })?;
+        let start = Instant::now();
+        self.catch("running dispatches", || self.queue.submit([commands]))?;
+        self.wait()?;
+        Ok(start.elapsed().as_secs_f64())
+    }
+
+    /// Overwrites the start of `buffer` with `data` (queued before the next submission).
+    pub fn write<T: Pod>(&self, buffer: &wgpu::Buffer, data: &[T]) -> Result<(), String> {
+        self.catch("writing a buffer", || {
+            self.queue
+                .write_buffer(buffer, 0, bytemuck::cast_slice(data))
+        })
+    }
+
+    /// The device's limits (what a grid may use).
+    pub fn limits(&self) -> wgpu::Limits {
+        self.device.limits()
+    }
+
+    /// Bandwidth (bytes/s, read + write counted) of a plain copy kernel moving `bytes` bytes
+    /// from one storage buffer to another, best of `reps` runs of 4 copies each: the yardstick
+    /// against which a kernel's bytes moved per step are compared on the same device.
+    pub fn copy_bandwidth(&self, bytes: u64, reps: u32) -> Result<f64, String> {
+        let n = (bytes / 16).max(1) as usize;
+        let src = self.storage(&vec![1.0_f32; 4 * n])?;
+        let dst = self.storage(&vec![0.0_f32; 4 * n])?;
+        let kernel = self.kernel(COPY_WGSL, "copy")?;
+        let group = self.bind(&kernel, &[&src, &dst])?;
+        let groups = n.div_ceil(256) as u32;
+        let (gx, gy) = if groups <= 65_535 {
+            (groups, 1)
+        } else {
+            (65_535, groups.div_ceil(65_535))
+        };
+        let pass = [Bound {
+            kernel: &kernel,
+            group: &group,
+            workgroups: [gx, gy, 1],
+        }];
+        self.dispatch_bound(&pass, 1)?; // warm-up
+        let mut best = f64::INFINITY;
+        for _ in 0..reps.max(1) {
+            best = best.min(self.dispatch_bound(&pass, 4)? / 4.0);
+        }
+        Ok(2.0 * 16.0 * n as f64 / best)
+    }
+}
+
 /// Number of workgroups of `size` threads that cover `n` threads along one axis.
 pub fn workgroups_for(n: usize, size: u32) -> Result<u32, String> {
     // WebGPU default maxComputeWorkgroupsPerDimension

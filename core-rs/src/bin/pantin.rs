@@ -11,6 +11,7 @@ use std::time::Instant;
 
 use pantin_core::collisions::{CollisionLab, CollisionParams, LANES};
 use pantin_core::integrators::{IntegratorLab, Method, System, RUNAWAY_FACTOR};
+use pantin_core::skeleton::cli::MocapCliError;
 use serde_json::{json, Value};
 
 const HELP: &str = "\
@@ -82,20 +83,30 @@ fn main() -> ExitCode {
 
 fn run(args: &[String]) -> CliResult<()> {
     let Some(cmd) = args.first() else {
-        return usage("missing command (integrators, collisions, bench, sweep, help)");
+        return usage("missing command (integrators, collisions, bench, sweep, mocap, help)");
     };
     let rest = &args[1..];
     match cmd.as_str() {
         "help" | "--help" | "-h" => {
-            print!("{HELP}");
+            print!("{HELP}\n{}\n{}", pantin_core::skeleton::cli::HELP, pantin_core::water::cli::HELP);
+            print!("\n{}", pantin_core::cloth::cli::HELP);
             Ok(())
         }
         "integrators" => cmd_integrators(rest),
         "collisions" => cmd_collisions(rest),
         "bench" => cmd_bench(rest),
         "sweep" => cmd_sweep(rest),
+        "cloth" => pantin_core::cloth::cli::run(rest).map_err(|(c, m)| if c == 2 { CliError::Usage(m) } else { CliError::Run(m) }),
+        "water" => pantin_core::water::cli::run(rest).map_err(|e| match e {
+            pantin_core::water::cli::WaterCliError::Usage(m) => CliError::Usage(m),
+            pantin_core::water::cli::WaterCliError::Run(m) => CliError::Run(m),
+        }),
+        "mocap" => pantin_core::skeleton::cli::run(rest).map_err(|e| match e {
+            MocapCliError::Usage(m) => CliError::Usage(m),
+            MocapCliError::Run(m) => CliError::Run(m),
+        }),
         other => usage(format!(
-            "unknown command '{other}' (expected integrators, collisions, bench, sweep or help)"
+            "unknown command '{other}' (expected integrators, collisions, bench, sweep, mocap or help)"
         )),
     }
 }

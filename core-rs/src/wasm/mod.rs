@@ -16,8 +16,12 @@ pub(crate) fn js_err(msg: String) -> JsError {
     JsError::new(&msg)
 }
 
+mod cloth;
 mod collisions;
 mod integrators;
+mod mocap;
 
+pub use cloth::*;
 pub use collisions::*;
 pub use integrators::*;
+pub use mocap::*;

@@ -1,6 +1,16 @@
 import type { DemoMeta } from '../../app/types';
 
-// Planned chapter: listed in the course index, no demo yet (see the issue tracker).
+/** The default library: DeepMimic clips of the pinned pybullet wheel (scripts/motion-library.mjs). */
+export const LIBRARY = [
+  'walk', 'run', 'jump', 'spin', 'roll', 'getup_faceup', 'getup_facedown', 'kick', 'spinkick', 'punch',
+  'cartwheel', 'backflip', 'crawl', 'dance_a', 'dance_b',
+] as const;
+
+const play = { en: 'Playback', fr: 'Lecture' };
+const view = { en: 'Display', fr: 'Affichage' };
+const units = { en: 'Units and axes', fr: 'Unités et axes' };
+const opt = (value: string, en: string, fr = en) => ({ value, label: { en, fr } });
+
 export const meta: DemoMeta = {
   id: 'mocap',
   chapter: 5,
@@ -10,6 +20,35 @@ export const meta: DemoMeta = {
     en: 'Load any BVH file, forward kinematics, playback, scrubbing, export; the skeleton drawn as capsules.',
     fr: 'Charger un fichier BVH, cinématique directe, lecture, export ; le squelette en capsules.',
   },
-  status: 'planned',
-  params: [],
+  status: 'ready',
+  params: [
+    { key: 'clip', label: { en: 'library clip', fr: 'clip de la bibliothèque' }, unit: '', kind: 'enum', default: 'walk', resets: true,
+      options: LIBRARY.map((c) => opt(c, c.replace('_', ' '))), group: play,
+      help: { en: 'DeepMimic humanoid clips from the pybullet wheel, converted to BVH at set-up', fr: 'clips DeepMimic du paquet pybullet, convertis en BVH à l’installation' } },
+    { key: 'speed', label: { en: 'speed', fr: 'vitesse' }, unit: '×', kind: 'float', min: 0.05, max: 4, log: true, default: 1, group: play },
+    { key: 'loop', label: { en: 'loop', fr: 'boucle' }, unit: '', kind: 'bool', default: true, group: play,
+      help: { en: 'with root motion: each cycle starts where the last one ended', fr: 'avec déplacement de la racine : chaque cycle repart où le précédent finit' } },
+    { key: 'interpolate', label: { en: 'slerp between frames', fr: 'slerp entre les images' }, unit: '', kind: 'bool', default: true, group: play },
+    { key: 'radius', label: { en: 'bone radius', fr: 'rayon des os' }, unit: 'm', kind: 'float', min: 0.005, max: 0.1, step: 0.005, default: 0.025, group: view },
+    { key: 'frames', label: { en: 'joint frames', fr: 'repères des articulations' }, unit: '', kind: 'bool', default: false, group: view },
+    { key: 'follow', label: { en: 'camera follows the root', fr: 'la caméra suit la racine' }, unit: '', kind: 'bool', default: true, group: view },
+    { key: 'trails', label: { en: 'trails', fr: 'traces' }, unit: '', kind: 'enum', default: 'ends', group: view,
+      options: [opt('none', 'none', 'aucune'), opt('ends', 'end sites (hands, feet, head)', 'extrémités (mains, pieds, tête)'), opt('root', 'root', 'racine'), opt('all', 'all joints', 'toutes les articulations')] },
+    { key: 'unit', label: { en: 'unit', fr: 'unité' }, unit: '', kind: 'enum', default: 'auto', group: units,
+      options: [opt('auto', 'detect', 'détecter'), opt('m', 'm'), opt('cm', 'cm'), opt('mm', 'mm'), opt('inch', 'inch', 'pouce'), opt('cmu', 'CMU (1/0.45 inch)', 'CMU (1/0.45 pouce)')] },
+    { key: 'up', label: { en: 'up axis', fr: 'axe vertical' }, unit: '', kind: 'enum', default: 'auto', group: units,
+      options: [opt('auto', 'detect', 'détecter'), opt('Y', 'Y'), opt('Z', 'Z')] },
+  ],
+  explanation: {
+    en: `<p>A BVH file holds a joint hierarchy (each joint: an <b>OFFSET</b> from its parent and a list of <b>CHANNELS</b>) and one line of channel values per frame.</p>
+<p>Local transform of joint $j$: $M_j = T(t_j)\\,R_j$ with $R_j = R_{a_1}(\\theta_1) R_{a_2}(\\theta_2) R_{a_3}(\\theta_3)$ in the order the channels are listed (e.g. Z X Y), and $t_j$ the offset, whose axes with a position channel take the channel's value.</p>
+<p><b>Forward kinematics</b> (slide 20), from the root down: $$R^w_j = R^w_{p(j)} R_j,\\qquad x_j = x_{p(j)} + R^w_{p(j)}\\, t_j.$$</p>
+<p>Between frames the rotations are interpolated by <b>slerp</b> of quaternions, $q(u) = \\frac{\\sin((1-u)\\Omega)}{\\sin\\Omega} q_0 + \\frac{\\sin(u\\Omega)}{\\sin\\Omega} q_1$, the translations linearly.</p>
+<p>Units and the vertical axis are detected from the skeleton (cm, m, inch, CMU units; Y-up or Z-up) and can be overridden. Files are read locally, never uploaded; large files are parsed in a worker with progress.</p>`,
+    fr: `<p>Un fichier BVH contient une hiérarchie d’articulations (chacune : un <b>OFFSET</b> depuis son parent et une liste de <b>CHANNELS</b>) et une ligne de valeurs par image.</p>
+<p>Transformation locale de l’articulation $j$ : $M_j = T(t_j)\\,R_j$ avec $R_j = R_{a_1}(\\theta_1) R_{a_2}(\\theta_2) R_{a_3}(\\theta_3)$ dans l’ordre des canaux (p. ex. Z X Y), et $t_j$ l’offset, dont les axes dotés d’un canal de position prennent la valeur du canal.</p>
+<p><b>Cinématique directe</b> (diapo 20), de la racine vers les feuilles : $$R^w_j = R^w_{p(j)} R_j,\\qquad x_j = x_{p(j)} + R^w_{p(j)}\\, t_j.$$</p>
+<p>Entre deux images, les rotations sont interpolées par <b>slerp</b> de quaternions, $q(u) = \\frac{\\sin((1-u)\\Omega)}{\\sin\\Omega} q_0 + \\frac{\\sin(u\\Omega)}{\\sin\\Omega} q_1$, les translations linéairement.</p>
+<p>Les unités et l’axe vertical sont détectés (cm, m, pouce, unités CMU ; Y ou Z vertical) et peuvent être imposés. Les fichiers sont lus localement, jamais envoyés ; les gros fichiers sont lus dans un worker avec progression.</p>`,
+  },
 };

@@ -1,15 +1,93 @@
 import type { DemoMeta } from '../../app/types';
 
-// Planned chapter: listed in the course index, no demo yet (see the issue tracker).
+const group = (en: string, fr: string) => ({ en, fr });
+const SIM = group('Simulation', 'Simulation');
+const BRUSH = group('Brush (Ctrl + drag)', 'Pinceau (Ctrl + glisser)');
+
 export const meta: DemoMeta = {
   id: 'shallow_water',
   chapter: 4,
   slides: '35–49',
   title: { en: 'Shallow water (Saint-Venant)', fr: 'Eau peu profonde (Saint-Venant)' },
   summary: {
-    en: 'Height-field water on a staggered grid, computed by WGSL compute shaders: drops, dam break, lake at rest, terrain.',
-    fr: 'Eau en champ de hauteur sur grille décalée, calculée en WGSL : gouttes, rupture de barrage, lac au repos, terrain.',
+    en: 'Height-field water on a staggered grid, computed by WGSL compute shaders: drops, dam break, lake at rest, flooding terrain; the slides’ scheme beside a conservative one, with volume and CFL plots.',
+    fr: 'Eau en champ de hauteur sur grille décalée, calculée en WGSL : gouttes, rupture de barrage, lac au repos, inondation ; le schéma du cours face à un schéma conservatif, avec courbes de volume et de CFL.',
   },
-  status: 'planned',
-  params: [],
+  status: 'ready',
+  kernels: ['water', 'stats', 'copy'],
+  params: [
+    {
+      key: 'preset',
+      label: group('preset', 'scène'),
+      unit: '',
+      kind: 'enum',
+      default: 'drop',
+      resets: true,
+      options: [
+        { value: 'drop', label: group('a drop in a pool', 'une goutte dans un bassin') },
+        { value: 'dam_break', label: group('dam break', 'rupture de barrage') },
+        { value: 'lake', label: group('lake at rest over a bump', 'lac au repos sur une bosse') },
+        { value: 'channel', label: group('wave in a channel', 'vague dans un canal') },
+        { value: 'flood', label: group('flooding a valley', 'inondation d’une vallée') },
+        { value: 'bowl', label: group('bowl', 'cuvette') },
+      ],
+    },
+    {
+      key: 'grid',
+      label: group('grid n (n × n cells)', 'grille n (n × n cellules)'),
+      unit: '',
+      kind: 'int',
+      min: 64,
+      max: 2048,
+      step: 64,
+      default: 128,
+      resets: true,
+      help: group('limited by the adapter’s buffer limits', 'limitée par les limites de l’adaptateur'),
+      group: SIM,
+    },
+    {
+      key: 'scheme',
+      label: group('scheme', 'schéma'),
+      unit: '',
+      kind: 'enum',
+      default: 'conservative',
+      options: [
+        { value: 'course', label: group('course (slides)', 'cours (diapos)') },
+        { value: 'conservative', label: group('conservative (fluxes, wet/dry)', 'conservatif (flux, sec/mouillé)') },
+      ],
+      group: SIM,
+    },
+    { key: 'auto_dt', label: group('auto dt', 'dt auto'), unit: '', kind: 'bool', default: true, group: SIM, help: group('dt = C·dx/(|v|max + √(a·hmax)), at most dt', 'dt = C·dx/(|v|max + √(a·hmax)), au plus dt') },
+    { key: 'dt', label: group('dt (max with auto)', 'dt (max en auto)'), unit: 's', kind: 'float', min: 0.0001, max: 0.1, log: true, default: 0.02, group: SIM },
+    { key: 'cfl', label: group('Courant number C', 'nombre de Courant C'), unit: '', kind: 'float', min: 0.05, max: 1.5, step: 0.01, default: 0.4, group: SIM },
+    { key: 'gravity', label: group('gravity a', 'gravité a'), unit: 'm/s²', kind: 'float', min: 0.1, max: 30, step: 0.01, default: 9.81, group: SIM },
+    { key: 'damping', label: group('damping', 'amortissement'), unit: '1/s', kind: 'float', min: 0, max: 2, step: 0.01, default: 0, group: SIM },
+    {
+      key: 'brush',
+      label: group('tool', 'outil'),
+      unit: '',
+      kind: 'enum',
+      default: 'water',
+      options: [
+        { value: 'water', label: group('add water', 'ajouter de l’eau') },
+        { value: 'raise', label: group('raise terrain', 'relever le terrain') },
+        { value: 'lower', label: group('lower terrain', 'abaisser le terrain') },
+      ],
+      group: BRUSH,
+    },
+    { key: 'brush_radius', label: group('radius', 'rayon'), unit: 'm', kind: 'float', min: 0.1, max: 2, step: 0.05, default: 0.5, group: BRUSH },
+    { key: 'brush_amount', label: group('height per dab', 'hauteur par touche'), unit: 'm', kind: 'float', min: 0.005, max: 0.5, step: 0.005, default: 0.05, group: BRUSH },
+  ],
+  explanation: {
+    en: `<p>Saint-Venant equations (slides 35–40): depth $\\eta$, ground $g$, surface $h = \\eta + g$, velocity $\\mathbf v = (v_1, v_2)$:
+$$\\partial_t \\eta + \\nabla\\cdot(\\eta\\mathbf v) = 0, \\qquad \\partial_t \\mathbf v + (\\mathbf v\\cdot\\nabla)\\mathbf v = -a\\nabla h.$$</p>
+<p>Staggered (MAC) grid: $\\eta, g$ at cell centres, $v_1$ on x-faces, $v_2$ on y-faces. One step of the <b>course</b> scheme (slides 44–47): advect $\\eta, v_1, v_2$ semi-Lagrangianly (backtrace $x - \\Delta t\\,\\mathbf v(x)$, bilinear interpolation); height $\\eta \\leftarrow \\eta - \\eta\\,\\nabla\\cdot\\mathbf v\\,\\Delta t$ (the slide's typo fixed); velocity $\\mathbf v \\leftarrow \\mathbf v - \\Delta t\\, a\\,\\nabla h$; reflecting walls $\\mathbf v\\cdot\\mathbf n = 0$.</p>
+<p>The <b>conservative</b> scheme updates $\\eta$ from upwinded face fluxes $F = v\\,\\eta_{up}$ (limited so that no cell sends out more than it holds): the volume is conserved to rounding and $\\eta \\ge 0$. Wet/dry rule: when the cell with the higher surface is dry, the face gets $v = 0$ (a dry cell pushes nothing, and nothing flows between two dry cells), so a lake with an island stays at rest and water floods terrain.</p>
+<p>Auto time step (CFL, slide 48): $\\Delta t = C\\,dx/(|v|_{max} + \\sqrt{a\\,h_{max}})$. Volume, $|v|_{max}$, $h_{max}$ and the CFL number are GPU reductions. <b>Ctrl + drag</b> paints with the brush.</p>`,
+    fr: `<p>Équations de Saint-Venant (diapos 35–40) : hauteur d’eau $\\eta$, sol $g$, surface $h = \\eta + g$, vitesse $\\mathbf v = (v_1, v_2)$ :
+$$\\partial_t \\eta + \\nabla\\cdot(\\eta\\mathbf v) = 0, \\qquad \\partial_t \\mathbf v + (\\mathbf v\\cdot\\nabla)\\mathbf v = -a\\nabla h.$$</p>
+<p>Grille décalée (MAC) : $\\eta, g$ au centre des cellules, $v_1$ sur les faces x, $v_2$ sur les faces y. Un pas du schéma <b>du cours</b> (diapos 44–47) : advection semi-lagrangienne de $\\eta, v_1, v_2$ (remontée $x - \\Delta t\\,\\mathbf v(x)$, interpolation bilinéaire) ; hauteur $\\eta \\leftarrow \\eta - \\eta\\,\\nabla\\cdot\\mathbf v\\,\\Delta t$ (coquille de la diapo corrigée) ; vitesse $\\mathbf v \\leftarrow \\mathbf v - \\Delta t\\, a\\,\\nabla h$ ; murs réfléchissants $\\mathbf v\\cdot\\mathbf n = 0$.</p>
+<p>Le schéma <b>conservatif</b> met $\\eta$ à jour par des flux amont $F = v\\,\\eta_{amont}$ (limités pour qu’aucune cellule n’envoie plus qu’elle ne contient) : volume conservé à l’arrondi près et $\\eta \\ge 0$. Règle sec/mouillé : si la cellule de surface la plus haute est sèche, la face reçoit $v = 0$, si bien qu’un lac avec une île reste au repos et que l’eau inonde le terrain.</p>
+<p>Pas de temps automatique (CFL, diapo 48) : $\\Delta t = C\\,dx/(|v|_{max} + \\sqrt{a\\,h_{max}})$. Volume, $|v|_{max}$, $h_{max}$ et nombre CFL sont des réductions GPU. <b>Ctrl + glisser</b> peint avec le pinceau.</p>`,
+  },
 };

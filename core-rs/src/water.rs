@@ -1,0 +1,22 @@
+//! Shallow water (chapter `shallow_water`, slides 35–49): the native side of the WGSL solver.
+//!
+//! The solver itself lives in `web/src/demos/shallow_water/{water,stats}.wgsl`; this module
+//! reads the same files with `include_str!` and runs them through wgpu ([`runner`]), reads and
+//! writes the scenario format shared with the browser and the OpenCL oracle ([`scenario`],
+//! [`npy`]), and implements `pantin water` ([`cli`]).
+//!
+//! Grid: nx × ny cells of side dx (m). Depth η and ground g at the centres (`j·nx + i`),
+//! v1 on the x-faces (`j·(nx+1) + i`), v2 on the y-faces (`j·nx + i`, ny + 1 rows).
+
+pub mod cli;
+pub mod npy;
+pub mod runner;
+pub mod scenario;
+
+/// The solver kernels (init, advect, height, velocity, boundary, brush), shared with the browser.
+pub const WATER_WGSL: &str = include_str!("../../web/src/demos/shallow_water/water.wgsl");
+/// The reductions (stats_partial, stats_final), shared with the browser.
+pub const STATS_WGSL: &str = include_str!("../../web/src/demos/shallow_water/stats.wgsl");
+
+/// Scheme names, indexed by `Params::scheme`.
+pub const SCHEMES: [&str; 2] = ["course", "conservative"];

@@ -1,0 +1,128 @@
+// Chapter mocap in the browser: the library clip, FK in WASM against the native CLI, local
+// files parsed in the worker (file picker and the automation API), malformed files keeping the
+// previous clip, export and re-import, unit overrides.
+import { execFileSync } from 'node:child_process';
+import { existsSync, readFileSync, statSync } from 'node:fs';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { test, expect, load, openPaused, noErrors } from './fixtures';
+
+const ROOT = fileURLToPath(new URL('..', import.meta.url));
+const CORPUS = join(process.env.PANTIN_SHARED ?? join(ROOT, '..', 'shared'), 'data', 'mocap');
+const MALFORMED = 'alderson_kick_singleline_TESTONLY.bvh';
+
+function native(args: string[]) {
+  const exes = ['release', 'debug'].map((p) => join(ROOT, 'target', p, 'pantin')).filter((e) => existsSync(e));
+  if (!exes.length) throw new Error('native CLI target/debug/pantin is missing: run cargo build --bin pantin');
+  const exe = exes.sort((a, b) => statSync(b).mtimeMs - statSync(a).mtimeMs)[0]!;
+  return JSON.parse(execFileSync(exe, args, { encoding: 'utf8', maxBuffer: 64 << 20 }));
+}
+
+function corpus(name: string): string {
+  const p = join(CORPUS, name);
+  if (!existsSync(p)) throw new Error(`BVH corpus file ${p} not found (set PANTIN_SHARED)`);
+  return readFileSync(p, 'utf8');
+}
+
+type Info = { name: string; source: string; licence: string; frames: number; frameTime: number; unit: string; up: string; scale: number; names: string[]; warnings: string[] };
+const info = (page: import('@playwright/test').Page) => page.evaluate(() => window.pantin.call('info')) as Promise<Info>;
+
+test('the library walk plays, is drawn, and its WASM FK equals the native FK', async ({ page, watch }) => {
+  await load(page, './?demo=mocap');
+  await openPaused(page, 'mocap', { clip: 'walk' });
+  const i = await info(page);
+  expect(i.frames).toBe(39);
+  expect(i.licence).toBe('zlib (pybullet)');
+  expect(i.source).toContain('pybullet');
+  expect([i.unit, i.up]).toEqual(['m', 'Y']);
+  await expect(page.locator('.mocap-panel')).toContainText('zlib (pybullet)');
+  const lib = (await page.evaluate(() => window.pantin.call('library'))) as { name: string }[];
+  expect(lib.map((c) => c.name)).toEqual(expect.arrayContaining(['walk', 'run', 'jump', 'roll', 'getup_faceup', 'getup_facedown', 'kick', 'punch', 'cartwheel', 'backflip']));
+
+  // playback: 60 steps of 1/60 s at speed 1 is one second
+  await page.evaluate(() => window.pantin.step(60));
+  const st = await page.evaluate(() => window.pantin.state());
+  expect(st.t as number).toBeCloseTo(1, 9);
+  const world = Array.from(st.world as Float32Array);
+  expect(world.every(Number.isFinite)).toBe(true);
+  expect(world[1]!).toBeGreaterThan(0.7); // root (pelvis) height of the walk, m
+  expect(world[1]!).toBeLessThan(1.0);
+  const px = await page.evaluate(() => window.pantin.pixels());
+  expect(px.nonBackground).toBeGreaterThan(0.1); // fraction of pixels that are not background
+
+  // WASM vs native FK, every 5th frame (f32 in the page: 1e-5 m)
+  const nat = native(['mocap', 'fk', join(ROOT, 'web/public/motions/walk.bvh'), '--stride', '5']);
+  const npts = nat.joints + nat.end_sites;
+  for (const [k, f] of (nat.frames as number[]).entries()) {
+    const w = (await page.evaluate((f) => window.pantin.call('frameWorld', f), f)) as Float32Array;
+    for (let p = 0; p < 3 * npts; p++) expect(Math.abs(w[p]! - nat.positions[3 * npts * k + p])).toBeLessThan(1e-5);
+  }
+  noErrors(watch);
+});
+
+test('a local file parses in the worker; a malformed one shows its line and keeps the previous clip', async ({ page, watch }) => {
+  await load(page, './?demo=mocap');
+  await openPaused(page, 'mocap', { clip: 'run' });
+  const walk = corpus('cmu_02_01_walk.bvh');
+  expect(await page.evaluate((t) => window.pantin.call('loadFileText', t, 'cmu_02_01_walk.bvh'), walk)).toBe(true);
+  let i = await info(page);
+  expect(i.frames).toBe(343);
+  expect([i.unit, i.up]).toEqual(['cmu', 'Y']);
+  expect(i.names).toHaveLength(31);
+  // same world pose as the main-thread parser of the same text
+  const a = (await page.evaluate(() => window.pantin.call('frameWorld', 100))) as Float32Array;
+  expect(await page.evaluate((t) => window.pantin.call('loadText', t, 'cmu_02_01_walk.bvh'), walk)).toBe(true);
+  const b = (await page.evaluate(() => window.pantin.call('frameWorld', 100))) as Float32Array;
+  expect(Array.from(a)).toEqual(Array.from(b));
+
+  // malformed: in the worker and on the main thread, the message names line 35, the clip stays
+  const bad = corpus(MALFORMED);
+  expect(await page.evaluate((t) => window.pantin.call('loadFileText', t, 'bad.bvh'), bad)).toBe(false);
+  expect(await page.evaluate(() => window.pantin.call('error'))).toContain('line 35, column 1');
+  expect(await page.evaluate((t) => window.pantin.call('loadText', t, 'bad.bvh'), bad)).toBe(false);
+  await expect(page.locator('.mocap-panel')).toContainText('line 35');
+  i = await info(page);
+  expect(i.frames).toBe(343);
+
+  // the file picker path, with a file that has a warning (one extra data line)
+  await page.locator('.mocap-panel input[type=file]').setInputFiles({ name: 'boxing.bvh', mimeType: 'text/plain', buffer: Buffer.from(corpus('assimp_Boxing_Toes_fall.bvh')) });
+  await expect.poll(async () => (await info(page)).frames).toBe(3069);
+  i = await info(page);
+  expect(i.warnings.join(' ')).toContain('ignored');
+  expect(i.unit).toBe('cm');
+  noErrors(watch);
+});
+
+test('export of a frame range reads back with the same poses; units can be overridden', async ({ page, watch }) => {
+  await load(page, './?demo=mocap');
+  await openPaused(page, 'mocap', { clip: 'jump' });
+  const before = (await page.evaluate(() => window.pantin.call('frameWorld', 12))) as Float32Array;
+  const text = (await page.evaluate(() => window.pantin.call('export', 10, 30))) as string;
+  expect(text.startsWith('HIERARCHY')).toBe(true);
+  expect(text).toContain('Frames: 20');
+  expect(await page.evaluate((t) => window.pantin.call('loadText', t, 'part.bvh'), text)).toBe(true);
+  expect((await info(page)).frames).toBe(20);
+  const after = (await page.evaluate(() => window.pantin.call('frameWorld', 2))) as Float32Array;
+  expect(Array.from(after)).toEqual(Array.from(before));
+  // an empty selection is refused
+  await expect(page.evaluate(() => window.pantin.call('export', 5, 5))).rejects.toThrow(/empty/);
+
+  // Z-up file: detected and turned Y-up; forcing Y-up leaves the height along Z
+  const z = corpus('animdrawings_fair1_jumping.bvh');
+  expect(await page.evaluate((t) => window.pantin.call('loadText', t, 'z.bvh'), z)).toBe(true);
+  expect((await info(page)).up).toBe('Z');
+  const yHeight = async () => {
+    const w = (await page.evaluate(() => window.pantin.state().world)) as Float32Array;
+    const n = (await page.evaluate(() => window.pantin.state().joints)) as number;
+    let lo = Infinity, hi = -Infinity;
+    for (let j = 0; j < n; j++) { lo = Math.min(lo, w[3 * j + 1]!); hi = Math.max(hi, w[3 * j + 1]!); }
+    return hi - lo;
+  };
+  const hz = await yHeight();
+  expect(hz).toBeGreaterThan(0.8);
+  await page.evaluate(() => window.pantin.set('up', 'Y'));
+  expect(await yHeight()).toBeLessThan(0.5 * hz);
+  await page.evaluate(() => window.pantin.set('unit', 'cm'));
+  expect((await info(page)).scale).toBe(0.01);
+  noErrors(watch);
+});

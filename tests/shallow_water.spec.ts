@@ -1,0 +1,176 @@
+// Chapter shallow_water in the browser: it renders; a brush stroke adds the expected volume; a
+// preset link reproduces its state; the browser's WGSL matches the OpenCL oracle's golden
+// fields (validation/scenarios/golden, written by `python -m validation.water_scenarios`).
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { test, expect, load, openPaused, noErrors } from './fixtures';
+
+const ROOT = fileURLToPath(new URL('..', import.meta.url));
+const SCEN = join(ROOT, 'validation', 'scenarios');
+
+/** A little-endian float32/float64 C-order .npy file as a flat number array. */
+function readNpy(path: string): { shape: number[]; data: number[] } {
+  const b = readFileSync(path);
+  if (b.subarray(0, 6).toString('latin1') !== '\x93NUMPY') throw new Error(`${path}: not .npy`);
+  const major = b[6]!;
+  const hlen = major === 1 ? b.readUInt16LE(8) : b.readUInt32LE(8);
+  const start = major === 1 ? 10 : 12;
+  const header = b.subarray(start, start + hlen).toString('latin1');
+  const descr = /'descr':\s*'([^']+)'/.exec(header)![1]!;
+  const shape = /'shape':\s*\(([^)]*)\)/.exec(header)![1]!.split(',').filter((s) => s.trim()).map(Number);
+  const body = b.subarray(start + hlen);
+  const n = shape.reduce((a, c) => a * c, 1);
+  const data: number[] = [];
+  for (let k = 0; k < n; k++) data.push(descr === '<f8' ? body.readDoubleLE(8 * k) : body.readFloatLE(4 * k));
+  return { shape, data };
+}
+
+function scenario(name: string) {
+  const j = JSON.parse(readFileSync(join(SCEN, `${name}.json`), 'utf8'));
+  const fields: Record<string, number[]> = {};
+  for (const [k, f] of Object.entries(j.fields as Record<string, string>)) fields[k] = readNpy(join(SCEN, f)).data;
+  return { ...j, fields };
+}
+
+type Fields = { nx: number; ny: number; eta: number[]; g: number[]; v1: number[]; v2: number[] };
+const volume = (f: Fields, dx: number) => f.eta.reduce((s, e) => s + e, 0) * dx * dx;
+
+test('the chapter renders the water height field without errors', async ({ page, watch }) => {
+  await load(page, './?demo=shallow_water');
+  const r = await openPaused(page, 'shallow_water', { preset: 'drop', grid: 64 });
+  expect(r.params.grid).toBe(64);
+  await page.evaluate(() => window.pantin.step(20));
+  const px = await page.evaluate(() => window.pantin.pixels());
+  expect(px.distinctColors).toBeGreaterThan(50);
+  expect(px.nonBackground).toBeGreaterThan(0.2);
+  const st = (await page.evaluate(() => window.pantin.call('stats'))) as { volume: number; nonFinite: number; hmax: number };
+  expect(st.nonFinite).toBe(0);
+  expect(st.volume).toBeGreaterThan(60); // 8 m × 8 m × 1 m pool plus the drop
+  noErrors(watch);
+});
+
+test('a brush stroke adds the expected volume; outside the grid it is ignored', async ({ page, watch }) => {
+  await load(page, './?demo=shallow_water');
+  await openPaused(page, 'shallow_water', { preset: 'lake', grid: 64, scheme: 'conservative' });
+  const dx = 8 / 64;
+  const before = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
+  const [bx, by, r, amount] = [3.1, 4.2, 0.7, 0.15];
+  await page.evaluate((a) => window.pantin.call('brush', 'water', ...a), [bx, by, r, amount]);
+  const after = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
+  let expected = 0;
+  for (let j = 0; j < 64; j++)
+    for (let i = 0; i < 64; i++) {
+      const d2 = ((i + 0.5) * dx - bx) ** 2 + ((j + 0.5) * dx - by) ** 2;
+      expected += amount * Math.max(0, 1 - d2 / (r * r)) * dx * dx;
+    }
+  const added = volume(after, dx) - volume(before, dx);
+  expect(Math.abs(added / expected - 1)).toBeLessThan(1e-4);
+  expect(expected).toBeGreaterThan(0.5 * Math.PI * r * r * amount * 0.9);
+  // a stroke outside the grid changes nothing
+  await page.evaluate(() => window.pantin.call('brush', 'water', -20, -20, 0.5, 1));
+  const outside = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
+  expect(outside.eta).toEqual(after.eta);
+  // the mouse: Ctrl + drag over the middle of the canvas adds water where the ray hits
+  const box = (await page.locator('canvas').first().boundingBox())!;
+  await page.keyboard.down('Control');
+  await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+  await page.mouse.down();
+  await page.waitForTimeout(300);
+  await page.mouse.move(box.x + box.width / 2 + 20, box.y + box.height / 2, { steps: 4 });
+  await page.waitForTimeout(300);
+  await page.mouse.up();
+  await page.keyboard.up('Control');
+  const painted = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
+  expect(volume(painted, dx)).toBeGreaterThan(volume(outside, dx) + 1e-3);
+  noErrors(watch);
+});
+
+test('a preset link reproduces its state', async ({ page, watch }) => {
+  await load(page, './?demo=shallow_water');
+  await openPaused(page, 'shallow_water', { preset: 'dam_break', grid: 64, scheme: 'course', auto_dt: false, dt: 0.01, gravity: 5 });
+  await page.evaluate(() => window.pantin.step(30));
+  const a = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
+  const url = await page.evaluate(() => window.pantin.url());
+  for (const p of ['preset=dam_break', 'grid=64', 'scheme=course', 'gravity=5']) expect(url).toContain(p);
+  await load(page, url);
+  await page.evaluate(() => {
+    window.pantin.pause();
+    window.pantin.reset();
+  });
+  expect(await page.evaluate(() => window.pantin.params())).toMatchObject({ preset: 'dam_break', grid: 64, scheme: 'course', gravity: 5 });
+  await page.evaluate(() => window.pantin.step(30));
+  const b = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
+  expect(b.eta).toEqual(a.eta);
+  expect(b.v1).toEqual(a.v1);
+  // the dam broke: water moved into the low side, and the volume is conserved? (course: not exactly)
+  expect(Math.max(...a.v1.map(Math.abs))).toBeGreaterThan(0.1);
+  noErrors(watch);
+});
+
+test('a grid too large for the adapter falls back with a message; bad fields are refused', async ({ page, watch }) => {
+  await load(page, './?demo=shallow_water');
+  await openPaused(page, 'shallow_water', { grid: 64 });
+  const lim = (await page.evaluate(() => window.pantin.call('limits'))) as { maxGrid: number };
+  expect(lim.maxGrid).toBeGreaterThanOrEqual(2048); // WebGPU default limits allow 2048²
+  const err = await page.evaluate(() => window.pantin.call('loadScenario', { nx: 100000, ny: 4, dx: 1, dt: 0.1, fields: { eta: [] } }).then(() => '', (e) => String(e)));
+  expect(err).toMatch(/nx = 100000 exceeds this adapter/);
+  const bad = await page.evaluate(() => window.pantin.call('loadScenario', { nx: 4, ny: 4, dx: 1, dt: 0.1, fields: { eta: new Array(16).fill(1), v1: [1, 2] } }).then(() => '', (e) => String(e)));
+  expect(bad).toMatch(/v1 has 2 values, expected 20/);
+  const neg = await page.evaluate(() => {
+    try {
+      window.pantin.setState({ eta: new Array(64 * 64).fill(-1) });
+      return '';
+    } catch (e) {
+      return String(e);
+    }
+  });
+  expect(neg).toMatch(/negative depth/);
+  noErrors(watch);
+});
+
+test('NaN in the fields pauses the demo, explains and offers a reset', async ({ page, watch }) => {
+  await load(page, './?demo=shallow_water');
+  await openPaused(page, 'shallow_water', { grid: 64, auto_dt: false, dt: 0.5 });
+  // dt far past the CFL limit: the course of events is a blow-up
+  await page.evaluate(() => window.pantin.step(200));
+  await page.evaluate(() => window.pantin.call('sync'));
+  await expect.poll(() => page.evaluate(() => window.pantin.exploded()), { timeout: 20_000 }).toMatch(/blew up/);
+  await expect(page.locator('#pantin-explosion')).toBeVisible();
+  await page.locator('#pantin-explosion button').click();
+  expect(await page.evaluate(() => window.pantin.exploded())).toBeNull();
+  watch.consoleErrors = watch.consoleErrors.filter((m) => !m.includes('blew up'));
+  noErrors(watch);
+});
+
+// Tolerances: those of core-rs/tests/water_oracle.rs (scaled by max η and √(a·max η)).
+const tolAt = (n: number) => (n <= 1 ? 1e-6 : n <= 10 ? 1e-5 : 1e-4);
+for (const name of ['drop_bump', 'dam_break', 'flood_island']) {
+  test(`browser WGSL matches the OpenCL oracle: ${name}, both schemes, 1/10/200 steps`, async ({ page, watch }) => {
+    const s = scenario(name);
+    await load(page, './?demo=shallow_water');
+    await openPaused(page, 'shallow_water', { grid: 64 });
+    for (const scheme of ['course', 'conservative']) {
+      await page.evaluate((sc) => window.pantin.call('loadScenario', sc), { ...s, scheme });
+      let done = 0;
+      for (const n of s.checkpoints as number[]) {
+        await page.evaluate((k) => window.pantin.step(k), n - done);
+        done = n;
+        const f = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
+        const dir = join(SCEN, 'golden', name, scheme, `step_${n}`);
+        const eta = readNpy(join(dir, 'eta.npy')).data;
+        const hmax = Math.max(...eta);
+        const c = Math.sqrt(s.gravity * hmax);
+        for (const [k, scale] of [['eta', hmax], ['v1', c], ['v2', c]] as const) {
+          const ref = k === 'eta' ? eta : readNpy(join(dir, `${k}.npy`)).data;
+          const got = f[k];
+          expect(got.length, `${k} size`).toBe(ref.length);
+          let d = 0;
+          for (let q = 0; q < ref.length; q++) d = Math.max(d, Math.abs(got[q]! - ref[q]!));
+          expect(d, `${name} ${scheme} step ${n} max |Δ${k}|`).toBeLessThanOrEqual(tolAt(n) * scale);
+        }
+      }
+    }
+    noErrors(watch);
+  });
+}

@@ -1,0 +1,143 @@
+"""kernels-cl/shallow_water against the numpy reference, the committed golden files, the
+scenario format's error messages and the layout of Params in WGSL, OpenCL C, Rust and numpy.
+
+Tolerance CL vs numpy: both evaluate the same float32 expressions in the same order (the CL is
+built with FP_CONTRACT OFF and correctly rounded division and sqrt), so they agree to 1e-6 of
+the field's scale (measured: bit for bit on PoCL 3.0). Goldens: regenerated on PoCL they must
+match to the same 1e-6 (they were written by this oracle).
+"""
+
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from validation import water as W
+from validation import water_scenarios as WS
+
+ROOT = Path(__file__).resolve().parents[2]
+NAMES = list(WS.scenarios())
+TOL = 1e-6
+
+
+def scaled_diffs(a: dict, b: dict, gravity: float) -> dict:
+    hmax = max(float(b["eta"].max()), 1e-6)
+    c = (gravity * hmax) ** 0.5
+    return {k: float(np.abs(a[k].astype(np.float64) - b[k]).max()) / s for k, s in (("eta", hmax), ("v1", c), ("v2", c))}
+
+
+@pytest.mark.parametrize("scheme", W.SCHEMES)
+@pytest.mark.parametrize("name", NAMES)
+def test_opencl_matches_numpy_and_the_goldens(pocl, name, scheme, report):
+    s = W.load_scenario(WS.SCENARIOS / f"{name}.json").with_scheme(scheme)
+    res, runner = W.run_cl(pocl, s, WS.CHECKPOINTS)
+    p = s.params()
+    eta, v1, v2 = s.eta.copy(), s.v1.copy(), s.v2.copy()
+    done = 0
+    worst = 0.0
+    for n in WS.CHECKPOINTS:
+        for _ in range(n - done):
+            eta, v1, v2, _dt = W.step_numpy(p, s.g, eta, v1, v2)
+        done = n
+        d = scaled_diffs(res[n], {"eta": eta, "v1": v1, "v2": v2}, s.gravity)
+        assert max(d.values()) <= TOL, f"step {n}: CL vs numpy {d}"
+        gdir = WS.golden_dir(name, scheme) / f"step_{n}"
+        gold = {k: np.load(gdir / f"{k}.npy") for k in ("eta", "v1", "v2")}
+        dg = scaled_diffs(res[n], gold, s.gravity)
+        assert max(dg.values()) <= TOL, f"step {n}: oracle no longer reproduces {gdir}: {dg}"
+        worst = max(worst, *d.values())
+    report(f"water {name:<13} {scheme:<12} CL vs numpy max scaled diff {worst:.1e} over {WS.CHECKPOINTS}")
+    # the GPU reductions agree with numpy
+    st = runner.read_stats()
+    ref = W.stats_numpy(p, *(res[WS.CHECKPOINTS[-1]][k] for k in ("eta", "v1", "v2")))
+    np.testing.assert_allclose(st[[1, 2, 3, 4, 5, 6]], ref[[1, 2, 3, 4, 5, 6]], rtol=1e-6)
+    np.testing.assert_allclose(st[0], ref[0], rtol=1e-5)
+
+
+def test_conservative_scheme_conserves_volume_and_positivity_on_opencl(pocl):
+    s = W.load_scenario(WS.SCENARIOS / "flood_island.json").with_scheme("conservative")
+    r = W.ClWater(pocl, s)
+    v0 = float(s.eta.astype(np.float64).sum())
+    for _ in range(10):
+        r.step(100)
+        f = r.read()
+        assert f["eta"].min() >= 0
+    drift = abs(float(f["eta"].astype(np.float64).sum()) / v0 - 1)
+    assert drift <= 1e-5, drift
+    assert np.abs(f["v1"]).max() > 0.05, "the flood did not move"
+
+
+def test_auto_dt_and_brush_on_opencl(pocl):
+    s = W.load_scenario(WS.SCENARIOS / "dam_break.json").with_scheme("conservative")
+    s.auto_dt, s.cfl, s.dt = True, 0.4, 0.05
+    r = W.ClWater(pocl, s)
+    r.step(50)
+    st = r.read_stats()
+    assert 0 < st[4] < 0.05 and st[3] <= 0.4 * 1.0001
+    # numpy agrees on the same auto-dt run
+    eta, v1, v2, t = W.run_numpy(s, 50)
+    np.testing.assert_allclose(r.read()["eta"], eta, atol=1e-6)
+    assert abs(r.time - t) < 1e-6
+    before = r.read()["eta"].astype(np.float64).sum()
+    r.brush(2.0, 0.8, 0.4, 0.1)
+    after = r.read()["eta"].astype(np.float64).sum()
+    w = W.brush_weights(s.nx, s.ny, s.dx, 2.0, 0.8, 0.4).astype(np.float64)
+    assert abs((after - before) / (0.1 * w.sum()) - 1) < 1e-5
+
+
+def test_malformed_scenarios_name_the_field(tmp_path):
+    np.save(tmp_path / "eta.npy", np.ones((4, 5), np.float32))
+    np.save(tmp_path / "bad.npy", np.ones((4, 4), np.float32))
+    np.save(tmp_path / "neg.npy", -np.ones((4, 5), np.float32))
+    base = {"format": W.FORMAT, "nx": 5, "ny": 4, "dx": 0.1, "dt": 0.01}
+    cases = [
+        ({**base, "fields": {"eta": "eta.npy", "v1": "bad.npy"}}, "fields.v1: shape"),
+        ({**base, "fields": {"g": "eta.npy"}}, "fields.eta: missing"),
+        ({**base, "fields": {"eta": "neg.npy"}}, "fields.eta: negative"),
+        ({**base, "dx": "a", "fields": {"eta": "eta.npy"}}, "dx:"),
+        ({**base, "scheme": "x", "fields": {"eta": "eta.npy"}}, "scheme:"),
+        ({**base, "fields": {"eta": "nope.npy"}}, "fields.eta: cannot read"),
+        ({**base, "format": "other", "fields": {}}, "format:"),
+        ({k: v for k, v in base.items() if k != "ny"} | {"fields": {"eta": "eta.npy"}}, "ny: missing"),
+    ]
+    for i, (d, want) in enumerate(cases):
+        p = tmp_path / f"c{i}.json"
+        p.write_text(json.dumps(d))
+        with pytest.raises(W.ScenarioError, match=re.escape(want)):
+            W.load_scenario(p)
+
+
+def test_params_layout_is_the_same_in_wgsl_cl_rust_and_numpy():
+    names = list(W.PARAMS_DTYPE.names)
+    for f in ("water.wgsl", "stats.wgsl"):
+        src = (ROOT / "web/src/demos/shallow_water" / f).read_text()
+        body = re.search(r"struct Params \{(.*?)\}", src, re.S).group(1)
+        assert re.findall(r"^\s*(\w+)\s*:", body, re.M) == names, f
+    for f in ("water.cl", "stats.cl"):
+        src = (ROOT / "kernels-cl/shallow_water" / f).read_text()
+        body = re.search(r"typedef struct \{(.*?)\} Params;", src, re.S).group(1)
+        assert re.findall(r"(\w+)\s*;", body) == names, f
+    rust = (ROOT / "core-rs/src/water/runner.rs").read_text()
+    body = re.search(r"pub struct Params \{(.*?)\n\}", rust, re.S).group(1)
+    assert re.findall(r"pub (\w+):", body) == names
+
+
+def test_cli_writes_the_shared_output_layout(tmp_path):
+    out = tmp_path / "o"
+    r = subprocess.run(
+        [sys.executable, "-m", "validation", "water", "--scenario", str(WS.SCENARIOS / "drop_bump.json"), "--checkpoints", "1,3", "--out", str(out)],
+        cwd=ROOT, capture_output=True, text=True,
+    )
+    assert r.returncode == 0, r.stderr
+    res = json.loads((out / "result.json").read_text())
+    assert [c["step"] for c in res["checkpoints"]] == [1, 3]
+    assert np.load(out / "step_3" / "v1.npy").shape == (24, 33)
+    bad = subprocess.run(
+        [sys.executable, "-m", "validation", "water", "--scenario", str(tmp_path / "missing.json"), "--out", str(out)],
+        cwd=ROOT, capture_output=True, text=True,
+    )
+    assert bad.returncode == 1 and "cannot read" in bad.stderr

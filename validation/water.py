@@ -1,0 +1,502 @@
+"""Shallow water (chapter ``shallow_water``): scenario files, the OpenCL runner and the numpy
+reference.
+
+The kernels are ``web/src/demos/shallow_water/{water,stats}.wgsl``; their hand ports to OpenCL
+C are ``kernels-cl/shallow_water/{water,stats}.cl``. :func:`step_numpy` is the vectorised numpy
+version of one step: the same float32 expressions in the same order, so the three agree to
+rounding (see README "Scenario files" for the format read here, by ``pantin water`` and by the
+browser).
+
+Fields, all float32 (``ny`` rows):
+  ``eta`` (ny, nx) depth η (m) · ``g`` (ny, nx) ground (m) ·
+  ``v1`` (ny, nx+1) x velocity on x-faces (m/s) · ``v2`` (ny+1, nx) y velocity on y-faces (m/s).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from . import cl as vcl
+
+#: Scheme codes (``Params.scheme``), indexed by code.
+SCHEMES = ("course", "conservative")
+#: Format tag of a scenario file.
+FORMAT = "pantin.water/1"
+#: Dry threshold of the conservative scheme (``DRY`` in water.wgsl), m.
+DRY = np.float32(1e-4)
+#: Workgroup sizes: grid kernels 8 × 8, reductions 256.
+WG2 = 8
+WG = 256
+#: Names of the 8 values of the ``stats`` buffer (stats.wgsl).
+STATS = ("volume", "vmax", "hmax", "cfl", "dt_auto", "non_finite", "hmin", "unused")
+
+#: The WGSL uniform ``Params`` (64 bytes).
+PARAMS_DTYPE = np.dtype(
+    [
+        ("nx", "<u4"),
+        ("ny", "<u4"),
+        ("scheme", "<u4"),
+        ("auto_dt", "<u4"),
+        ("dx", "<f4"),
+        ("dt", "<f4"),
+        ("a", "<f4"),
+        ("damping", "<f4"),
+        ("cfl", "<f4"),
+        ("level", "<f4"),
+        ("brush_mode", "<u4"),
+        ("_pad", "<u4"),
+        ("brush_x", "<f4"),
+        ("brush_y", "<f4"),
+        ("brush_r", "<f4"),
+        ("brush_amount", "<f4"),
+    ]
+)
+assert PARAMS_DTYPE.itemsize == 64
+
+
+class ScenarioError(ValueError):
+    """A malformed scenario file; the message names the field that is wrong."""
+
+
+@dataclass
+class Scenario:
+    """A shallow-water run: grid, parameters, initial fields and checkpoints."""
+
+    nx: int
+    ny: int
+    dx: float
+    dt: float
+    scheme: int = 0
+    gravity: float = 9.81
+    damping: float = 0.0
+    auto_dt: bool = False
+    cfl: float = 0.5
+    steps: int = 1
+    checkpoints: list[int] = field(default_factory=list)
+    eta: np.ndarray | None = None
+    g: np.ndarray | None = None
+    v1: np.ndarray | None = None
+    v2: np.ndarray | None = None
+    name: str = "scenario"
+
+    def params(self, **over) -> np.ndarray:
+        """The 64 bytes of the uniform as a one-element structured array."""
+        p = np.zeros(1, PARAMS_DTYPE)
+        p["nx"], p["ny"], p["scheme"], p["auto_dt"] = self.nx, self.ny, self.scheme, int(self.auto_dt)
+        p["dx"], p["dt"], p["a"], p["damping"], p["cfl"] = self.dx, self.dt, self.gravity, self.damping, self.cfl
+        for k, v in over.items():
+            p[k] = v
+        return p
+
+    def fields(self) -> dict[str, np.ndarray]:
+        return {"eta": self.eta, "g": self.g, "v1": self.v1, "v2": self.v2}
+
+    def with_scheme(self, scheme: str | int) -> "Scenario":
+        return replace(self, scheme=scheme_code(scheme))
+
+
+def scheme_code(s: str | int) -> int:
+    if isinstance(s, (int, np.integer)) and 0 <= int(s) < len(SCHEMES):
+        return int(s)
+    if s in SCHEMES:
+        return SCHEMES.index(s)
+    raise ScenarioError(f"scheme: {s!r} is not one of {', '.join(SCHEMES)}")
+
+
+def field_shapes(nx: int, ny: int) -> dict[str, tuple[int, int]]:
+    """Expected array shape of each field (rows = y)."""
+    return {"eta": (ny, nx), "g": (ny, nx), "v1": (ny, nx + 1), "v2": (ny + 1, nx)}
+
+
+def check_fields(nx: int, ny: int, fields: dict, where: str = "fields") -> dict[str, np.ndarray]:
+    """float32 copies of the fields; zeros for missing g, v1, v2; ScenarioError naming the field."""
+    out = {}
+    for name, shape in field_shapes(nx, ny).items():
+        a = fields.get(name)
+        if a is None:
+            if name == "eta":
+                raise ScenarioError(f"{where}.eta: missing (the depth field is required)")
+            out[name] = np.zeros(shape, np.float32)
+            continue
+        a = np.asarray(a)
+        if a.shape != shape and a.size == shape[0] * shape[1] and a.ndim == 1:
+            a = a.reshape(shape)
+        if a.shape != shape:
+            raise ScenarioError(f"{where}.{name}: shape {a.shape}, expected {shape} for nx={nx}, ny={ny}")
+        if not np.issubdtype(a.dtype, np.floating):
+            raise ScenarioError(f"{where}.{name}: dtype {a.dtype}, expected float32 (or float64)")
+        a = a.astype(np.float32)
+        if not np.all(np.isfinite(a)):
+            k = np.argwhere(~np.isfinite(a))[0]
+            raise ScenarioError(f"{where}.{name}: non-finite value {a[tuple(k)]} at row {k[0]}, column {k[1]}")
+        if name == "eta" and np.any(a < 0):
+            k = np.argwhere(a < 0)[0]
+            raise ScenarioError(f"{where}.eta: negative depth {a[tuple(k)]} at row {k[0]}, column {k[1]}")
+        out[name] = np.ascontiguousarray(a)
+    return out
+
+
+def _number(d: dict, key: str, default=None, *, positive=False, integer=False, lo=None):
+    if key not in d:
+        if default is None:
+            raise ScenarioError(f"{key}: missing")
+        return default
+    v = d[key]
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+        raise ScenarioError(f"{key}: {v!r} is not a finite number")
+    if integer and int(v) != v:
+        raise ScenarioError(f"{key}: {v!r} is not an integer")
+    if positive and not v > 0:
+        raise ScenarioError(f"{key}: {v!r} must be > 0")
+    if lo is not None and v < lo:
+        raise ScenarioError(f"{key}: {v!r} must be ≥ {lo}")
+    return int(v) if integer else float(v)
+
+
+def load_scenario(path: str | Path) -> Scenario:
+    """Reads a scenario JSON file and its .npy fields (paths relative to the JSON file)."""
+    path = Path(path)
+    try:
+        d = json.loads(path.read_text(encoding="utf-8"))
+    except OSError as e:
+        raise ScenarioError(f"{path}: cannot read ({e})") from e
+    except json.JSONDecodeError as e:
+        raise ScenarioError(f"{path}: not JSON ({e})") from e
+    try:
+        return parse_scenario(d, path.parent, path.stem)
+    except ScenarioError as e:
+        raise ScenarioError(f"{path}: {e}") from None
+
+
+def parse_scenario(d: dict, base: Path, name: str = "scenario") -> Scenario:
+    if not isinstance(d, dict):
+        raise ScenarioError("the top level must be a JSON object")
+    if d.get("format") != FORMAT:
+        raise ScenarioError(f"format: {d.get('format')!r}, expected {FORMAT!r}")
+    nx = _number(d, "nx", integer=True, lo=2)
+    ny = _number(d, "ny", integer=True, lo=2)
+    dx = _number(d, "dx", positive=True)
+    dt = _number(d, "dt", positive=True)
+    steps = _number(d, "steps", 1, integer=True, lo=0)
+    cps = d.get("checkpoints", [steps])
+    if not isinstance(cps, list) or not all(isinstance(c, int) and not isinstance(c, bool) and c >= 0 for c in cps):
+        raise ScenarioError(f"checkpoints: {cps!r} must be a list of step counts ≥ 0")
+    auto = d.get("auto_dt", False)
+    if not isinstance(auto, bool):
+        raise ScenarioError(f"auto_dt: {auto!r} must be true or false")
+    files = d.get("fields")
+    if not isinstance(files, dict):
+        raise ScenarioError("fields: missing or not an object of name → .npy file")
+    unknown = set(files) - set(field_shapes(nx, ny))
+    if unknown:
+        raise ScenarioError(f"fields.{sorted(unknown)[0]}: unknown field (eta, g, v1, v2)")
+    arrays = {}
+    for k, f in files.items():
+        if not isinstance(f, str):
+            raise ScenarioError(f"fields.{k}: {f!r} is not a file name")
+        try:
+            arrays[k] = np.load(base / f, allow_pickle=False)
+        except (OSError, ValueError) as e:
+            raise ScenarioError(f"fields.{k}: cannot read {f} ({e})") from e
+    fl = check_fields(nx, ny, arrays)
+    return Scenario(
+        nx=nx,
+        ny=ny,
+        dx=dx,
+        dt=dt,
+        scheme=scheme_code(d.get("scheme", "course")),
+        gravity=_number(d, "gravity", 9.81, positive=True),
+        damping=_number(d, "damping", 0.0, lo=0.0),
+        auto_dt=auto,
+        cfl=_number(d, "cfl", 0.5, positive=True),
+        steps=steps,
+        checkpoints=sorted(set(cps)),
+        name=name,
+        **fl,
+    )
+
+
+def save_scenario(path: str | Path, s: Scenario) -> None:
+    """Writes s as JSON + <stem>_<field>.npy beside it."""
+    path = Path(path)
+    files = {}
+    for k, a in s.fields().items():
+        if a is None:
+            continue
+        files[k] = f"{path.stem}_{k}.npy"
+        np.save(path.parent / files[k], np.asarray(a, np.float32))
+    d = {
+        "format": FORMAT,
+        "nx": s.nx,
+        "ny": s.ny,
+        "dx": s.dx,
+        "dt": s.dt,
+        "scheme": SCHEMES[s.scheme],
+        "gravity": s.gravity,
+        "damping": s.damping,
+        "auto_dt": s.auto_dt,
+        "cfl": s.cfl,
+        "steps": s.steps,
+        "checkpoints": s.checkpoints or [s.steps],
+        "fields": files,
+    }
+    path.write_text(json.dumps(d, indent=2) + "\n", encoding="utf-8")
+
+
+# --- numpy reference --------------------------------------------------------------------
+
+F = np.float32
+
+
+def _cell_of(u, m):
+    uc = np.clip(u, F(0), F(m - 1))
+    i0 = np.minimum(np.floor(uc), F(m - 2))
+    return i0, uc - i0
+
+
+def _lerp(a, b, f):
+    return (F(1) - f) * a + f * b
+
+
+def _sample(q, u, v):
+    """Bilinear sample of q (rows = y) at sample coordinates (u, v), clamped."""
+    h, w = q.shape
+    i0, fx = _cell_of(u, w)
+    j0, fy = _cell_of(v, h)
+    i, j = i0.astype(np.int64), j0.astype(np.int64)
+    bottom = _lerp(q[j, i], q[j, i + 1], fx)
+    top = _lerp(q[j + 1, i], q[j + 1, i + 1], fx)
+    return _lerp(bottom, top, fy)
+
+
+def _backtrace(v1, v2, px, py, s):
+    return px - s * _sample(v1, px, py - F(0.5)), py - s * _sample(v2, px - F(0.5), py)
+
+
+def stats_numpy(p: np.ndarray, eta, v1, v2) -> np.ndarray:
+    """The 8 values of stats.wgsl (volume in float64 here, the rest exact as on the GPU)."""
+    fin = lambda a: a[np.isfinite(a)]  # noqa: E731
+    e, u1, u2 = fin(eta), fin(v1), fin(v2)
+    vmax = F(max(np.abs(u1).max(initial=0), np.abs(u2).max(initial=0)))
+    hmax = F(e.max(initial=0))
+    a, dx, dt_max, cfl = (F(p[k][0]) for k in ("a", "dx", "dt", "cfl"))
+    speed = vmax + np.sqrt(a * hmax)
+    dt = min(dt_max, cfl * dx / speed) if speed > 0 else dt_max
+    used = dt if p["auto_dt"][0] else dt_max
+    bad = (eta.size - e.size) + (v1.size - u1.size) + (v2.size - u2.size)
+    return np.array(
+        [float(e.astype(np.float64).sum()) * float(dx) ** 2, vmax, hmax, used * speed / dx, dt, bad, e.min(initial=3e38), 0],
+        np.float32,
+    )
+
+
+def step_numpy(p: np.ndarray, g, eta, v1, v2):
+    """One step (advect, height, velocity, boundary) in float32; returns new (eta, v1, v2)."""
+    nx, ny = int(p["nx"][0]), int(p["ny"][0])
+    scheme = int(p["scheme"][0])
+    dx, a, damping = F(p["dx"][0]), F(p["a"][0]), F(p["damping"][0])
+    dt = F(stats_numpy(p, eta, v1, v2)[4]) if p["auto_dt"][0] else F(p["dt"][0])
+    s = dt / dx
+    # advect — slide "advect(η), advect(v1), advect(v2)"
+    jj, ii = np.meshgrid(np.arange(ny, dtype=F), np.arange(nx + 1, dtype=F), indexing="ij")
+    bx, by = _backtrace(v1, v2, ii, jj + F(0.5), s)
+    v1b = _sample(v1, bx, by - F(0.5))
+    jj, ii = np.meshgrid(np.arange(ny + 1, dtype=F), np.arange(nx, dtype=F), indexing="ij")
+    bx, by = _backtrace(v1, v2, ii + F(0.5), jj, s)
+    v2b = _sample(v2, bx - F(0.5), by)
+    if scheme == 0:
+        jj, ii = np.meshgrid(np.arange(ny, dtype=F), np.arange(nx, dtype=F), indexing="ij")
+        bx, by = _backtrace(v1, v2, ii + F(0.5), jj + F(0.5), s)
+        eta2 = _sample(eta, bx - F(0.5), by - F(0.5))
+        # height — slide "η ← η − η·div(v)·Δt"
+        div = ((v1b[:, 1:] - v1b[:, :-1]) + (v2b[1:, :] - v2b[:-1, :])) / dx
+        eta_new = eta2 - eta2 * div * dt
+    else:
+        eta2 = eta.copy()
+        out_speed = (
+            np.maximum(v1b[:, 1:], F(0)) + np.maximum(-v1b[:, :-1], F(0)) + np.maximum(v2b[1:, :], F(0)) + np.maximum(-v2b[:-1, :], F(0))
+        )
+        o = s * out_speed
+        with np.errstate(divide="ignore"):
+            beta = np.where(o > F(1), F(1) / np.where(o > F(1), o, F(1)), F(1)).astype(F)
+        fx = np.zeros((ny, nx + 1), F)
+        u = v1b[:, 1:nx]
+        upx = np.where(u > 0, np.arange(0, nx - 1)[None, :], np.arange(1, nx)[None, :])
+        rows = np.arange(ny)[:, None]
+        fx[:, 1:nx] = u * eta2[rows, upx] * beta[rows, upx]
+        fy = np.zeros((ny + 1, nx), F)
+        w = v2b[1:ny, :]
+        upy = np.where(w > 0, np.arange(0, ny - 1)[:, None], np.arange(1, ny)[:, None])
+        cols = np.arange(nx)[None, :]
+        fy[1:ny, :] = w * eta2[upy, cols] * beta[upy, cols]
+        net = (fx[:, 1:] - fx[:, :-1]) + (fy[1:, :] - fy[:-1, :])
+        eta_new = np.maximum(eta2 - s * net, F(0))
+    # velocity — slide "v ← v − Δt·a·(h_r − h_l)/dx", damping, wet/dry rules
+    h = eta_new + g
+    keep = np.maximum(F(0), F(1) - damping * dt)
+    v1n = v1b.copy()
+    hl, hr = h[:, :-1], h[:, 1:]
+    vx = (v1b[:, 1:nx] - dt * a * (hr - hl) / dx) * keep
+    if scheme == 1:
+        upper = np.where(hl > hr, eta_new[:, :-1], eta_new[:, 1:])
+        vx = np.where(upper <= DRY, F(0), vx)
+    v1n[:, 1:nx] = vx
+    v2n = v2b.copy()
+    hl, hr = h[:-1, :], h[1:, :]
+    vy = (v2b[1:ny, :] - dt * a * (hr - hl) / dx) * keep
+    if scheme == 1:
+        upper = np.where(hl > hr, eta_new[:-1, :], eta_new[1:, :])
+        vy = np.where(upper <= DRY, F(0), vy)
+    v2n[1:ny, :] = vy
+    # boundary — reflecting walls
+    v1n[:, 0] = v1n[:, nx] = 0
+    v2n[0, :] = v2n[ny, :] = 0
+    return eta_new.astype(F), v1n.astype(F), v2n.astype(F), dt
+
+
+def run_numpy(s: Scenario, steps: int):
+    """(eta, v1, v2, time) after `steps` steps of the numpy reference."""
+    p = s.params()
+    eta, v1, v2 = s.eta.copy(), s.v1.copy(), s.v2.copy()
+    t = 0.0
+    for _ in range(steps):
+        eta, v1, v2, dt = step_numpy(p, s.g, eta, v1, v2)
+        t += float(dt)
+    return eta, v1, v2, t
+
+
+def brush_weights(nx: int, ny: int, dx: float, x: float, y: float, r: float) -> np.ndarray:
+    """max(0, 1 − d²/r²) per cell, as the brush kernel computes it (float32)."""
+    jj, ii = np.meshgrid(np.arange(ny, dtype=F), np.arange(nx, dtype=F), indexing="ij")
+    dxc = (ii + F(0.5)) * F(dx) - F(x)
+    dyc = (jj + F(0.5)) * F(dx) - F(y)
+    q = (dxc * dxc + dyc * dyc) / (F(r) * F(r))
+    return np.maximum(F(0), F(1) - q)
+
+
+# --- OpenCL runner ----------------------------------------------------------------------
+
+
+class ClWater:
+    """Runs kernels-cl/shallow_water/*.cl on PoCL for one scenario; fields stay on the device."""
+
+    def __init__(self, dev: vcl.ClDevice, s: Scenario):
+        cl = vcl.pyopencl()
+        self.cl, self.dev, self.s = cl, dev, s
+        self.prog = dev.build("shallow_water/water.cl")
+        self.sprog = dev.build("shallow_water/stats.cl")
+        ctx = dev.context
+        mf = cl.mem_flags
+        buf = lambda a: cl.Buffer(ctx, mf.READ_WRITE | mf.COPY_HOST_PTR, hostbuf=np.ascontiguousarray(a, np.float32))  # noqa: E731
+        self.g, self.eta, self.v1, self.v2 = buf(s.g), buf(s.eta), buf(s.v1), buf(s.v2)
+        self.eta2, self.v1b, self.v2b = buf(s.eta), buf(s.v1), buf(s.v2)
+        self.partial = buf(np.zeros(WG * 8, np.float32))
+        self.stats = buf(np.zeros(8, np.float32))
+        self.set_params(s.params())
+        self.time = 0.0
+        n = max((s.nx + 1) * s.ny, s.nx * (s.ny + 1))
+        self.ngroups = min(WG, -(-n // WG))
+        self.gsize = (-(-(s.nx + 1) // WG2) * WG2, -(-(s.ny + 1) // WG2) * WG2)
+        k = self.prog
+        self.k_advect = k.advect
+        self.k_height = k.height
+        self.k_velocity = k.velocity
+        self.k_boundary = k.boundary
+        self.k_brush = k.brush
+        self.k_init = k.init
+        self.k_sp = self.sprog.stats_partial
+        self.k_sf = self.sprog.stats_final
+
+    def set_params(self, p: np.ndarray) -> None:
+        self.p = p
+        self.P = self.cl.Buffer(self.dev.context, self.cl.mem_flags.READ_ONLY | self.cl.mem_flags.COPY_HOST_PTR, hostbuf=p)
+
+    def _grid(self, kernel, *args):
+        return kernel(self.dev.queue, self.gsize, (WG2, WG2), self.P, *args)
+
+    def enqueue_stats(self):
+        q = self.dev.queue
+        self.k_sp(q, (self.ngroups * WG,), (WG,), self.P, self.eta, self.v1, self.v2, self.partial)
+        return self.k_sf(q, (WG,), (WG,), self.P, self.partial, self.stats)
+
+    def enqueue_step(self):
+        if self.p["auto_dt"][0]:
+            self.enqueue_stats()
+        self._grid(self.k_advect, self.eta, self.v1, self.v2, self.eta2, self.v1b, self.v2b, self.stats)
+        self._grid(self.k_height, self.eta, self.eta2, self.v1b, self.v2b, self.stats)
+        self._grid(self.k_velocity, self.g, self.eta, self.v1, self.v2, self.v1b, self.v2b, self.stats)
+        return self._grid(self.k_boundary, self.v1, self.v2)
+
+    def step(self, n: int) -> float:
+        """Runs n steps; returns the wall time (s). Simulated time is tracked in self.time."""
+        t0 = time.perf_counter()
+        auto = bool(self.p["auto_dt"][0])
+        for _ in range(n):
+            self.enqueue_step()
+            if auto:
+                self.time += float(self._stats_buffer()[4])  # the dt this step used
+            else:
+                self.time += float(np.float32(self.p["dt"][0]))
+        self.dev.queue.finish()
+        return time.perf_counter() - t0
+
+    def brush(self, x, y, r, amount, mode=0):
+        p = self.p.copy()
+        p["brush_x"], p["brush_y"], p["brush_r"], p["brush_amount"], p["brush_mode"] = x, y, r, amount, mode
+        old = self.p
+        self.set_params(p)
+        self._grid(self.k_brush, self.g, self.eta)
+        self.set_params(old)
+
+    def read_stats(self) -> np.ndarray:
+        """Runs the reductions on the current state and reads the 8 values."""
+        self.enqueue_stats()
+        return self._stats_buffer()
+
+    def _stats_buffer(self) -> np.ndarray:
+        out = np.empty(8, np.float32)
+        self.cl.enqueue_copy(self.dev.queue, out, self.stats)
+        return out
+
+    def read(self) -> dict[str, np.ndarray]:
+        s = self.s
+        shapes = field_shapes(s.nx, s.ny)
+        out = {}
+        for name in ("eta", "g", "v1", "v2"):
+            a = np.empty(shapes[name], np.float32)
+            self.cl.enqueue_copy(self.dev.queue, a, getattr(self, name))
+            out[name] = a
+        return out
+
+
+def run_cl(dev: vcl.ClDevice, s: Scenario, checkpoints: list[int]):
+    """{n: fields} at each checkpoint (steps from the start), and the runner."""
+    r = ClWater(dev, s)
+    out = {}
+    done = 0
+    for n in sorted(set(checkpoints)):
+        r.step(n - done)
+        done = n
+        out[n] = r.read() | {"time": r.time}
+    return out, r
+
+
+def write_checkpoints(out_dir: Path, results: dict, meta: dict) -> None:
+    """DIR/step_<n>/{eta,g,v1,v2}.npy and DIR/result.json (same layout as `pantin water`)."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    cps = []
+    for n, f in sorted(results.items()):
+        d = out_dir / f"step_{n}"
+        d.mkdir(exist_ok=True)
+        for k in ("eta", "g", "v1", "v2"):
+            np.save(d / f"{k}.npy", f[k])
+        cps.append({"step": n, "time": f["time"], "volume": float(f["eta"].astype(np.float64).sum() * meta["dx"] ** 2), "dir": f"step_{n}"})
+    (out_dir / "result.json").write_text(json.dumps(meta | {"checkpoints": cps}, indent=2) + "\n", encoding="utf-8")
+
+

@@ -1,0 +1,55 @@
+"""``python -m validation water``: a scenario through the OpenCL oracle (or numpy), written in
+the layout of ``pantin water`` (DIR/step_<n>/{eta,g,v1,v2}.npy and DIR/result.json)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from . import cl as vcl
+from . import water as W
+
+
+def main_water(args) -> int:
+    s = W.load_scenario(args.scenario)
+    if args.scheme:
+        s = s.with_scheme(args.scheme)
+    cps = s.checkpoints
+    if args.steps is not None:
+        if args.steps < 0:
+            raise ValueError(f"--steps {args.steps} must be ≥ 0")
+        cps = [args.steps]
+    if args.checkpoints:
+        try:
+            cps = sorted({int(c) for c in args.checkpoints.split(",")})
+        except ValueError:
+            raise ValueError(f"--checkpoints {args.checkpoints!r} is not a list of step counts") from None
+    meta = {
+        "scenario": str(args.scenario),
+        "nx": s.nx,
+        "ny": s.ny,
+        "dx": s.dx,
+        "dt": s.dt,
+        "auto_dt": s.auto_dt,
+        "scheme": W.SCHEMES[s.scheme],
+        "initial_volume": float(s.eta.astype("float64").sum() * s.dx**2),
+    }
+    if args.numpy:
+        results, done, t = {}, 0, 0.0
+        p = s.params()
+        eta, v1, v2 = s.eta.copy(), s.v1.copy(), s.v2.copy()
+        for n in cps:
+            for _ in range(n - done):
+                eta, v1, v2, dt = W.step_numpy(p, s.g, eta, v1, v2)
+                t += float(dt)
+            done = n
+            results[n] = {"eta": eta, "g": s.g, "v1": v1, "v2": v2, "time": t}
+        meta["runner"] = "numpy"
+    else:
+        dev = vcl.pocl_device()
+        results, _ = W.run_cl(dev, s, cps)
+        meta["runner"] = "OpenCL on PoCL"
+        meta["device"] = dev.describe()
+    W.write_checkpoints(Path(args.out), results, meta)
+    print(json.dumps(json.loads((Path(args.out) / "result.json").read_text()), indent=2))
+    return 0

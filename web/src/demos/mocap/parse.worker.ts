@@ -1,0 +1,49 @@
+// Parses a local BVH file off the main thread: the file is read as a stream of text chunks
+// fed to the core's streaming parser (its own WASM instance, loaded here), with progress
+// messages. The result goes back as the hierarchy text plus the motion values (transferred).
+import init, { BvhStreamJs } from '../../pkg/pantin_core.js';
+
+export type WorkerRequest = { file: Blob; wasmUrl: string };
+export type WorkerReply =
+  | { kind: 'progress'; bytes: number; total: number }
+  | { kind: 'done'; header: string; motion: Float64Array; warnings: string[] }
+  | { kind: 'error'; message: string };
+
+const scope = self as unknown as {
+  onmessage: ((e: MessageEvent<WorkerRequest>) => void) | null;
+  postMessage(msg: WorkerReply, transfer?: Transferable[]): void;
+};
+
+scope.onmessage = async (e) => {
+  const { file, wasmUrl } = e.data;
+  let parser: BvhStreamJs | null = null;
+  try {
+    await init({ module_or_path: wasmUrl });
+    parser = new BvhStreamJs();
+    const reader = file.stream().pipeThrough(new TextDecoderStream()).getReader();
+    let bytes = 0;
+    let last = 0;
+    for (;;) {
+      const { done, value } = await reader.read();
+      if (done) break;
+      parser.push(value);
+      bytes += value.length;
+      const now = performance.now();
+      if (now - last > 50) {
+        last = now;
+        scope.postMessage({ kind: 'progress', bytes: Math.min(bytes, file.size), total: file.size });
+      }
+    }
+    scope.postMessage({ kind: 'progress', bytes: file.size, total: file.size });
+    const clip = parser.finish();
+    parser.free();
+    parser = null;
+    const motion = clip.motion();
+    const reply: WorkerReply = { kind: 'done', header: clip.header_text(), motion, warnings: clip.warnings() };
+    clip.free();
+    scope.postMessage(reply, [motion.buffer]);
+  } catch (err) {
+    parser?.free();
+    scope.postMessage({ kind: 'error', message: err instanceof Error ? err.message : String(err) });
+  }
+};

@@ -1,0 +1,172 @@
+// GPU reductions of the shallow-water chapter: volume, max |v|, max depth, CFL number and the
+// auto time step dt = C·dx/(|v|max + √(a·hmax)) (slide "CFL condition").
+//
+// Two passes. stats_partial: NG ≤ 256 workgroups of 256 threads, each thread walks the fields
+// with a grid stride, then the workgroup reduces in shared memory and writes 8 partial values.
+// stats_final: one workgroup reduces the NG partials and writes `stats`:
+//   stats[0] volume Σ η dx² (m³)          stats[1] max over faces of |v1|, |v2| (m/s)
+//   stats[2] max depth max η (m)          stats[3] CFL number Δt·(|v|max + √(a·hmax))/dx
+//   stats[4] auto time step (s)           stats[5] number of non-finite values in η, v1, v2
+//   stats[6] min depth min η (m)          stats[7] 0
+// The layout of Params is that of water.wgsl. kernels-cl/shallow_water/stats.cl is the twin.
+
+struct Params {
+    nx: u32,
+    ny: u32,
+    scheme: u32,
+    auto_dt: u32,
+    dx: f32,
+    dt: f32,
+    a: f32,
+    damping: f32,
+    cfl: f32,
+    level: f32,
+    brush_mode: u32,
+    _pad: u32,
+    brush_x: f32,
+    brush_y: f32,
+    brush_r: f32,
+    brush_amount: f32,
+}
+
+@group(0) @binding(0) var<uniform> P: Params;
+@group(0) @binding(1) var<storage, read> eta: array<f32>;
+@group(0) @binding(2) var<storage, read> v1: array<f32>;
+@group(0) @binding(3) var<storage, read> v2: array<f32>;
+@group(0) @binding(4) var<storage, read_write> partial: array<f32>;
+@group(0) @binding(5) var<storage, read_write> stats: array<f32>;
+
+const WG: u32 = 256u;
+/// Values per partial record: Σ η, max |v|, max η, min η, non-finite count (then 3 unused).
+const REC: u32 = 8u;
+/// A huge finite value that starts a min.
+const BIG: f32 = 3.0e38;
+
+var<workgroup> s_sum: array<f32, 256>;
+var<workgroup> s_vmax: array<f32, 256>;
+var<workgroup> s_hmax: array<f32, 256>;
+var<workgroup> s_hmin: array<f32, 256>;
+var<workgroup> s_bad: array<f32, 256>;
+
+/// Whether x is inf or NaN, from its bits (WGSL may assume that floats are finite).
+fn non_finite(x: f32) -> bool {
+    return (bitcast<u32>(x) & 0x7f800000u) == 0x7f800000u;
+}
+
+/// Number of workgroups of stats_partial: one thread per value, at most 256 groups.
+fn groups() -> u32 {
+    let n = max((P.nx + 1u) * P.ny, P.nx * (P.ny + 1u));
+    return min(WG, (n + WG - 1u) / WG);
+}
+
+/// Shared-memory tree reduction of the five accumulators (all threads of the group call it).
+fn reduce_shared(t: u32) {
+    for (var s = WG / 2u; s > 0u; s = s / 2u) {
+        workgroupBarrier();
+        if (t < s) {
+            s_sum[t] = s_sum[t] + s_sum[t + s];
+            s_vmax[t] = max(s_vmax[t], s_vmax[t + s]);
+            s_hmax[t] = max(s_hmax[t], s_hmax[t + s]);
+            s_hmin[t] = min(s_hmin[t], s_hmin[t + s]);
+            s_bad[t] = s_bad[t] + s_bad[t + s];
+        }
+    }
+    workgroupBarrier();
+}
+
+@compute @workgroup_size(256)
+fn stats_partial(@builtin(local_invocation_id) lid: vec3<u32>, @builtin(workgroup_id) wid: vec3<u32>) {
+    let t = lid.x;
+    let stride = groups() * WG;
+    let cells = P.nx * P.ny;
+    let n1 = (P.nx + 1u) * P.ny;
+    let n2 = P.nx * (P.ny + 1u);
+    var sum = 0.0;
+    var vmax = 0.0;
+    var hmax = 0.0;
+    var hmin = BIG;
+    var bad = 0.0;
+    for (var k = wid.x * WG + t; k < cells; k += stride) {
+        let e = eta[k];
+        if (non_finite(e)) {
+            bad += 1.0;
+        } else {
+            sum += e;
+            hmax = max(hmax, e);
+            hmin = min(hmin, e);
+        }
+    }
+    for (var k = wid.x * WG + t; k < n1; k += stride) {
+        let u = v1[k];
+        if (non_finite(u)) {
+            bad += 1.0;
+        } else {
+            vmax = max(vmax, abs(u));
+        }
+    }
+    for (var k = wid.x * WG + t; k < n2; k += stride) {
+        let u = v2[k];
+        if (non_finite(u)) {
+            bad += 1.0;
+        } else {
+            vmax = max(vmax, abs(u));
+        }
+    }
+    s_sum[t] = sum;
+    s_vmax[t] = vmax;
+    s_hmax[t] = hmax;
+    s_hmin[t] = hmin;
+    s_bad[t] = bad;
+    reduce_shared(t);
+    if (t == 0u) {
+        let r = wid.x * REC;
+        partial[r] = s_sum[0];
+        partial[r + 1u] = s_vmax[0];
+        partial[r + 2u] = s_hmax[0];
+        partial[r + 3u] = s_hmin[0];
+        partial[r + 4u] = s_bad[0];
+    }
+}
+
+@compute @workgroup_size(256)
+fn stats_final(@builtin(local_invocation_id) lid: vec3<u32>) {
+    let t = lid.x;
+    let ng = groups();
+    if (t < ng) {
+        let r = t * REC;
+        s_sum[t] = partial[r];
+        s_vmax[t] = partial[r + 1u];
+        s_hmax[t] = partial[r + 2u];
+        s_hmin[t] = partial[r + 3u];
+        s_bad[t] = partial[r + 4u];
+    } else {
+        s_sum[t] = 0.0;
+        s_vmax[t] = 0.0;
+        s_hmax[t] = 0.0;
+        s_hmin[t] = BIG;
+        s_bad[t] = 0.0;
+    }
+    reduce_shared(t);
+    if (t == 0u) {
+        let vmax = s_vmax[0];
+        let hmax = s_hmax[0];
+        // slide "CFL": Δt ≤ C·dx/(|v|max + √(a·hmax)); P.dt is the largest step allowed
+        let speed = vmax + sqrt(P.a * hmax);
+        var dt = P.dt;
+        if (speed > 0.0) {
+            dt = min(P.dt, P.cfl * P.dx / speed);
+        }
+        var used = P.dt;
+        if (P.auto_dt != 0u) {
+            used = dt;
+        }
+        stats[0] = s_sum[0] * P.dx * P.dx;
+        stats[1] = vmax;
+        stats[2] = hmax;
+        stats[3] = used * speed / P.dx;
+        stats[4] = dt;
+        stats[5] = s_bad[0];
+        stats[6] = s_hmin[0];
+        stats[7] = 0.0;
+    }
+}
