@@ -12,6 +12,14 @@ const only = (() => {
 })();
 
 const py = join(REPO_ROOT, '.venv', 'bin', 'python');
+
+// The BVH test corpus lives outside the repo (never committed): $PANTIN_SHARED, else ../shared
+// beside the checkout, else /work/shared. Missing, the corpus tests fail and say so.
+if (!process.env.PANTIN_SHARED) {
+  const found = [join(REPO_ROOT, '..', 'shared'), '/work/shared'].find((d) => existsSync(join(d, 'data', 'mocap')));
+  if (found) process.env.PANTIN_SHARED = found;
+}
+console.log(`[test] BVH corpus: ${process.env.PANTIN_SHARED ?? 'not found (set PANTIN_SHARED): the corpus tests will fail'}`);
 const layers = [
   ['fmt', 'cargo fmt', ['cargo', ['fmt', '--all', '--check']]],
   ['clippy', 'cargo clippy (-D warnings)', ['cargo', ['clippy', '--workspace', '--all-targets', '--', '-D', 'warnings']]],
