@@ -3,7 +3,7 @@
 //! tunnelling case of discrete detection and its continuous (swept) fix.
 //!
 //! Point particles in 3D (the radius is only drawn), gravity g along −y, ground plane y = 0,
-//! fixed time step dt, `f64`, deterministic (transcendental-free apart from `libm::sqrt`), so
+//! fixed time step dt, `f64`, deterministic (transcendental-free apart from the square root, which IEEE 754 rounds exactly on every platform), so
 //! that WASM and native agree bit for bit ([`CollisionLab::trace_hash`]).
 //!
 //! Integration: symplectic Euler (v += a dt; x += v dt) in the penalty and projection lanes and
@@ -382,7 +382,7 @@ pub struct CollisionLab {
 /// y ≥ 0, written without cancellation.
 fn ground_time_of_impact(y: f64, v: f64, g: f64, t_max: f64) -> Option<f64> {
     // roots of −½ g τ² + v τ + y = 0, D = v² + 2 g y
-    let sqrt_d = libm::sqrt(v * v + 2.0 * g * y);
+    let sqrt_d = f64::sqrt(v * v + 2.0 * g * y);
     let tau = if v < 0.0 {
         // τ = 2y / (√D − v)  (the stable form of (v + √D)/g when v < 0)
         2.0 * y / (sqrt_d - v)
@@ -410,7 +410,7 @@ fn positive_part(x: f64) -> f64 {
 }
 
 fn norm(v: &[f64; 3]) -> f64 {
-    libm::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+    f64::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
 }
 
 impl CollisionLab {

@@ -94,8 +94,8 @@ impl System {
     /// √(k/m) for the spring, √(g/l) for the pendulum.
     pub fn omega(&self) -> f64 {
         match *self {
-            System::Spring { k, m, .. } => libm::sqrt(k / m),
-            System::Pendulum { g, l, .. } => libm::sqrt(g / l),
+            System::Spring { k, m, .. } => f64::sqrt(k / m),
+            System::Pendulum { g, l, .. } => f64::sqrt(g / l),
         }
     }
 
@@ -347,19 +347,19 @@ pub fn stability_limit(method: Method, system: &System) -> Option<f64> {
         // dt_max = 2/ω
         Method::SymplecticEuler | Method::Verlet => 2.0 / w,
         // dt_max = 2√2/ω
-        Method::Rk4 => 2.0 * libm::sqrt(2.0) / w,
+        Method::Rk4 => 2.0 * f64::sqrt(2.0) / w,
     })
 }
 
 /// Complete elliptic integral of the first kind K(k) for modulus 0 ≤ k < 1, by the
 /// arithmetic–geometric mean: K = π / (2 AGM(1, k′)), k′ = √(1 − k²).
 pub fn elliptic_k(k: f64) -> f64 {
-    let kp = libm::sqrt((1.0 - k) * (1.0 + k));
+    let kp = f64::sqrt((1.0 - k) * (1.0 + k));
     let (mut a, mut b) = (1.0, kp);
     for _ in 0..64 {
         // a ← (a + b)/2, b ← √(a b)
         let a_next = 0.5 * (a + b);
-        b = libm::sqrt(a * b);
+        b = f64::sqrt(a * b);
         a = a_next;
         if (a - b).abs() <= 1e-16 * a {
             break;
@@ -387,13 +387,13 @@ pub fn jacobi_sn_cn_dn(u: f64, k: f64) -> (f64, f64, f64) {
     let mut c = [0.0f64; N_MAX + 1];
     a[0] = 1.0;
     c[0] = k;
-    let mut b = libm::sqrt(kp2);
+    let mut b = f64::sqrt(kp2);
     let mut n = 0;
     while n < N_MAX && c[n].abs() > 1e-17 * a[n] {
         // a_{n+1} = (a_n + b_n)/2, b_{n+1} = √(a_n b_n), c_{n+1} = (a_n − b_n)/2
         a[n + 1] = 0.5 * (a[n] + b);
         c[n + 1] = 0.5 * (a[n] - b);
-        b = libm::sqrt(a[n] * b);
+        b = f64::sqrt(a[n] * b);
         n += 1;
     }
     // φ_N = 2^N a_N u
@@ -406,7 +406,7 @@ pub fn jacobi_sn_cn_dn(u: f64, k: f64) -> (f64, f64, f64) {
     let sn = libm::sin(phi);
     let cn = libm::cos(phi);
     // dn = √(k′² + k² cn²)
-    let dn = libm::sqrt(kp2 + k * k * cn * cn);
+    let dn = f64::sqrt(kp2 + k * k * cn * cn);
     (sn, cn, dn)
 }
 
@@ -432,7 +432,7 @@ pub fn analytic(system: &System, x0: f64, v0: f64, t: f64) -> Option<(f64, f64)>
             if c != 0.0 {
                 return None;
             }
-            pendulum_exact(libm::sqrt(g / l), x0, v0, t)
+            pendulum_exact(f64::sqrt(g / l), x0, v0, t)
         }
     }
 }
@@ -444,7 +444,7 @@ fn spring_exact(k: f64, m: f64, c: f64, x0: f64, v0: f64, t: f64) -> (f64, f64) 
     let b = v0 + gamma * x0;
     if gamma * gamma < w2 {
         // under-damped: x = e^{−γt} (x0 cos ω_d t + b/ω_d sin ω_d t)
-        let wd = libm::sqrt(w2 - gamma * gamma);
+        let wd = f64::sqrt(w2 - gamma * gamma);
         let e = libm::exp(-gamma * t);
         let (s, co) = (libm::sin(wd * t), libm::cos(wd * t));
         let x = e * (x0 * co + b / wd * s);
@@ -453,7 +453,7 @@ fn spring_exact(k: f64, m: f64, c: f64, x0: f64, v0: f64, t: f64) -> (f64, f64) 
         (x, v)
     } else {
         // critically or over-damped: x = e^{−γt} (x0 cosh s t + b sinh(s t)/s)
-        let s = libm::sqrt(gamma * gamma - w2);
+        let s = f64::sqrt(gamma * gamma - w2);
         // ch = e^{−γt} cosh(s t), sh = e^{−γt} sinh(s t)/s (→ t e^{−γt} when s = 0)
         let e_slow = libm::exp((s - gamma) * t);
         let ch = 0.5 * e_slow * (1.0 + libm::exp(-2.0 * s * t));
@@ -485,7 +485,7 @@ fn pendulum_exact(w: f64, x0: f64, v0: f64, t: f64) -> Option<(f64, f64)> {
     if k2 == 0.0 {
         return Some((x0, 0.0));
     }
-    let kappa = libm::sqrt(k2);
+    let kappa = f64::sqrt(k2);
     // phase: sn φ = sin(θ0/2)/κ, cn φ = v0/(2κω), dn φ = cos(θ0/2)
     let (s0, c0, d0) = (s_half / kappa, q / kappa, c_half);
     let (s, c, d) = jacobi_sn_cn_dn(w * t, kappa);

@@ -35,6 +35,7 @@ export async function run(ctx) {
     await window.pantin.ready();
     await window.pantin.open('mocap', {});
     window.pantin.pause();
+    window.pantin.rendering(false); // no frames while timing: a CPU WebGPU shares the cores with them
   });
   const rows = [];
   for (const f of FILES) {

@@ -3,8 +3,8 @@
 // step as the Rust core's XPBD (gravity, air drag, prediction, ground contacts, Gauss–Seidel
 // sweeps with compliance, velocity update). Not bit-identical to the core (Math.sqrt in f64).
 
-/** An n×n cloth, the core's default parameters: size 1 m, height 1.2 m, two corners pinned. */
-export function makeCloth(n, { iterations = 10, substeps = 1, dt = 0.001, compliance = 1e-6, bending = 0.1, mass = 1, g = 9.81, air = 0.2, friction = 0.3 } = {}) {
+/** An n×n cloth, the core's default parameters: size 1 m, height 1.2 m, two corners (or the top edge) pinned. */
+export function makeCloth(n, { pin = 'corners', iterations = 10, substeps = 1, dt = 0.001, compliance = 1e-6, bending = 0.1, mass = 1, g = 9.81, air = 0.2, friction = 0.3 } = {}) {
   const N = n * n;
   const s = 1 / (n - 1);
   const x = new Float32Array(3 * N);
@@ -13,6 +13,7 @@ export function makeCloth(n, { iterations = 10, substeps = 1, dt = 0.001, compli
   const w = new Float32Array(N).fill(N / mass);
   w[0] = 0;
   w[n - 1] = 0;
+  if (pin === 'top_edge') for (let c = 0; c < n; c++) w[c] = 0;
   for (let r = 0; r < n; r++)
     for (let c = 0; c < n; c++) {
       const i = r * n + c;

@@ -14,7 +14,7 @@ const SOLVERS = [
 ];
 
 function jsBaseline(n, seconds) {
-  const c = makeCloth(n, { iterations: 1, substeps: 10, dt: 1 / 60 });
+  const c = makeCloth(n, { pin: 'top_edge', iterations: 1, substeps: 10, dt: 1 / 60 });
   const warm = performance.now() + 1000;
   while (performance.now() < warm) c.step();
   let steps = 0;
@@ -33,14 +33,17 @@ export async function run(ctx) {
     for (const [solver, label] of SOLVERS) {
       // mass-spring needs dt below √(m/k) (5e-5 s at 256²) or it explodes and stops working
       // XPBD: 10 substeps × 1 iteration at 60 Hz (10 sweeps per frame; 1 substep × 10
-      // iterations does not converge on a 32-wide cloth and sags past the 10× explosion limit)
+      // iterations does not converge on a 32-wide cloth and sags past the 10× explosion limit);
+      // XPBD hangs from its top edge: from two corners a 128² cloth at 10 sweeps per frame
+      // stretches past the 10× limit within 0.4 s, and a benchmark of a blown-up state means nothing
       const dt = solver === 'xpbd' ? 1 / 60 : 1e-5;
-      const it = solver === 'xpbd' ? 'iterations=1&substeps=10' : 'iterations=10&substeps=1';
+      const it = solver === 'xpbd' ? 'iterations=1&substeps=10&pin=top_edge' : 'iterations=10&substeps=1';
       await ctx.page.goto(`${ctx.base}?demo=cloth&nx=${n}&ny=${n}&solver_a=${solver}&solver_b=${solver}&${it}&obstacles=none&self_collision=false&dt=${dt}`);
       await ctx.page.waitForFunction(() => typeof window.pantin !== 'undefined');
       const web = await ctx.page.evaluate(async (sec) => {
         await window.pantin.ready();
         window.pantin.pause();
+        window.pantin.rendering(false); // no frames while timing: a CPU WebGPU shares the cores with them
         window.pantin.reset();
         return window.pantin.call('bench', sec);
       }, sec);

@@ -10,6 +10,7 @@ export async function run(ctx) {
   const web = await ctx.page.evaluate(async (seconds) => {
     await window.pantin.ready();
     window.pantin.pause();
+    window.pantin.rendering(false); // no frames while timing: a CPU WebGPU shares the cores with them
     // warm up: V8 tiers WASM up over the first seconds
     const until = (t) => performance.now() < t;
     let end = performance.now() + 2500;

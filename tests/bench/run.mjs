@@ -53,13 +53,22 @@ const ctx = {
 };
 
 const results = [];
+const failures = [];
 try {
   const files = readdirSync(join(REPO_ROOT, 'tests', 'bench')).filter((f) => f.endsWith('.bench.mjs')).sort();
   for (const f of files) {
     const mod = await import(pathToFileURL(join(REPO_ROOT, 'tests', 'bench', f)).href);
     if (only && !only.includes(mod.name)) continue;
     console.log(`\n[bench ${mod.name}] ${mod.description}`);
-    const rows = await mod.run(ctx);
+    let rows;
+    try {
+      rows = await mod.run(ctx);
+    } catch (e) {
+      // one failing benchmark must not lose the others: record it and go on (exit 1 at the end)
+      console.error(`[bench ${mod.name}] FAILED: ${e instanceof Error ? e.message : String(e)}`);
+      failures.push(`${mod.name}: ${e instanceof Error ? e.message.split('\n')[0] : String(e)}`);
+      continue;
+    }
     for (const r of rows) {
       console.log(`  ${r.case.padEnd(28)} ${r.runner.padEnd(20)} ${fmt(r.value)} ${r.unit}` + (r.ratio != null ? `  ratio ${r.ratio.toFixed(3)} vs ${r.baseline}` + (r.target != null ? ` (target ≥ ${r.target}: ${r.ratio >= r.target ? 'met' : 'NOT met'})` : '') : ''));
       results.push({ bench: mod.name, ...r });
@@ -83,7 +92,7 @@ const machine = {
   webgpu: 'SwiftShader (CPU) unless the machine has a GPU',
   command: `npm run bench${argv.length ? ' -- ' + argv.join(' ') : ''}`,
 };
-const json = { machine, results };
+const json = { machine, results, failures };
 writeFileSync(join(REPO_ROOT, 'docs', 'benchmarks.json'), JSON.stringify(json, null, 2) + '\n');
 
 const mdPath = join(REPO_ROOT, 'docs', 'benchmarks.md');
@@ -97,6 +106,7 @@ const table = [
     (r) =>
       `| ${r.bench} | ${r.case} | ${r.runner} | ${fmt(r.value)} | ${r.unit} | ${r.ratio != null ? r.ratio.toFixed(3) : '—'} | ${r.baseline ?? '—'} | ${r.target != null ? `≥ ${r.target} ${r.ratio >= r.target ? '(met)' : '(NOT met)'}` : '—'} |`,
   ),
+  ...(failures.length ? ['', ...failures.map((f) => `FAILED: ${f}`)] : []),
   '<!-- bench:end -->',
 ].join('\n');
 let md = existsSync(mdPath) ? readFileSync(mdPath, 'utf8') : '# Benchmarks\n\n';
@@ -104,6 +114,10 @@ if (md.includes('<!-- bench:start')) md = md.replace(/<!-- bench:start[\s\S]*<!-
 else md += '\n' + table + '\n';
 writeFileSync(mdPath, md);
 console.log(`\nwrote docs/benchmarks.md and docs/benchmarks.json (${results.length} rows)`);
+if (failures.length) {
+  console.error(`${failures.length} benchmark(s) failed:\n  ${failures.join('\n  ')}`);
+  process.exit(1);
+}
 
 function fmt(x) {
   return x >= 1e5 ? x.toExponential(3) : x >= 100 ? x.toFixed(0) : x.toPrecision(4);

@@ -29,6 +29,7 @@ async function browser(ctx, n) {
       await window.pantin.ready();
       window.pantin.pause();
       await window.pantin.call('draw', false); // the solver alone on the GPU queue
+      window.pantin.rendering(false); // and no frames at all: SwiftShader shares the CPU with them
       await window.pantin.call('timeSteps', 4); // warm-up (pipeline compilation)
       let batch = 1;
       let steps = 0;

@@ -126,7 +126,16 @@ const api: PantinApi = {
     return await a(...args);
   },
   actions: () => Object.keys(requirePage(page).demo.actions ?? {}),
-  pixels: () => pixelStats(requirePage(page)),
+  rendering: (on?: boolean) => {
+    const p = requirePage(page);
+    if (on !== undefined) p.rendering = on;
+    return p.rendering;
+  },
+  pixels: () => {
+    const p = requirePage(page);
+    if (!p.rendering) return Promise.reject(new Error('pantin.pixels(): rendering is off; call pantin.rendering(true) first'));
+    return pixelStats(p);
+  },
   errors,
   notices: () => [...(page?.notices ?? [])],
   exploded: () => page?.exploded ?? null,

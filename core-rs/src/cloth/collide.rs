@@ -90,7 +90,7 @@ impl Obstacles {
 /// A point exactly at the centre is pushed along +y.
 fn ball(p: [f32; 3], c: [f32; 3], r: f32) -> Option<([f32; 3], [f32; 3], f32)> {
     let d = sub(p, c);
-    let l = libm::sqrtf(dot(d, d));
+    let l = f32::sqrt(dot(d, d));
     if l >= r {
         return None;
     }

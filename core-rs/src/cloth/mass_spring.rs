@@ -30,7 +30,7 @@ pub fn spring_forces(
         let dx = x[j] - x[i];
         let dy = x[j + 1] - x[i + 1];
         let dz = x[j + 2] - x[i + 2];
-        let l = libm::sqrtf(dx * dx + dy * dy + dz * dz);
+        let l = f32::sqrt(dx * dx + dy * dy + dz * dz);
         if l <= 0.0 {
             continue;
         }

@@ -149,7 +149,7 @@ impl Grid {
     pub fn rest_distance(&self, i: usize, j: usize) -> f32 {
         let dr = (i / self.nx) as f32 - (j / self.nx) as f32;
         let dc = (i % self.nx) as f32 - (j % self.nx) as f32;
-        self.spacing * libm::sqrtf(dr * dr + dc * dc)
+        self.spacing * f32::sqrt(dr * dr + dc * dc)
     }
 }
 
@@ -173,7 +173,7 @@ impl Links {
     pub fn build(grid: &Grid) -> Links {
         let (nx, ny) = (grid.nx, grid.ny);
         let s = grid.spacing;
-        let diag = s * libm::sqrtf(2.0);
+        let diag = s * f32::sqrt(2.0);
         let mut l = Links::default();
         let mut push = |a: usize, b: usize, rest: f32, kind: LinkKind| {
             l.i.push(a as u32);

@@ -29,7 +29,7 @@ pub fn project_distance(p: &mut [f32], w: &[f32], i: usize, j: usize, d: f32, k:
     let dx = p[a] - p[b];
     let dy = p[a + 1] - p[b + 1];
     let dz = p[a + 2] - p[b + 2];
-    let l = libm::sqrtf(dx * dx + dy * dy + dz * dz);
+    let l = f32::sqrt(dx * dx + dy * dy + dz * dz);
     let c = l - d;
     let ws = w1 + w2;
     if ws == 0.0 || l <= 0.0 {
@@ -83,7 +83,7 @@ pub fn project_links(
 pub(crate) fn moved(p: &[f32], i: usize, j: usize, b: &[f32; 6]) -> f32 {
     let d = |o: usize, k: usize| {
         let (x, y, z) = (p[o] - b[k], p[o + 1] - b[k + 1], p[o + 2] - b[k + 2]);
-        libm::sqrtf(x * x + y * y + z * z)
+        f32::sqrt(x * x + y * y + z * z)
     };
     d(3 * i, 0) + d(3 * j, 3)
 }

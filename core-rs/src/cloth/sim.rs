@@ -271,7 +271,7 @@ impl Cloth {
             target[1] - self.x[o + 1],
             target[2] - self.x[o + 2],
         ];
-        let l = libm::sqrtf(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        let l = f32::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
         let reach = self.grid.spacing.min(GRAB_SPEED * self.p.dt);
         let s = if l > reach { reach / l } else { 1.0 };
         for a in 0..3 {
@@ -349,7 +349,7 @@ impl Cloth {
                     self.x[a + 1] - self.x[b + 1],
                     self.x[a + 2] - self.x[b + 2],
                 ];
-                let l = libm::sqrtf(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+                let l = f32::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
                 if l >= h || l <= 0.0 {
                     continue;
                 }
@@ -567,7 +567,7 @@ impl Cloth {
         for c in 0..self.links.len() {
             let (i, j) = (3 * self.links.i[c] as usize, 3 * self.links.j[c] as usize);
             let (dx, dy, dz) = (x[i] - x[j], x[i + 1] - x[j + 1], x[i + 2] - x[j + 2]);
-            let l = libm::sqrtf(dx * dx + dy * dy + dz * dz);
+            let l = f32::sqrt(dx * dx + dy * dy + dz * dz);
             let l0 = self.links.rest[c];
             let ratio = l / l0;
             if ratio > worst.0 {
@@ -583,7 +583,7 @@ impl Cloth {
         self.rms_error = if self.links.is_empty() {
             0.0
         } else {
-            libm::sqrt(sum2 / self.links.len() as f64) as f32
+            f64::sqrt(sum2 / self.links.len() as f64) as f32
         };
         if worst.0 > STRETCH_LIMIT {
             let c = worst.1;
@@ -601,7 +601,7 @@ impl Cloth {
         let l0 = self.grid.spacing;
         // equivalent linear stiffness of one structural spring: k/l0 (N/m)
         let keff = p.k / l0;
-        let tau = libm::sqrtf(self.m / keff);
+        let tau = f32::sqrt(self.m / keff);
         let hint = match p.solver {
             Solver::MassSpring(m) => format!(
                 "Stability hint: dt = {:.3e} s against √(m/k) = √({:.3e} kg / {:.3e} N/m) = {:.3e} s (m per particle, k = k/l0 of one structural spring); {} needs dt well below √(m/k) (and enough damping ν). Lower dt or k, or raise ν, then reset.",
@@ -836,7 +836,7 @@ impl Cloth {
         for c in 0..self.links.len() {
             let (i, j) = (3 * self.links.i[c] as usize, 3 * self.links.j[c] as usize);
             let (dx, dy, dz) = (x[i] - x[j], x[i + 1] - x[j + 1], x[i + 2] - x[j + 2]);
-            let l = f64::from(libm::sqrtf(dx * dx + dy * dy + dz * dz));
+            let l = f64::from(f32::sqrt(dx * dx + dy * dy + dz * dz));
             let l0 = f64::from(self.links.rest[c]);
             let bend = self.links.kind[c] == LinkKind::Bending as u8;
             let cc = l - l0;

@@ -39,7 +39,7 @@ pub fn project_links(
         let dx = p[a] - p[b];
         let dy = p[a + 1] - p[b + 1];
         let dz = p[a + 2] - p[b + 2];
-        let l = libm::sqrtf(dx * dx + dy * dy + dz * dz);
+        let l = f32::sqrt(dx * dx + dy * dy + dz * dz);
         if l <= 0.0 {
             continue;
         }

@@ -54,6 +54,8 @@ export interface PantinApi {
   /** Demo-specific actions, e.g. pantin.call('sweep') in the integrators chapter. */
   call(name: string, ...args: unknown[]): Promise<unknown>;
   actions(): string[];
+  /** Draw frames or not (benchmarks switch it off); returns the new setting. */
+  rendering(on?: boolean): boolean;
   /** Read back the canvas after the next frame. */
   pixels(): Promise<PixelStats>;
   /** Errors shown in banners since load. */

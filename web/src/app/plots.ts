@@ -131,7 +131,7 @@ export class PlotHost {
       },
       axes: [
         { label: spec.xLabel, size: 36, labelSize: 16, stroke: '#9aa4b2', grid: { stroke: '#2a3140' } },
-        { label: spec.yLabel, size: 56, labelSize: 16, stroke: '#9aa4b2', grid: { stroke: '#2a3140' } },
+        { label: spec.yLabel, size: 72, labelSize: 16, stroke: '#9aa4b2', grid: { stroke: '#2a3140' }, values: spec.logY ? undefined : tickLabels },
       ],
       hooks: {
         draw: [
@@ -188,10 +188,25 @@ function logRange(_u: uPlot, min: number | null, max: number | null): [number, n
   return [lo, hi];
 }
 
+/** Tick labels with as many digits as the tick spacing needs (tiny drifts such as 1e-8 included). */
+function tickLabels(_u: uPlot, splits: number[]): string[] {
+  if (splits.length < 2) return splits.map((v) => String(v));
+  const step = Math.abs(splits[1]! - splits[0]!);
+  const big = Math.max(...splits.map((v) => Math.abs(v)));
+  if (big > 0 && (big < 1e-3 || big >= 1e6)) return splits.map((v) => (v === 0 ? '0' : v.toExponential(Math.max(0, Math.ceil(Math.log10(big / step)) - 1))));
+  const d = Math.max(0, Math.min(12, -Math.floor(Math.log10(step) + 1e-9)));
+  return splits.map((v) => v.toFixed(d));
+}
+
 /** Linear axes: pad a little, and survive empty, constant or non-finite data. */
 function linRange(_u: uPlot, min: number | null, max: number | null): [number, number] {
   if (min == null || max == null || !Number.isFinite(min) || !Number.isFinite(max)) return [-1, 1];
-  if (max - min < 1e-12 * Math.max(1, Math.abs(min))) return [min - 0.5 * Math.max(1e-6, Math.abs(min)), max + 0.5 * Math.max(1e-6, Math.abs(max))];
+  // a (nearly) constant series: show at least ±1e-4 of its value (or ±1e-12 around 0)
+  const minSpan = Math.max(1e-12, 2e-4 * Math.max(Math.abs(min), Math.abs(max)));
+  if (max - min < minSpan) {
+    const mid = (min + max) / 2;
+    return [mid - minSpan / 2, mid + minSpan / 2];
+  }
   const pad = 0.05 * (max - min);
   return [min - pad, max + pad];
 }

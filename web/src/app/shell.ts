@@ -30,6 +30,8 @@ export class DemoPage {
   renderer!: Renderer;
   playing = true;
   speed = 1;
+  /** Draw frames (off during benchmarks, so that a CPU WebGPU such as SwiftShader spends its time on the simulation). */
+  rendering = true;
   private acc = 0;
   private last = 0;
   private raf = 0;
@@ -294,9 +296,11 @@ export class DemoPage {
       }
       this.demo.frame();
       this.plots.flush();
-      this.renderer.beginFrame();
-      this.demo.render();
-      this.renderer.endFrame();
+      if (this.rendering) {
+        this.renderer.beginFrame();
+        this.demo.render();
+        this.renderer.endFrame();
+      }
       this.clock.textContent = `t = ${this.demo.time().toFixed(3)} s`;
       this.perf.textContent = `${t('stepMs')} ${this.stepMsAvg.toFixed(3)} ms`;
     } catch (e) {

@@ -112,8 +112,10 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     for (let k = 0; k < nx * ny; k++) v0 += fields.eta ? fields.eta[k]! : 0;
     v0 *= dx * dx;
     const cam = ctx.renderer.camera;
-    cam.pitch = 0.6;
-    cam.fit([0, 0.5, 0], 0.4 * Math.max(nx, ny) * dx);
+    cam.pitch = 0.75;
+    cam.yaw = 0.5;
+    cam.fit([0, 0.3, 0], 0.62 * Math.max(nx, ny) * dx); // the whole basin in view
+
     void pollStats();
   }
 
