@@ -102,7 +102,9 @@ test('without WebGPU the page says what to do', async ({ page }) => {
 
 test('the built site works from a plain static server and makes no request outside localhost', async ({ page, watch }) => {
   await load(page, './');
-  for (const id of ['integrators', 'collisions']) {
+  const ready = (await page.evaluate(() => window.pantin.demos())).filter((d) => d.status === 'ready').map((d) => d.id);
+  expect(ready.length).toBeGreaterThanOrEqual(2);
+  for (const id of ready) {
     await page.evaluate((id) => window.pantin.open(id), id);
     await page.waitForTimeout(500);
   }
