@@ -27,13 +27,14 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   cam.pitch = 0.5;
   cam.fit([0, 0.9, 1.2], 3.8);
 
+  const laneNames = ctx.lang() === 'fr' ? LANES_FR : LANES; // the page is rebuilt when the language changes
   const hPlot = ctx.addPlot({
     title: { en: 'Height y(t) of the ground lanes; dashed: r²·h', fr: 'Hauteur y(t) des voies au sol ; pointillé : r²·h' },
     xLabel: 't [s]',
     yLabel: 'y [m]',
     mode: 'time',
     window: 2400,
-    series: [...LANES.slice(0, 3).map((l, i) => ({ label: l, color: COLORS[i]! })), { label: 'r²·h', color: '#ffffff', dash: [5, 4] }],
+    series: [...laneNames.slice(0, 3).map((l, i) => ({ label: l, color: COLORS[i]! })), { label: 'r²·h', color: '#ffffff', dash: [5, 4] }],
   });
   const ePlot = ctx.addPlot({
     title: { en: 'Energy E(t) (kinetic + potential + penalty spring)', fr: 'Énergie E(t) (cinétique + potentielle + ressort de pénalité)' },
@@ -41,7 +42,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     yLabel: 'E [J]',
     mode: 'time',
     window: 2400,
-    series: LANES.slice(0, 3).map((l, i) => ({ label: l, color: COLORS[i]! })),
+    series: laneNames.slice(0, 3).map((l, i) => ({ label: l, color: COLORS[i]! })),
   });
   const table = document.createElement('table');
   ctx.info.appendChild(table);

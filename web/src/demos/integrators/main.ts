@@ -7,6 +7,7 @@ import { SweepKernel, sweepGrid } from './sweep';
 const KEYS = ['euler', 'symplectic', 'verlet', 'rk2', 'rk4'] as const;
 const NAMES = ['explicit Euler', 'symplectic Euler', 'Verlet', 'RK2', 'RK4'];
 const SHORT = ['expl. Euler', 'sympl. Euler', 'Verlet', 'RK2', 'RK4'];
+const NAMES_FR = ['Euler explicite', 'Euler symplectique', 'Verlet', 'RK2', 'RK4'];
 const COLORS = ['#ff6b6b', '#5fb3ff', '#5ad17a', '#f5c542', '#c38bff'];
 const RGBA: [number, number, number, number][] = COLORS.map((c) => [
   parseInt(c.slice(1, 3), 16) / 255,
@@ -42,13 +43,16 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     return new core.IntegratorLabJs(systemId(), num('k'), num('m'), num('c'), num('g'), num('l'), num('x0'), num('v0'), num('dt'));
   }
 
+  // plot legends in the page's language (the page is rebuilt when it changes)
+  const names = ctx.lang() === 'fr' ? NAMES_FR : NAMES;
+  const analyticLabel = ctx.lang() === 'fr' ? 'analytique' : 'analytic';
   const xPlot = ctx.addPlot({
     title: { en: 'Position x(t) (θ for the pendulum); dashed: analytic', fr: 'Position x(t) (θ pour le pendule) ; pointillé : analytique' },
     xLabel: 't [s]',
     yLabel: 'x',
     mode: 'time',
     window: 1500,
-    series: [...NAMES.map((n, i) => ({ label: n, color: COLORS[i]! })), { label: 'analytic', color: '#ffffff', dash: [5, 4] }],
+    series: [...names.map((n, i) => ({ label: n, color: COLORS[i]! })), { label: analyticLabel, color: '#ffffff', dash: [5, 4] }],
   });
   const ePlot = ctx.addPlot({
     title: { en: 'Energy E(t)/E0', fr: 'Énergie E(t)/E0' },
@@ -56,14 +60,14 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     yLabel: 'E/E0',
     mode: 'time',
     window: 1500,
-    series: NAMES.map((n, i) => ({ label: n, color: COLORS[i]! })),
+    series: names.map((n, i) => ({ label: n, color: COLORS[i]! })),
   });
   const phase = ctx.addPlot({
     title: { en: 'Phase portrait (x, v)', fr: 'Portrait de phase (x, v)' },
     xLabel: 'x',
     yLabel: 'v',
     mode: 'xy',
-    series: [...NAMES.map((n, i) => ({ label: n, color: COLORS[i]! })), { label: 'analytic', color: '#ffffff', dash: [5, 4] }],
+    series: [...names.map((n, i) => ({ label: n, color: COLORS[i]! })), { label: analyticLabel, color: '#ffffff', dash: [5, 4] }],
   });
   const sweepPlot = ctx.addPlot({
     title: {
@@ -75,7 +79,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     mode: 'static',
     logX: true,
     marker: true,
-    series: NAMES.map((n, i) => ({ label: n, color: COLORS[i]! })),
+    series: names.map((n, i) => ({ label: n, color: COLORS[i]! })),
   });
   const table = document.createElement('table');
   ctx.info.appendChild(table);
