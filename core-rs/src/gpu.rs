@@ -309,18 +309,9 @@ pub struct Bound<'a> {
     pub workgroups: [u32; 3],
 }
 
-/// WGSL of the copy kernel that [`GpuContext::copy_bandwidth`] times.
-const COPY_WGSL: &str = "
-@group(0) @binding(0) var<storage, read> src: array<vec4<f32>>;
-@group(0) @binding(1) var<storage, read_write> dst: array<vec4<f32>>;
-@compute @workgroup_size(256)
-fn copy(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) n: vec3<u32>) {
-    let k = id.y * n.x * 256u + id.x;
-    if (k < arrayLength(&src)) {
-        dst[k] = src[k];
-    }
-}
-";
+/// The copy kernel that [`GpuContext::copy_bandwidth`] times: the same file the browser benchmark
+/// dispatches (and kernels-cl/shallow_water/copy.cl ports).
+const COPY_WGSL: &str = include_str!("../../web/src/demos/shallow_water/copy.wgsl");
 
 impl GpuContext {
     /// Compiles several entry points of one WGSL source against one explicit layout:

@@ -14,20 +14,7 @@ fn context() -> GpuContext {
 
 /// A scenario with the given fields: nx × ny cells of dx, step dt, scheme.
 fn scenario(nx: usize, ny: usize, dx: f32, dt: f32, scheme: u32, f: Fields) -> Scenario {
-    Scenario {
-        nx,
-        ny,
-        dx,
-        dt,
-        scheme,
-        gravity: 9.81,
-        damping: 0.0,
-        auto_dt: false,
-        cfl: 0.5,
-        steps: 0,
-        checkpoints: vec![],
-        fields: f,
-    }
+    Scenario::with_fields(nx, ny, dx, dt, scheme, f)
 }
 
 /// Cell centres (x, y) (m) of cell k.

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from validation import bvh_fk
+from validation.tests.helpers import pantin_cli
 
 ROOT = Path(__file__).resolve().parents[2]
 MALFORMED = "alderson_kick_singleline_TESTONLY.bvh"
@@ -30,12 +31,7 @@ def corpus_dir() -> Path:
     return d
 
 
-def cli() -> Path:
-    exes = [ROOT / "target" / prof / "pantin" for prof in ("release", "debug")]
-    exes = [e for e in exes if e.exists()]
-    if exes:
-        return max(exes, key=lambda e: e.stat().st_mtime)
-    pytest.fail("target/debug/pantin is missing: run `cargo build --bin pantin`", pytrace=False)
+cli = pantin_cli
 
 
 FILES = sorted(p.name for p in (Path(os.environ.get("PANTIN_SHARED", ROOT.parent / "shared")) / "data" / "mocap").glob("*.bvh"))

@@ -11,17 +11,13 @@ import numpy as np
 import pytest
 
 from validation import cloth as ref
+from validation.tests.helpers import pantin_cli
 
 ROOT = Path(__file__).resolve().parents[2]
 TOL = 1e-5
 
 
-def cli() -> Path:
-    exes = [ROOT / "target" / prof / "pantin" for prof in ("release", "debug")]
-    exes = [e for e in exes if e.exists()]
-    if exes:
-        return max(exes, key=lambda e: e.stat().st_mtime)  # the freshest build
-    pytest.fail("target/debug/pantin is missing: run `cargo build --bin pantin`", pytrace=False)
+cli = pantin_cli
 
 
 BASE = {

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from validation import bvh_fk
+from validation.tests.helpers import pantin_cli
 
 ROOT = Path(__file__).resolve().parents[2]
 WHEEL_GLOB = "pybullet-3.2.7-*.whl"
@@ -22,12 +23,7 @@ TOL_M = 1e-3
 SAMPLES = 25
 
 
-def cli() -> Path:
-    exes = [ROOT / "target" / prof / "pantin" for prof in ("release", "debug")]
-    exes = [e for e in exes if e.exists()]
-    if exes:
-        return max(exes, key=lambda e: e.stat().st_mtime)
-    pytest.fail("target/debug/pantin is missing: run `cargo build --bin pantin`", pytrace=False)
+cli = pantin_cli
 
 
 @pytest.fixture(scope="module")

@@ -24,53 +24,19 @@ pub fn collision_default_params() -> Vec<f64> {
 
 #[wasm_bindgen]
 impl CollisionLabJs {
-    /// Parameters in the order of `CollisionParams` (units there). Throws when out of range.
+    /// `params`: the 12 values in the order of `CollisionParams::NAMES` (g, dt, r, k_pen, c_pen,
+    /// friction, h0, mass, radius, wall_x, wall_w, wall_u; units there). Throws when out of range.
     #[wasm_bindgen(constructor)]
-    #[allow(clippy::too_many_arguments)]
-    pub fn new(
-        g: f64,
-        dt: f64,
-        r: f64,
-        k_pen: f64,
-        c_pen: f64,
-        friction: f64,
-        h0: f64,
-        mass: f64,
-        radius: f64,
-        wall_x: f64,
-        wall_w: f64,
-        wall_u: f64,
-    ) -> Result<CollisionLabJs, JsError> {
-        let p = CollisionParams::from_slice(&[
-            g, dt, r, k_pen, c_pen, friction, h0, mass, radius, wall_x, wall_w, wall_u,
-        ])
-        .map_err(js_err)?;
+    pub fn new(params: &[f64]) -> Result<CollisionLabJs, JsError> {
+        let p = CollisionParams::from_slice(params).map_err(js_err)?;
         CollisionLab::new(p)
             .map(|lab| CollisionLabJs { lab })
             .map_err(js_err)
     }
 
-    /// Replaces the parameters (same order as the constructor), keeping the state.
-    #[allow(clippy::too_many_arguments)]
-    pub fn set_params(
-        &mut self,
-        g: f64,
-        dt: f64,
-        r: f64,
-        k_pen: f64,
-        c_pen: f64,
-        friction: f64,
-        h0: f64,
-        mass: f64,
-        radius: f64,
-        wall_x: f64,
-        wall_w: f64,
-        wall_u: f64,
-    ) -> Result<(), JsError> {
-        let p = CollisionParams::from_slice(&[
-            g, dt, r, k_pen, c_pen, friction, h0, mass, radius, wall_x, wall_w, wall_u,
-        ])
-        .map_err(js_err)?;
+    /// Replaces the parameters (same array as the constructor), keeping the state.
+    pub fn set_params(&mut self, params: &[f64]) -> Result<(), JsError> {
+        let p = CollisionParams::from_slice(params).map_err(js_err)?;
         self.lab.set_params(p).map_err(js_err)
     }
 

@@ -183,20 +183,7 @@ pub fn drop_in_pool(n: usize, scheme: u32) -> Scenario {
             f.eta[j * n + i] = 1.0 + 0.1 * (-(x * x + y * y) / 0.3).exp();
         }
     }
-    Scenario {
-        nx: n,
-        ny: n,
-        dx,
-        dt: 0.2 * dx / (9.81_f32 * 1.1).sqrt(),
-        scheme,
-        gravity: 9.81,
-        damping: 0.0,
-        auto_dt: false,
-        cfl: 0.5,
-        steps: 0,
-        checkpoints: vec![],
-        fields: f,
-    }
+    Scenario::with_fields(n, n, dx, 0.2 * dx / (9.81_f32 * 1.1).sqrt(), scheme, f)
 }
 
 fn bench(ctx: &GpuContext, o: &BTreeMap<String, String>) -> R<()> {

@@ -175,6 +175,33 @@ fn count(d: &Value, key: &str, default: Option<u64>, lo: u64) -> Result<u64, Str
 }
 
 impl Scenario {
+    /// A scenario with the given fields: nx × ny cells of dx (m), fixed step dt (s), `scheme`
+    /// (0 course, 1 conservative), and the format's defaults for everything else (a = 9.81,
+    /// no damping, no auto dt, C = 0.5, no steps or checkpoints).
+    pub fn with_fields(
+        nx: usize,
+        ny: usize,
+        dx: f32,
+        dt: f32,
+        scheme: u32,
+        fields: Fields,
+    ) -> Scenario {
+        Scenario {
+            nx,
+            ny,
+            dx,
+            dt,
+            scheme,
+            gravity: 9.81,
+            damping: 0.0,
+            auto_dt: false,
+            cfl: 0.5,
+            steps: 0,
+            checkpoints: vec![],
+            fields,
+        }
+    }
+
     /// Reads a scenario JSON file and its `.npy` fields.
     pub fn load(path: &Path) -> Result<Scenario, String> {
         let text = std::fs::read_to_string(path)

@@ -2,7 +2,6 @@
 import type { Lang, Text } from './types';
 
 let current: Lang = 'en';
-const listeners: ((l: Lang) => void)[] = [];
 
 export function lang(): Lang {
   return current;
@@ -17,11 +16,6 @@ export function setLang(l: Lang): void {
   } catch {
     /* storage may be disabled: the URL still carries the language */
   }
-  for (const f of listeners) f(l);
-}
-
-export function onLang(f: (l: Lang) => void): void {
-  listeners.push(f);
 }
 
 export function initialLang(q: URLSearchParams): Lang {

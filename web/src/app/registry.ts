@@ -25,7 +25,3 @@ export async function loadDemo(id: string): Promise<DemoModule | null> {
   const f = mains[key];
   return f ? f() : null;
 }
-
-export function hasMain(id: string): boolean {
-  return `../demos/${id}/main.ts` in mains;
-}

@@ -4,7 +4,7 @@
 import type { Gpu } from '../gpu';
 import { Renderer } from '../gpu';
 import { renderMath } from './formulas';
-import { lang, onLang, t, tr } from './i18n';
+import { lang, t, tr } from './i18n';
 import { ParamPanel } from './panel';
 import { coerce, toQuery } from './params';
 import { PlotHost } from './plots';
@@ -149,9 +149,6 @@ export class DemoPage {
     this.updatePlayButton();
     this.last = performance.now();
     this.raf = requestAnimationFrame((now) => this.loop(now));
-    onLang(() => {
-      /* the page is rebuilt by the router on language change */
-    });
   }
 
   private onKey(e: KeyboardEvent): void {

@@ -18,9 +18,10 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   const core = await loadCore();
   const P = ctx.params;
   const num = (k: string) => Number(P[k]);
+  // in the order of the core's CollisionParams::NAMES
   const args = () =>
-    [num('g'), num('dt'), num('r'), num('k_pen'), num('c_pen'), num('friction'), num('h0'), num('mass'), RADIUS, WALL_X, num('wall_w'), num('wall_u')] as const;
-  let lab = new core.CollisionLabJs(...args());
+    Float64Array.of(num('g'), num('dt'), num('r'), num('k_pen'), num('c_pen'), num('friction'), num('h0'), num('mass'), RADIUS, WALL_X, num('wall_w'), num('wall_u'));
+  let lab = new core.CollisionLabJs(args());
   const cam = ctx.renderer.camera;
   // from above the ground lanes, so the wall lanes (z = 2, 3) do not hide them
   cam.yaw = -0.35;
@@ -208,7 +209,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     },
     reset() {
       lab.free();
-      lab = new core.CollisionLabJs(...args());
+      lab = new core.CollisionLabJs(args());
       clearTrails();
       apexes = [[], [], []];
       record();
@@ -217,7 +218,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     paramChanged(key) {
       const spec = key === 'h0' || key === 'wall_u';
       if (spec) inst.reset();
-      else if (key !== 'trails') lab.set_params(...args());
+      else if (key !== 'trails') lab.set_params(args());
       readouts();
     },
     frame() {

@@ -85,7 +85,9 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   ctx.info.appendChild(table);
 
   let trail: [number[], number[]][] = [];
+  let trailChanged = true; // the phase plot is re-sent only when its trails grew
   const resetTrails = () => {
+    trailChanged = true;
     trail = Array.from({ length: M + 1 }, () => [[], []] as [number[], number[]]);
     xPlot.clear();
     ePlot.clear();
@@ -181,9 +183,17 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     return Math.abs(x) >= 10 || (x !== 0 && Math.abs(x) < 1e-4) ? `${(100 * x).toExponential(1)} %` : `${(100 * x).toPrecision(3)} %`;
   }
 
+  // The analytic (or reference) state at the lab's time: asked for by record(), render() and
+  // the readouts in the same frame, computed once per (lab, t). The RK4 reference restarts from
+  // t = 0 on every call, so this matters.
+  let truthAt: { lab: typeof lab; t: number; dt: number; xv: number[] } | null = null;
   function truth(): number[] {
+    const t = lab.t();
+    if (truthAt && truthAt.lab === lab && truthAt.t === t && truthAt.dt === num('dt')) return truthAt.xv;
     const a = lab.analytic();
-    return a.length ? Array.from(a) : Array.from(lab.reference(num('dt') / 64));
+    const xv = a.length ? Array.from(a) : Array.from(lab.reference(num('dt') / 64));
+    truthAt = { lab, t, dt: num('dt'), xv };
+    return xv;
   }
 
   function record() {
@@ -202,6 +212,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         tl[1].shift();
       }
     }
+    trailChanged = true;
     const ta = trail[M]!;
     ta[0].push(tr_[0] ?? NaN);
     ta[1].push(tr_[1] ?? NaN);
@@ -260,7 +271,10 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     },
     frame() {
       if (++frames % 10 === 0) readouts();
-      phase.set(trail.map(([a, b]) => [a.slice(), b.slice()] as [number[], number[]]));
+      if (trailChanged) {
+        phase.set(trail.map(([a, b]) => [a.slice(), b.slice()] as [number[], number[]]));
+        trailChanged = false;
+      }
     },
     render() {
       const r = ctx.renderer;
