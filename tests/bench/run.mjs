@@ -29,7 +29,7 @@ sh('cargo', ['build', '--release', '--bin', 'pantin']);
 sh('node', ['scripts/build.mjs']);
 
 // 2. serve dist/ and start Chromium
-const port = 4391;
+const port = Number(process.env.PANTIN_BENCH_PORT ?? 4391);
 const server = spawn('python3', ['-m', 'http.server', String(port), '--bind', '127.0.0.1', '--directory', 'dist'], {
   cwd: REPO_ROOT,
   stdio: 'ignore',
