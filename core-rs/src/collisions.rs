@@ -862,6 +862,30 @@ impl CollisionLab {
         Ok(())
     }
 
+    /// Holds the particle of ground lane `lane` (0, 1 or 2) at `p` (y clamped to ≥ 0), at rest,
+    /// as the mouse does while it drags it. Only that lane changes: its arc restarts from the
+    /// new height and its broken flag and energy scale are renewed; the other lanes, the time
+    /// and the tunnel counts are untouched.
+    pub fn hold(&mut self, lane: usize, p: [f64; 3]) -> Result<(), String> {
+        if lane >= 3 {
+            return Err(format!(
+                "hold: lane must be 0, 1 or 2 (the ground lanes), got {lane}"
+            ));
+        }
+        if let Some(c) = p.iter().position(|x| !x.is_finite()) {
+            return Err(format!("hold: coordinate {c} is not finite ({})", p[c]));
+        }
+        let q = &mut self.particles[lane];
+        q.p = [p[0], p[1].max(0.0), p[2]];
+        q.v = [0.0; 3];
+        self.arc_max[lane] = q.p[1];
+        self.last_arc_max[lane] = None;
+        self.broken[lane] = None;
+        let scale = self.params.mass * self.params.g * self.params.h0;
+        self.e_ref[lane] = self.particle_energy(lane, &self.particles[lane]).max(scale);
+        Ok(())
+    }
+
     /// The particle of `lane`, or `None` for a lane ≥ 5.
     pub fn particle(&self, lane: usize) -> Option<&Particle> {
         self.particles.get(lane)

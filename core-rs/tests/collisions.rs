@@ -459,3 +459,48 @@ fn same_inputs_give_the_same_trace_hash() {
     assert_ne!(a, run(0.70000001).0);
     assert_eq!(LANES, 5);
 }
+
+#[test]
+fn hold_moves_one_lane_only_and_restarts_its_arc() {
+    let mut lab = CollisionLab::new(CollisionParams::default()).unwrap();
+    lab.step(400);
+    let before = lab.state();
+    lab.hold(PROJECTION, [0.5, 3.0, before[3 * PROJECTION + 2]])
+        .unwrap();
+    let after = lab.state();
+    for (i, (a, b)) in before.iter().zip(&after).enumerate() {
+        let lane_p = (3 * PROJECTION..3 * PROJECTION + 3).contains(&i);
+        let lane_v = (15 + 3 * PROJECTION..15 + 3 * PROJECTION + 3).contains(&i);
+        let energy = i == 30 + PROJECTION;
+        if !(lane_p || lane_v || energy) {
+            assert_eq!(
+                a, b,
+                "entry {i} changed though only lane {PROJECTION} is held"
+            );
+        }
+    }
+    assert_eq!(after[3 * PROJECTION + 1], 3.0);
+    assert_eq!(
+        &after[15 + 3 * PROJECTION..15 + 3 * PROJECTION + 3],
+        &[0.0; 3]
+    );
+    assert_eq!(
+        lab.max_rebound(PROJECTION),
+        Some(3.0),
+        "the arc restarts at the held height"
+    );
+    assert_eq!(lab.last_rebound(PROJECTION), None);
+    // below ground is clamped; bad lanes and non-finite points are refused, changing nothing
+    lab.hold(TOI, [0.0, -1.0, 0.0]).unwrap();
+    assert_eq!(lab.particle(TOI).unwrap().p[1], 0.0);
+    let s = lab.state();
+    assert!(lab
+        .hold(DISCRETE, [0.0; 3])
+        .unwrap_err()
+        .contains("ground lanes"));
+    assert!(lab
+        .hold(PENALTY, [f64::NAN, 1.0, 0.0])
+        .unwrap_err()
+        .contains("not finite"));
+    assert_eq!(lab.state(), s);
+}

@@ -66,6 +66,11 @@ impl CollisionLabJs {
         self.lab.set_state(s).map_err(js_err)
     }
 
+    /// Holds ground lane `lane` at (x, y, z), at rest (the mouse drag); other lanes untouched.
+    pub fn hold(&mut self, lane: usize, x: f64, y: f64, z: f64) -> Result<(), JsError> {
+        self.lab.hold(lane, [x, y, z]).map_err(js_err)
+    }
+
     /// Tunnelling events of the discrete lane.
     pub fn tunnel_count_discrete(&self) -> f64 {
         self.lab.tunnel_count_discrete() as f64

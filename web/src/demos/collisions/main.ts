@@ -130,14 +130,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   // where it is released: the next rebounds follow h_{n+1} = r² h_n from the new height.
   let held: { lane: number; p: [number, number, number] } | null = null;
   function applyHold() {
-    if (!held) return;
-    const s = lab.state();
-    const i = held.lane;
-    s[3 * i] = held.p[0];
-    s[3 * i + 1] = Math.max(0, held.p[1]);
-    s[3 * i + 2] = held.p[2];
-    for (let c = 0; c < 3; c++) s[3 * N + 3 * i + c] = 0;
-    lab.set_state(s);
+    if (held) lab.hold(held.lane, held.p[0], held.p[1], held.p[2]);
   }
   function grab(lane: number, p: [number, number, number]) {
     held = { lane, p };
@@ -146,8 +139,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   function release() {
     if (!held) return;
     applyHold();
+    apexes[held.lane] = []; // hold() restarted this lane's arc only
     held = null;
-    apexes = [[], [], []]; // set_state restarted every lane's arc
   }
   const canvas = ctx.canvas;
   const onDown = (e: PointerEvent) => {
