@@ -11,6 +11,7 @@
 //! `dt` the time step (s), `ω` the natural angular frequency (rad/s).
 
 use crate::hash::Fnv64;
+use std::cell::Cell;
 
 /// π, to the last bit of `f64`.
 const PI: f64 = core::f64::consts::PI;
@@ -514,9 +515,20 @@ pub fn reference(
     t: f64,
     dt_ref: f64,
 ) -> Result<(f64, f64), String> {
-    if !(t.is_finite() && t >= 0.0) {
+    reference_from(system, (0.0, x0, v0), t, dt_ref)
+}
+
+/// [`reference()`] continued from a known state: RK4 from (x, v) at time t_from to t ≥ t_from,
+/// in ⌈(t − t_from)/dt_ref⌉ equal steps. Same errors as [`reference()`].
+pub fn reference_from(
+    system: &System,
+    (t_from, x, v): (f64, f64, f64),
+    t: f64,
+    dt_ref: f64,
+) -> Result<(f64, f64), String> {
+    if !(t.is_finite() && t >= t_from) {
         return Err(format!(
-            "reference: t must be a finite number >= 0, got {t}"
+            "reference: t must be a finite number >= {t_from}, got {t}"
         ));
     }
     if !(dt_ref.is_finite() && dt_ref > 0.0) {
@@ -524,17 +536,17 @@ pub fn reference(
             "reference: dt_ref must be a finite number > 0, got {dt_ref}"
         ));
     }
-    let n = libm::ceil(t / dt_ref);
+    let n = libm::ceil((t - t_from) / dt_ref);
     if n > REFERENCE_MAX_STEPS {
         return Err(format!(
-            "reference: t/dt_ref = {n} steps is more than the limit of {REFERENCE_MAX_STEPS}"
+            "reference: (t - t0)/dt_ref = {n} steps is more than the limit of {REFERENCE_MAX_STEPS}"
         ));
     }
     if n == 0.0 {
-        return Ok((x0, v0));
+        return Ok((x, v));
     }
-    let h = t / n;
-    let mut o = Oscillator::new(system, x0, v0, h);
+    let h = (t - t_from) / n;
+    let mut o = Oscillator::new(system, x, v, h);
     for _ in 0..(n as u64) {
         step(Method::Rk4, system, &mut o, h);
     }
@@ -565,6 +577,8 @@ pub struct IntegratorLab {
     broken: [Option<(f64, u64)>; Method::COUNT],
     max_drift: [f64; Method::COUNT],
     hash: Fnv64,
+    /// The last reference computed by [`IntegratorLab::reference_now`]: (dt_ref, t, x, v).
+    reference_cache: Cell<Option<(f64, f64, f64, f64)>>,
 }
 
 fn check_finite(name: &str, x: f64) -> Result<(), String> {
@@ -607,6 +621,7 @@ impl IntegratorLab {
             broken: [None; Method::COUNT],
             max_drift: [0.0; Method::COUNT],
             hash: Fnv64::new(),
+            reference_cache: Cell::new(None),
         })
     }
 
@@ -781,8 +796,18 @@ impl IntegratorLab {
         analytic(&self.system, self.x0, self.v0, self.t)
     }
     /// RK4 reference from (x0, v0) at the lab's time t with step ≤ `dt_ref` (see [`reference()`]).
+    /// It continues from the last reference it computed when that one is not later than t and
+    /// used the same `dt_ref`, so calling it once per frame costs O(steps since the last call),
+    /// not O(t); the step partition then differs from a single [`reference()`] call only at
+    /// the level of RK4's error at `dt_ref`.
     pub fn reference_now(&self, dt_ref: f64) -> Result<(f64, f64), String> {
-        reference(&self.system, self.x0, self.v0, self.t, dt_ref)
+        let from = match self.reference_cache.get() {
+            Some((d, t, x, v)) if d == dt_ref && t <= self.t => (t, x, v),
+            _ => (0.0, self.x0, self.v0),
+        };
+        let (x, v) = reference_from(&self.system, from, self.t, dt_ref)?;
+        self.reference_cache.set(Some((dt_ref, self.t, x, v)));
+        Ok((x, v))
     }
     /// Stability limit of `method` on this system (see [`stability_limit`]).
     pub fn stability_limit(&self, method: Method) -> Option<f64> {

@@ -549,3 +549,31 @@ fn set_dt_restarts_verlet_consistently() {
     let (xa, _) = lab.analytic_now().unwrap();
     assert!((lab.oscillator(Method::Verlet).x - xa).abs() < 1e-3);
 }
+
+#[test]
+fn lab_reference_continues_incrementally_and_matches_a_fresh_one() {
+    let s = System::Pendulum {
+        g: 9.81,
+        l: 1.0,
+        m: 1.0,
+        c: 0.3,
+    };
+    let dt = 0.01;
+    let mut lab = IntegratorLab::new(s, 3.0, 0.0, dt).unwrap();
+    for _ in 0..300 {
+        lab.step(1);
+        lab.reference_now(dt / 64.0).unwrap(); // once per frame, as the page does
+    }
+    let inc = lab.reference_now(dt / 64.0).unwrap();
+    let fresh = reference(&s, 3.0, 0.0, lab.t(), dt / 64.0).unwrap();
+    assert!(
+        (inc.0 - fresh.0).abs() < 1e-11 && (inc.1 - fresh.1).abs() < 1e-10,
+        "{inc:?} vs {fresh:?}"
+    );
+    // going back in time (reset) or changing dt_ref restarts from t = 0
+    lab.reset();
+    assert_eq!(lab.reference_now(dt / 64.0).unwrap(), (3.0, 0.0));
+    lab.step(10);
+    let a = lab.reference_now(dt / 32.0).unwrap();
+    assert_eq!(a, reference(&s, 3.0, 0.0, lab.t(), dt / 32.0).unwrap());
+}
