@@ -10,8 +10,12 @@ not from the Rust code:
 
 Grid conventions (documented in core-rs/src/cloth/mesh.rs and the README): particle
 (r, c) has index r·nx + c, starts at ((c − (nx−1)/2) s, height, (r − (ny−1)/2) s) with
-s = size/(max(nx, ny) − 1); links are structural rows, structural columns, shear (both
-diagonals per cell), bending rows, bending columns. Everything here is float64.
+s = size/(max(nx, ny) − 1). The Gauss–Seidel sweeps visit the links in twelve colours (no two
+links of a colour share a particle), each listed row-major: structural along rows with c even,
+then c odd; structural along columns with r even, then r odd; shear (r, c)–(r+1, c+1) with r
+even, then odd; shear (r, c+1)–(r+1, c) with r even, then odd; bending along rows with
+c mod 4 in {0, 1}, then {2, 3}; bending along columns with r mod 4 in {0, 1}, then {2, 3}.
+The sweeps below go through them one link at a time. Everything here is float64.
 """
 
 from __future__ import annotations
@@ -21,19 +25,30 @@ import numpy as np
 STRUCTURAL, SHEAR, BENDING = 0, 1, 2
 
 
-def build_links(nx: int, ny: int, size: float):
-    """(i, j, rest, kind) arrays of every link, in the solver order."""
+def build_colours(nx: int, ny: int, size: float):
+    """The twelve colours (see above), each a list of links (i, j, rest, kind); empty ones dropped."""
     s = size / (max(nx, ny) - 1)
     idx = lambda r, c: r * nx + c  # noqa: E731
-    out = []
-    out += [(idx(r, c), idx(r, c + 1), s, STRUCTURAL) for r in range(ny) for c in range(nx - 1)]
-    out += [(idx(r, c), idx(r + 1, c), s, STRUCTURAL) for r in range(ny - 1) for c in range(nx)]
-    for r in range(ny - 1):
-        for c in range(nx - 1):
-            out.append((idx(r, c), idx(r + 1, c + 1), s * np.sqrt(2.0), SHEAR))
-            out.append((idx(r, c + 1), idx(r + 1, c), s * np.sqrt(2.0), SHEAR))
-    out += [(idx(r, c), idx(r, c + 2), 2 * s, BENDING) for r in range(ny) for c in range(nx - 2)]
-    out += [(idx(r, c), idx(r + 2, c), 2 * s, BENDING) for r in range(ny - 2) for c in range(nx)]
+    d = s * np.sqrt(2.0)
+    cols = []
+    for par in (0, 1):  # structural along rows, by the parity of c
+        cols.append([(idx(r, c), idx(r, c + 1), s, STRUCTURAL) for r in range(ny) for c in range(nx - 1) if c % 2 == par])
+    for par in (0, 1):  # structural along columns, by the parity of r
+        cols.append([(idx(r, c), idx(r + 1, c), s, STRUCTURAL) for r in range(ny - 1) if r % 2 == par for c in range(nx)])
+    for par in (0, 1):  # shear "\"
+        cols.append([(idx(r, c), idx(r + 1, c + 1), d, SHEAR) for r in range(ny - 1) if r % 2 == par for c in range(nx - 1)])
+    for par in (0, 1):  # shear "/"
+        cols.append([(idx(r, c + 1), idx(r + 1, c), d, SHEAR) for r in range(ny - 1) if r % 2 == par for c in range(nx - 1)])
+    for q in ((0, 1), (2, 3)):  # bending along rows, by c mod 4
+        cols.append([(idx(r, c), idx(r, c + 2), 2 * s, BENDING) for r in range(ny) for c in range(nx - 2) if c % 4 in q])
+    for q in ((0, 1), (2, 3)):  # bending along columns, by r mod 4
+        cols.append([(idx(r, c), idx(r + 2, c), 2 * s, BENDING) for r in range(ny - 2) if r % 4 in q for c in range(nx)])
+    return [c for c in cols if c]
+
+
+def build_links(nx: int, ny: int, size: float):
+    """(i, j, rest, kind) arrays of every link, in the solver order (the colours, one after the other)."""
+    out = [link for col in build_colours(nx, ny, size) for link in col]
     i, j, rest, kind = (np.array(a) for a in zip(*out))
     return i.astype(int), j.astype(int), rest.astype(float), kind.astype(int)
 

@@ -2,9 +2,10 @@
 //! Cloth chapter: PBD/XPBD properties from the papers, the mass-spring stability limit,
 //! collisions, determinism and bad input.
 
+use pantin_core::cloth::sweep::{sweep, to_flat, to_soa, Pbd, Xpbd};
 use pantin_core::cloth::{
     correct_stiffness, pbd_project_links, project_distance, xpbd_project_links, Cloth, ClothParams,
-    Grid, LinkKind, Links, Pin, Solver,
+    Colour, Grid, LinkKind, Links, Pin, Soa, Solver,
 };
 use pantin_core::integrators::Method;
 
@@ -447,4 +448,79 @@ fn bad_input_is_clamped_or_refused() {
         Some(Solver::MassSpring(Method::Rk2))
     );
     assert_eq!(Solver::from_name("xpbd").map(|s| s.code()), Some(6));
+}
+
+/// The fast colour sweep (vectorised runs) gives the same bits as the link-by-link sweep in
+/// link order, for PBD and XPBD, with pinned particles, coincident particles, a skipped kind,
+/// and the first sweep of a substep (λ taken as 0 without reading it).
+#[test]
+fn fast_sweep_equals_the_link_by_link_sweep_bit_for_bit() {
+    let mut rng = Lcg(11);
+    for (nx, ny) in [(2, 2), (3, 7), (7, 3), (9, 9), (13, 6), (32, 17)] {
+        let grid = Grid::new(nx, ny, 1.0).unwrap();
+        let colours = Colour::build(&grid);
+        let links = Links::build(&grid);
+        assert_eq!(links, Links::from_colours(&colours));
+        let n = grid.len();
+        let mut p0 = grid.rest_positions(1.0);
+        for a in p0.iter_mut() {
+            *a += 0.2 * grid.spacing * rng.next();
+        }
+        // two coincident particles (nothing may move there)
+        p0.copy_within(0..3, 3);
+        let w: Vec<f32> = (0..n)
+            .map(|i| if i % 5 == 0 { 0.0 } else { 2.0 + rng.next() })
+            .collect();
+        let lam0: Vec<f32> = (0..links.len()).map(|_| 1e-3 * rng.next()).collect();
+        for first in [false, true] {
+            for case in 0..4 {
+                let mut flat = p0.clone();
+                let mut soa: Soa = Default::default();
+                to_soa(&flat, &mut soa);
+                let mut lam_slow = if first {
+                    vec![0.0; links.len()]
+                } else {
+                    lam0.clone()
+                };
+                let mut lam_fast = lam0.clone();
+                for it in 0..3 {
+                    // the first sweep of a substep takes λ = 0; later ones read it
+                    let first = first && it == 0;
+                    match case {
+                        0 | 1 => {
+                            let at = if case == 0 { 0.0 } else { 40.0 };
+                            let ats = [Some(at), Some(at), (case == 1).then_some(3.0 * at)];
+                            xpbd_project_links(&links, ats, &mut flat, &w, &mut lam_slow, None);
+                            sweep(
+                                &colours,
+                                ats.map(|a| a.map(Xpbd)),
+                                &mut soa,
+                                &w,
+                                &mut lam_fast,
+                                first,
+                            );
+                        }
+                        _ => {
+                            let k = [0.7, 0.7, if case == 2 { 0.0 } else { 0.3 }];
+                            pbd_project_links(&links, k, &mut flat, &w, None);
+                            let rule = k.map(|k| (k != 0.0).then_some(Pbd(k)));
+                            sweep(&colours, rule, &mut soa, &w, &mut lam_fast, first);
+                        }
+                    }
+                }
+                let mut back = vec![0.0; 3 * n];
+                to_flat(&soa, &mut back);
+                let bits = |v: &[f32]| v.iter().map(|a| a.to_bits()).collect::<Vec<_>>();
+                assert_eq!(
+                    bits(&back),
+                    bits(&flat),
+                    "{nx}×{ny}, case {case}, first {first}"
+                );
+                if case < 2 {
+                    assert_eq!(bits(&lam_fast), bits(&lam_slow), "λ {nx}×{ny} case {case}");
+                }
+                assert!(back.iter().zip(&p0).any(|(a, b)| a != b), "nothing moved");
+            }
+        }
+    }
 }

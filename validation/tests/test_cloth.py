@@ -65,6 +65,21 @@ def test_links_match_the_documented_order(tmp_path):
     np.testing.assert_allclose(got["links"]["rest"], rest, rtol=1e-6)
 
 
+@pytest.mark.parametrize("nx,ny", [(7, 5), (2, 9), (12, 12)])
+def test_colours_are_independent_and_cover_every_link(nx, ny):
+    """No two links of one colour share a particle, so the order inside a colour cannot matter;
+    together the colours hold every structural, shear and bending link once."""
+    cols = ref.build_colours(nx, ny, 1.0)
+    for col in cols:
+        ends = [p for (i, j, _, _) in col for p in (i, j)]
+        assert len(ends) == len(set(ends))
+    links = {(i, j) for col in cols for (i, j, _, _) in col}
+    assert len(links) == sum(len(c) for c in cols)
+    want = (ny * (nx - 1) + (ny - 1) * nx + 2 * (nx - 1) * (ny - 1)
+            + ny * max(0, nx - 2) + max(0, ny - 2) * nx)
+    assert len(links) == want
+
+
 def test_spring_forces_match_slide_8(tmp_path, report):
     x, v = state(2)
     got = run_cli(tmp_path, "pbd", x, v)

@@ -9,6 +9,7 @@
 //!   (Müller et al. 2007, §3.4) and friction and restitution in `velocityUpdate`.
 
 use super::params::ClothParams;
+use super::sweep::Points;
 
 /// The active obstacles, copied from the parameters.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -174,30 +175,35 @@ pub fn generate_contacts(
 
 /// Projects one collision constraint C(p) = (p − q)·n ≥ 0 with stiffness 1: if C < 0,
 /// p ← p − C n.
-pub fn project_contact(c: &Contact, p: &mut [f32]) {
-    let i = 3 * c.i as usize;
+pub fn project_contact<P: Points + ?Sized>(c: &Contact, p: &mut P) {
+    let i = c.i as usize;
+    let q = p.get(i);
     // C(p) = (p − q)·n
-    let cv = (p[i] - c.q[0]) * c.n[0] + (p[i + 1] - c.q[1]) * c.n[1] + (p[i + 2] - c.q[2]) * c.n[2];
+    let cv = (q[0] - c.q[0]) * c.n[0] + (q[1] - c.q[1]) * c.n[1] + (q[2] - c.q[2]) * c.n[2];
     if cv < 0.0 {
         // Δp = −C n
-        p[i] -= cv * c.n[0];
-        p[i + 1] -= cv * c.n[1];
-        p[i + 2] -= cv * c.n[2];
+        p.set(
+            i,
+            [q[0] - cv * c.n[0], q[1] - cv * c.n[1], q[2] - cv * c.n[2]],
+        );
     }
 }
 
 /// Algorithm 1, line 11 — velocityUpdate for a colliding particle: the velocity is damped
 /// along the surface, v_t ← (1 − μ) v_t, and its normal part becomes −r·v_n(before) when the
 /// particle was approaching (restitution r), else it is kept.
-pub fn velocity_update(c: &Contact, r: f32, mu: f32, v: &mut [f32]) {
-    let i = 3 * c.i as usize;
+pub fn velocity_update<P: Points + ?Sized>(c: &Contact, r: f32, mu: f32, v: &mut P) {
+    let i = c.i as usize;
     let n = c.n;
-    let vn = v[i] * n[0] + v[i + 1] * n[1] + v[i + 2] * n[2];
+    let vi = v.get(i);
+    let vn = vi[0] * n[0] + vi[1] * n[1] + vi[2] * n[2];
     // v_n' = −r v_n(before) when approaching, else unchanged
     let vn_new = if c.vn < 0.0 { -r * c.vn } else { vn };
+    let mut out = [0.0f32; 3];
     for a in 0..3 {
         // v = (1 − μ) v_t + v_n' n
-        let vt = v[i + a] - vn * n[a];
-        v[i + a] = (1.0 - mu) * vt + vn_new * n[a];
+        let vt = vi[a] - vn * n[a];
+        out[a] = (1.0 - mu) * vt + vn_new * n[a];
     }
+    v.set(i, out);
 }

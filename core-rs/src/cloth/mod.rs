@@ -3,8 +3,9 @@
 //! 2007, Algorithm 1) or under XPBD (Macklin et al. 2016), with ground, sphere and capsule
 //! collisions, self-collision through a spatial hash, and explosion detection.
 //!
-//! State is `f32`, structure of arrays: positions and velocities are flat `xyz` vectors
-//! (`x[3 i..3 i + 3]` is particle i). Everything is deterministic (no `mul_add`, only
+//! State is `f32`: positions and velocities are flat `xyz` vectors (`x[3 i..3 i + 3]` is
+//! particle i); the position-based solvers work on three arrays x, y, z during a step
+//! ([`sweep::Soa`]) and sweep the links colour by colour in vectorisable loops. Everything is deterministic (no `mul_add`, only
 //! `libm` transcendental functions), so the WASM build and the native CLI compute the same bits
 //! ([`Cloth::trace_hash`]).
 
@@ -18,6 +19,7 @@ mod mesh;
 mod params;
 mod pbd;
 mod sim;
+pub mod sweep;
 mod xpbd;
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -29,10 +31,11 @@ pub use collide::{
 pub use hash_grid::HashGrid;
 pub use integrate::{step_ode, OdeScratch};
 pub use mass_spring::spring_forces;
-pub use mesh::{Grid, LinkKind, Links, Pin, GRID_MAX, GRID_MIN};
+pub use mesh::{Colour, Grid, LinkKind, Links, Pattern, Pin, Run, GRID_MAX, GRID_MIN};
 pub use params::{ClothParams, Solver, PARAM_NAMES};
 pub use pbd::{
     correct_stiffness, damp_velocities, project_distance, project_links as pbd_project_links,
 };
 pub use sim::{Cloth, DebugProjection, STRETCH_LIMIT};
+pub use sweep::{Points, Soa};
 pub use xpbd::project_links as xpbd_project_links;

@@ -3,6 +3,7 @@
 //! The step itself (lines 1–12) is [`super::Cloth::step`]'s PBD branch, which calls these.
 
 use super::mesh::Links;
+use super::sweep::{pbd_pair, Points};
 
 /// The iteration-count correction of §3.3: with k' = 1 − (1 − k)^(1/ns), ns projections leave
 /// the error (1 − k'^)^ns = (1 − k)·e0 of one projection at stiffness k, so the material
@@ -15,44 +16,37 @@ pub fn correct_stiffness(k: f32, ns: u32, correct: bool) -> f32 {
     1.0 - libm::powf(1.0 - k, 1.0 / ns as f32)
 }
 
-/// Projects the distance constraint C(p1, p2) = |p1 − p2| − d with stiffness k (§3.3, Eq. 10–11):
+/// Projects the distance constraint C(p1, p2) = |p1 − p2| − d with stiffness k (§3.3, Eq. 10–11,
+/// [`pbd_pair`]):
 ///
 /// Δp1 = −k w1/(w1 + w2) (|p1 − p2| − d) (p1 − p2)/|p1 − p2|,
 /// Δp2 = +k w2/(w1 + w2) (|p1 − p2| − d) (p1 − p2)/|p1 − p2|.
 ///
-/// `p` is the flat xyz array of predicted positions, `w` the inverse masses. Returns C before
-/// the projection (m); nothing moves when w1 + w2 = 0 or the particles coincide.
-pub fn project_distance(p: &mut [f32], w: &[f32], i: usize, j: usize, d: f32, k: f32) -> f32 {
-    let (w1, w2) = (w[i], w[j]);
-    let (a, b) = (3 * i, 3 * j);
-    // p1 − p2
-    let dx = p[a] - p[b];
-    let dy = p[a + 1] - p[b + 1];
-    let dz = p[a + 2] - p[b + 2];
-    let l = f32::sqrt(dx * dx + dy * dy + dz * dz);
-    let c = l - d;
-    let ws = w1 + w2;
-    if ws == 0.0 || l <= 0.0 {
-        return c;
-    }
-    // s = k (|p1 − p2| − d) / ((w1 + w2) |p1 − p2|)
-    let s = k * c / (ws * l);
-    p[a] -= w1 * s * dx;
-    p[a + 1] -= w1 * s * dy;
-    p[a + 2] -= w1 * s * dz;
-    p[b] += w2 * s * dx;
-    p[b + 1] += w2 * s * dy;
-    p[b + 2] += w2 * s * dz;
+/// `p` holds the predicted positions (flat xyz or [`super::sweep::Soa`]), `w` the inverse
+/// masses. Returns C before the projection (m); nothing moves when w1 + w2 = 0 or the particles
+/// coincide.
+pub fn project_distance<P: Points + ?Sized>(
+    p: &mut P,
+    w: &[f32],
+    i: usize,
+    j: usize,
+    d: f32,
+    k: f32,
+) -> f32 {
+    let (a, b, c) = pbd_pair(p.get(i), p.get(j), w[i], w[j], d, k);
+    p.set(i, a);
+    p.set(j, b);
     c
 }
 
-/// One Gauss–Seidel sweep (Algorithm 1, line 8) over every link, with stiffness `k[kind]`
-/// (already corrected for ns). Links whose stiffness is 0 are skipped. When `dp` is given it
-/// receives |Δp1| + |Δp2| of each link (the debug view).
-pub fn project_links(
+/// One Gauss–Seidel sweep (Algorithm 1, line 8) over every link in link order, one at a time,
+/// with stiffness `k[kind]` (already corrected for ns). Links whose stiffness is 0 are skipped.
+/// When `dp` is given it receives |Δp1| + |Δp2| of each link (the debug view). On a grid's
+/// links this gives the same bits as the fast sweep [`super::sweep::sweep`].
+pub fn project_links<P: Points + ?Sized>(
     links: &Links,
     k: [f32; 3],
-    p: &mut [f32],
+    p: &mut P,
     w: &[f32],
     mut dp: Option<&mut [f32]>,
 ) {
@@ -62,30 +56,21 @@ pub fn project_links(
             continue;
         }
         let (i, j) = (links.i[c] as usize, links.j[c] as usize);
-        let before = dp.as_ref().map(|_| {
-            [
-                p[3 * i],
-                p[3 * i + 1],
-                p[3 * i + 2],
-                p[3 * j],
-                p[3 * j + 1],
-                p[3 * j + 2],
-            ]
-        });
+        let before = (p.get(i), p.get(j));
         project_distance(p, w, i, j, links.rest[c], kc);
-        if let (Some(out), Some(b)) = (dp.as_deref_mut(), before) {
-            out[c] = moved(p, i, j, &b);
+        if let Some(out) = dp.as_deref_mut() {
+            out[c] = moved(p, i, j, before);
         }
     }
 }
 
 /// |Δp1| + |Δp2| (m) of one projection, from the positions `b` before it.
-pub(crate) fn moved(p: &[f32], i: usize, j: usize, b: &[f32; 6]) -> f32 {
-    let d = |o: usize, k: usize| {
-        let (x, y, z) = (p[o] - b[k], p[o + 1] - b[k + 1], p[o + 2] - b[k + 2]);
+pub(crate) fn moved<P: Points + ?Sized>(p: &P, i: usize, j: usize, b: ([f32; 3], [f32; 3])) -> f32 {
+    let d = |q: [f32; 3], o: [f32; 3]| {
+        let (x, y, z) = (q[0] - o[0], q[1] - o[1], q[2] - o[2]);
         f32::sqrt(x * x + y * y + z * z)
     };
-    d(3 * i, 0) + d(3 * j, 3)
+    d(p.get(i), b.0) + d(p.get(j), b.1)
 }
 
 /// dampVelocities (§3.5, Algorithm 1 line 4): removes a fraction k_damping of each particle's
@@ -97,7 +82,7 @@ pub(crate) fn moved(p: &[f32], i: usize, j: usize, b: &[f32; 6]) -> f32 {
 ///
 /// Only free particles (w > 0, all of mass `m`) take part. When I is singular (fewer than
 /// three non-collinear particles) ω = 0. Sums are taken in `f64`.
-pub fn damp_velocities(x: &[f32], v: &mut [f32], w: &[f32], k_damping: f32) {
+pub fn damp_velocities<P: Points + ?Sized>(x: &P, v: &mut P, w: &[f32], k_damping: f32) {
     if k_damping <= 0.0 {
         return;
     }
@@ -107,11 +92,13 @@ pub fn damp_velocities(x: &[f32], v: &mut [f32], w: &[f32], k_damping: f32) {
         return;
     }
     let inv = 1.0 / count as f64;
+    let f64s = |q: [f32; 3]| [f64::from(q[0]), f64::from(q[1]), f64::from(q[2])];
     let (mut xc, mut vc) = ([0.0f64; 3], [0.0f64; 3]);
     for i in free() {
+        let (xi, vi) = (f64s(x.get(i)), f64s(v.get(i)));
         for a in 0..3 {
-            xc[a] += f64::from(x[3 * i + a]);
-            vc[a] += f64::from(v[3 * i + a]);
+            xc[a] += xi[a];
+            vc[a] += vi[a];
         }
     }
     for a in 0..3 {
@@ -122,16 +109,9 @@ pub fn damp_velocities(x: &[f32], v: &mut [f32], w: &[f32], k_damping: f32) {
     let mut l = [0.0f64; 3];
     let mut m = [[0.0f64; 3]; 3];
     for i in free() {
-        let r = [
-            f64::from(x[3 * i]) - xc[0],
-            f64::from(x[3 * i + 1]) - xc[1],
-            f64::from(x[3 * i + 2]) - xc[2],
-        ];
-        let vi = [
-            f64::from(v[3 * i]),
-            f64::from(v[3 * i + 1]),
-            f64::from(v[3 * i + 2]),
-        ];
+        let xi = f64s(x.get(i));
+        let r = [xi[0] - xc[0], xi[1] - xc[1], xi[2] - xc[2]];
+        let vi = f64s(v.get(i));
         // L += r × v (unit masses: the common m cancels in ω = I⁻¹ L)
         l[0] += r[1] * vi[2] - r[2] * vi[1];
         l[1] += r[2] * vi[0] - r[0] * vi[2];
@@ -148,22 +128,21 @@ pub fn damp_velocities(x: &[f32], v: &mut [f32], w: &[f32], k_damping: f32) {
     let omega = solve3(&m, &l).unwrap_or([0.0; 3]);
     let k = f64::from(k_damping);
     for i in free() {
-        let r = [
-            f64::from(x[3 * i]) - xc[0],
-            f64::from(x[3 * i + 1]) - xc[1],
-            f64::from(x[3 * i + 2]) - xc[2],
-        ];
+        let xi = f64s(x.get(i));
+        let r = [xi[0] - xc[0], xi[1] - xc[1], xi[2] - xc[2]];
         // ω × r
         let wr = [
             omega[1] * r[2] - omega[2] * r[1],
             omega[2] * r[0] - omega[0] * r[2],
             omega[0] * r[1] - omega[1] * r[0],
         ];
+        let vi = f64s(v.get(i));
+        let mut out = [0.0f32; 3];
         for a in 0..3 {
-            let vi = f64::from(v[3 * i + a]);
             // Δv = v_cm + ω × r − v;  v ← v + k Δv
-            v[3 * i + a] = (vi + k * (vc[a] + wr[a] - vi)) as f32;
+            out[a] = (vi[a] + k * (vc[a] + wr[a] - vi[a])) as f32;
         }
+        v.set(i, out);
     }
 }
 

@@ -7,9 +7,10 @@ use super::collide::{
 use super::hash_grid::HashGrid;
 use super::integrate::{step_ode, OdeScratch};
 use super::mass_spring::SpringModel;
-use super::mesh::{Grid, LinkKind, Links};
+use super::mesh::{Colour, Grid, LinkKind, Links};
 use super::params::{ClothParams, Solver};
 use super::pbd::{correct_stiffness, damp_velocities, project_distance, project_links};
+use super::sweep::{lengths, sweep, to_flat, to_soa, Pbd, Points, Soa, Xpbd};
 use super::xpbd;
 use crate::collisions::Response;
 use crate::hash::Fnv64;
@@ -41,6 +42,8 @@ pub struct Cloth {
     p: ClothParams,
     grid: Grid,
     links: Links,
+    /// The links as colours of runs (same order), for the fast sweep.
+    colours: Vec<Colour>,
     /// Particle mass m (kg).
     m: f32,
     /// Inverse masses from the pinning preset (1/kg).
@@ -55,7 +58,15 @@ pub struct Cloth {
     x_prev: Vec<f32>,
     verlet_ready: bool,
     /// Predicted positions p (m) of PBD/XPBD.
-    pred: Vec<f32>,
+    pred: Soa,
+    /// x and v as three arrays each while a PBD/XPBD step runs (copied from and back to
+    /// `x`, `v` around the step and after each substep in debug mode).
+    xs: Soa,
+    vs: Soa,
+    /// Flat copy of `pred` for the spatial hash (self-collision).
+    pred_flat: Vec<f32>,
+    /// Link lengths (m), in link order (scratch of `measure`).
+    lens: Vec<f32>,
     /// XPBD multipliers λ, one per link.
     lambda: Vec<f32>,
     contacts: Vec<Contact>,
@@ -90,7 +101,8 @@ impl Cloth {
         let mut c = Cloth {
             p: params,
             grid,
-            links: Links::build(&grid),
+            links: Links::default(),
+            colours: Vec::new(),
             m: 0.0,
             w_pin: Vec::new(),
             w: Vec::new(),
@@ -98,7 +110,11 @@ impl Cloth {
             v: Vec::new(),
             x_prev: Vec::new(),
             verlet_ready: false,
-            pred: Vec::new(),
+            pred: Default::default(),
+            xs: Default::default(),
+            vs: Default::default(),
+            pred_flat: Vec::new(),
+            lens: Vec::new(),
             lambda: Vec::new(),
             contacts: Vec::new(),
             pairs: Vec::new(),
@@ -116,6 +132,7 @@ impl Cloth {
             debug: None,
             debug_dp: Vec::new(),
         };
+        c.rebuild_links();
         c.reset();
         Ok(c)
     }
@@ -139,7 +156,10 @@ impl Cloth {
         self.v = vec![0.0; 3 * n];
         self.x_prev = self.x.clone();
         self.verlet_ready = false;
-        self.pred = self.x.clone();
+        to_soa(&self.x, &mut self.pred);
+        to_soa(&self.x, &mut self.xs);
+        to_soa(&self.v, &mut self.vs);
+        self.pred_flat = self.x.clone();
         self.lambda = vec![0.0; self.links.len()];
         self.debug_dp = vec![0.0; self.links.len()];
         self.grab = None;
@@ -148,7 +168,7 @@ impl Cloth {
         self.trace = Fnv64::new();
         self.exploded = None;
         self.debug = None;
-        self.measure();
+        self.measure(false);
     }
 
     /// Sets one parameter by name (see [`super::PARAM_NAMES`]). Mesh parameters (nx, ny, size,
@@ -161,7 +181,7 @@ impl Cloth {
             self.p = p;
             if grid != self.grid {
                 self.grid = grid;
-                self.links = Links::build(&grid);
+                self.rebuild_links();
             }
             self.reset();
         } else {
@@ -185,6 +205,11 @@ impl Cloth {
             self.notices.push(n.clone());
         }
         Ok(notice)
+    }
+
+    fn rebuild_links(&mut self) {
+        self.colours = Colour::build(&self.grid);
+        self.links = Links::from_colours(&self.colours);
     }
 
     /// The value of one parameter (see [`ClothParams::get`]).
@@ -224,23 +249,35 @@ impl Cloth {
             Solver::MassSpring(method) => {
                 self.apply_grab();
                 self.mass_spring_step(method);
-                self.finish_step();
+                self.finish_step(false);
             }
             Solver::Pbd | Solver::Xpbd => {
                 let (subs, iters) = self.substeps_iterations();
-                for s in 0..subs {
-                    if s == 0 {
-                        self.apply_grab();
-                    }
-                    self.begin_substep();
-                    for _ in 0..iters {
-                        self.iterate(false);
+                self.apply_grab();
+                self.load_soa();
+                for _ in 0..subs {
+                    self.begin_substep(false);
+                    for k in 0..iters {
+                        self.iterate(false, k == 0);
                     }
                     self.end_substep();
                 }
-                self.finish_step();
+                self.store_soa();
+                self.finish_step(true);
             }
         }
+    }
+
+    /// x, v → the three-array copies the position-based step works on.
+    fn load_soa(&mut self) {
+        to_soa(&self.x, &mut self.xs);
+        to_soa(&self.v, &mut self.vs);
+    }
+
+    /// The three-array copies → x, v.
+    fn store_soa(&mut self) {
+        to_flat(&self.xs, &mut self.x);
+        to_flat(&self.vs, &mut self.v);
     }
 
     /// (substeps, iterations) of the position-based solvers: PBD takes one substep.
@@ -379,7 +416,10 @@ impl Cloth {
     /// distance is below 1.5 h.
     fn find_self_pairs(&mut self, predicted: bool) {
         let h = self.p.thickness;
-        let pos = if predicted { &self.pred } else { &self.x };
+        if predicted {
+            to_flat(&self.pred, &mut self.pred_flat);
+        }
+        let pos = if predicted { &self.pred_flat } else { &self.x };
         self.hash.build(pos, h);
         let grid = self.grid;
         self.hash.pairs(
@@ -391,37 +431,38 @@ impl Cloth {
         );
     }
 
-    /// Algorithm 1, lines 3–6 (XPBD: the same per substep of length h).
-    fn begin_substep(&mut self) {
+    /// Algorithm 1, lines 3–6 (XPBD: the same per substep of length h), on `xs`, `vs`, `pred`.
+    ///
+    /// `reset_lambda`: set every λ to 0 (the debug path); the fast path instead lets its first
+    /// sweep of the substep take λ = 0 ([`sweep`]).
+    fn begin_substep(&mut self, reset_lambda: bool) {
         let p = self.p;
         let h = self.h();
         let n = self.grid.len();
         let obs = Obstacles::from_params(&p);
         let penalty = p.response == Response::Penalty;
-        for i in 0..n {
-            let wi = self.w[i];
-            if wi == 0.0 {
-                continue;
-            }
-            let o = 3 * i;
-            // f_ext/m = g + (−air (v − wind)) (+ w·penalty)
-            let mut a = [
-                -p.air * (self.v[o] - p.wind[0]),
-                -p.g - p.air * (self.v[o + 1] - p.wind[1]),
-                -p.air * (self.v[o + 2] - p.wind[2]),
-            ];
-            if penalty {
+        if penalty {
+            for i in 0..n {
+                let wi = self.w[i];
+                if wi == 0.0 {
+                    continue;
+                }
+                let (xi, mut vi) = (self.xs.get(i), self.vs.get(i));
+                // f_ext/m = g + (−air (v − wind)) + w·penalty
                 let mut f = [0.0f32; 3];
-                let xi = [self.x[o], self.x[o + 1], self.x[o + 2]];
-                let vi = [self.v[o], self.v[o + 1], self.v[o + 2]];
                 super::collide::add_penalty(&obs, p.k_pen, p.c_pen, xi, vi, &mut f);
                 for c in 0..3 {
-                    a[c] += wi * f[c];
+                    let g = if c == 1 { -p.g } else { 0.0 };
+                    let a = g - p.air * (vi[c] - p.wind[c]) + wi * f[c];
+                    // (3) v_i ← v_i + Δt w_i f_ext(x_i)
+                    vi[c] += h * a;
                 }
+                self.vs.set(i, vi);
             }
+        } else {
             for c in 0..3 {
-                // (3) v_i ← v_i + Δt w_i f_ext(x_i)
-                self.v[o + c] += h * a[c];
+                let g = if c == 1 { -p.g } else { 0.0 };
+                external_forces(&mut self.vs[c], &self.w, h, g, p.air, p.wind[c]);
             }
         }
         // (4) dampVelocities(v_1, …, v_N); XPBD spreads k_damping over its substeps
@@ -429,22 +470,22 @@ impl Cloth {
             Solver::Xpbd => correct_stiffness(p.damping, p.substeps, true),
             _ => p.damping,
         };
-        damp_velocities(&self.x, &mut self.v, &self.w, kd);
-        for i in 0..3 * n {
-            // (5) p_i ← x_i + Δt v_i
-            self.pred[i] = self.x[i] + h * self.v[i];
+        damp_velocities(&self.xs, &mut self.vs, &self.w, kd);
+        for c in 0..3 {
+            predict(&mut self.pred[c], &self.xs[c], &self.vs[c], h);
         }
         // (6) generateCollisionConstraints(x_i → p_i)
         self.contacts.clear();
-        if !penalty {
-            for i in 0..n {
-                if self.w[i] == 0.0 {
+        if !penalty && (obs.ground || obs.sphere.is_some() || obs.capsule.is_some()) {
+            let ground_only = obs.sphere.is_none() && obs.capsule.is_none();
+            let (pred, vs, out) = (&self.pred, &self.vs, &mut self.contacts);
+            for (i, (&wi, &y)) in self.w.iter().zip(&pred[1]).enumerate() {
+                // with the ground alone, only particles below y = 0 can collide
+                let below = y < 0.0;
+                if wi == 0.0 || (ground_only && !below) {
                     continue;
                 }
-                let o = 3 * i;
-                let pi = [self.pred[o], self.pred[o + 1], self.pred[o + 2]];
-                let vi = [self.v[o], self.v[o + 1], self.v[o + 2]];
-                generate_contacts(&obs, i, pi, vi, &mut self.contacts);
+                generate_contacts(&obs, i, pred.get(i), vs.get(i), out);
             }
         }
         if p.self_collision {
@@ -453,41 +494,68 @@ impl Cloth {
             self.pairs.clear();
         }
         // XPBD: λ ← 0 at the start of the substep
-        for l in self.lambda.iter_mut() {
-            *l = 0.0;
+        if reset_lambda {
+            self.lambda.fill(0.0);
         }
     }
 
     /// Algorithm 1, line 8: one solver iteration, projectConstraints(C_1, …, C_{M+Mcoll}, p):
     /// the links (Gauss–Seidel, PBD stiffness k' or XPBD compliance), then the collision
-    /// constraints and the self-collision pairs with stiffness 1.
-    fn iterate(&mut self, record: bool) {
+    /// constraints and the self-collision pairs with stiffness 1. `record` takes the debug
+    /// path: link by link, recording each correction, in the same order and with the same bits
+    /// as the fast colour sweep.
+    ///
+    /// `first`: the first iteration of the substep (the fast sweep then takes λ = 0).
+    fn iterate(&mut self, record: bool, first: bool) {
         let p = self.p;
         let h = self.h();
-        let dp = if record {
-            Some(&mut self.debug_dp[..])
-        } else {
-            None
-        };
         match p.solver {
             Solver::Pbd => {
                 let ns = p.iterations;
                 let k = correct_stiffness(p.stiffness, ns, p.stiffness_correction);
                 let kb = correct_stiffness(p.stiffness * p.bending, ns, p.stiffness_correction);
-                project_links(&self.links, [k, k, kb], &mut self.pred, &self.w, dp);
+                if record {
+                    let dp = Some(&mut self.debug_dp[..]);
+                    project_links(&self.links, [k, k, kb], &mut self.pred, &self.w, dp);
+                } else {
+                    // a kind of stiffness 0 is skipped, as project_links does
+                    let rule = [k, k, kb].map(|k| (k != 0.0).then_some(Pbd(k)));
+                    sweep(
+                        &self.colours,
+                        rule,
+                        &mut self.pred,
+                        &self.w,
+                        &mut self.lambda,
+                        first,
+                    );
+                }
             }
             _ => {
                 // α̃ = α/h²
                 let at = p.compliance / (h * h);
                 let atb = (p.bending > 0.0).then(|| at / p.bending);
-                xpbd::project_links(
-                    &self.links,
-                    [Some(at), Some(at), atb],
-                    &mut self.pred,
-                    &self.w,
-                    &mut self.lambda,
-                    dp,
-                );
+                let ats = [Some(at), Some(at), atb];
+                if record {
+                    let dp = Some(&mut self.debug_dp[..]);
+                    xpbd::project_links(
+                        &self.links,
+                        ats,
+                        &mut self.pred,
+                        &self.w,
+                        &mut self.lambda,
+                        dp,
+                    );
+                } else {
+                    let rule = ats.map(|a| a.map(Xpbd));
+                    sweep(
+                        &self.colours,
+                        rule,
+                        &mut self.pred,
+                        &self.w,
+                        &mut self.lambda,
+                        first,
+                    );
+                }
             }
         }
         for c in &self.contacts {
@@ -496,12 +564,8 @@ impl Cloth {
         let th = p.thickness;
         for k in 0..self.pairs.len() {
             let (i, j) = (self.pairs[k].0 as usize, self.pairs[k].1 as usize);
-            let (a, b) = (3 * i, 3 * j);
-            let d = [
-                self.pred[a] - self.pred[b],
-                self.pred[a + 1] - self.pred[b + 1],
-                self.pred[a + 2] - self.pred[b + 2],
-            ];
+            let (a, b) = (self.pred.get(i), self.pred.get(j));
+            let d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
             // C = |p_i − p_j| − h ≥ 0
             if d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < th * th {
                 project_distance(&mut self.pred, &self.w, i, j, th, 1.0);
@@ -509,31 +573,23 @@ impl Cloth {
         }
     }
 
-    /// Algorithm 1, lines 10–11.
+    /// Algorithm 1, lines 10–11, on `xs`, `vs`, `pred`.
     fn end_substep(&mut self) {
         let h = self.h();
-        let n = self.grid.len();
-        for i in 0..n {
-            if self.w[i] == 0.0 {
-                continue;
-            }
-            for c in 3 * i..3 * i + 3 {
-                // (10) v_i ← (p_i − x_i)/Δt;  x_i ← p_i
-                self.v[c] = (self.pred[c] - self.x[c]) / h;
-                self.x[c] = self.pred[c];
-            }
+        for c in 0..3 {
+            update_velocities(&mut self.vs[c], &mut self.xs[c], &self.pred[c], &self.w, h);
         }
         // (11) velocityUpdate(v_1, …, v_N): friction and restitution of colliding vertices
         for c in &self.contacts {
-            velocity_update(c, self.p.restitution, self.p.friction, &mut self.v);
+            velocity_update(c, self.p.restitution, self.p.friction, &mut self.vs);
         }
     }
 
     /// Time, step count, metrics, explosion check and trace hash after a full step.
-    fn finish_step(&mut self) {
+    fn finish_step(&mut self, xs_current: bool) {
         self.t += f64::from(self.p.dt);
         self.steps += 1;
-        self.measure();
+        self.measure(xs_current);
         if self.trace_on {
             for &a in self.x.iter().chain(self.v.iter()) {
                 self.trace.write(&a.to_bits().to_le_bytes());
@@ -542,14 +598,21 @@ impl Cloth {
     }
 
     /// Max structural stretch, RMS constraint error, and the explosion test (non-finite state,
-    /// or a link longer than [`STRETCH_LIMIT`] × its rest length).
-    fn measure(&mut self) {
-        if let Some(i) = self
+    /// or a link longer than [`STRETCH_LIMIT`] × its rest length). `xs_current`: `xs` already
+    /// holds x (after a position-based step); otherwise it is copied from x first.
+    fn measure(&mut self, xs_current: bool) {
+        let finite = self
             .x
             .iter()
             .chain(self.v.iter())
-            .position(|a| !a.is_finite())
-        {
+            .fold(true, |ok, a| ok & a.is_finite());
+        if !finite {
+            let i = self
+                .x
+                .iter()
+                .chain(self.v.iter())
+                .position(|a| !a.is_finite())
+                .unwrap_or(0);
             let n3 = self.x.len();
             let (what, k) = if i < n3 {
                 ("position", i)
@@ -560,37 +623,63 @@ impl Cloth {
             self.explode(msg);
             return;
         }
+        if !xs_current {
+            to_soa(&self.x, &mut self.xs);
+        }
+        self.lens.resize(self.links.len(), 0.0);
+        lengths(&self.colours, &self.xs, &mut self.lens);
+        // per colour (one rest length each): the longest link and Σ (l − l0)², in four
+        // interleaved partial sums (a fixed order: the same bits everywhere)
         let mut max_s = 0.0f32;
         let mut worst = (0.0f32, 0usize);
-        let mut sum2 = 0.0f64;
-        let x = &self.x;
-        for c in 0..self.links.len() {
-            let (i, j) = (3 * self.links.i[c] as usize, 3 * self.links.j[c] as usize);
-            let (dx, dy, dz) = (x[i] - x[j], x[i + 1] - x[j + 1], x[i + 2] - x[j + 2]);
-            let l = f32::sqrt(dx * dx + dy * dy + dz * dz);
-            let l0 = self.links.rest[c];
-            let ratio = l / l0;
-            if ratio > worst.0 {
-                worst = (ratio, c);
+        let mut sum2 = [0.0f64; 4];
+        let mut off = 0;
+        for (ci, col) in self.colours.iter().enumerate() {
+            let ls = &self.lens[off..off + col.len()];
+            let l0 = col.rest;
+            let mut lmax = [0.0f32; 4];
+            let (quads, rest) = ls.as_chunks::<4>();
+            for q in quads {
+                for t in 0..4 {
+                    lmax[t] = if q[t] > lmax[t] { q[t] } else { lmax[t] };
+                    let e = f64::from(q[t] - l0);
+                    sum2[t] += e * e;
+                }
             }
-            if self.links.kind[c] == LinkKind::Structural as u8 && ratio - 1.0 > max_s {
+            for (t, &l) in rest.iter().enumerate() {
+                lmax[t] = if l > lmax[t] { l } else { lmax[t] };
+                let e = f64::from(l - l0);
+                sum2[t] += e * e;
+            }
+            let lm = lmax.iter().fold(0.0f32, |m, &l| if l > m { l } else { m });
+            // max of l/l0 = (max l)/l0: division by l0 > 0 is monotonic
+            let ratio = lm / l0;
+            if ratio > worst.0 {
+                worst = (ratio, ci);
+            }
+            if col.kind == LinkKind::Structural && ratio - 1.0 > max_s {
                 max_s = ratio - 1.0;
             }
-            let e = f64::from(l - l0);
-            sum2 += e * e;
+            off += col.len();
         }
         self.max_stretch = max_s;
+        let total = (sum2[0] + sum2[1]) + (sum2[2] + sum2[3]);
         self.rms_error = if self.links.is_empty() {
             0.0
         } else {
-            f64::sqrt(sum2 / self.links.len() as f64) as f32
+            f64::sqrt(total / self.links.len() as f64) as f32
         };
         if worst.0 > STRETCH_LIMIT {
-            let c = worst.1;
-            let kind = ["structural", "shear", "bending"][self.links.kind[c] as usize];
+            // the first link of the worst colour with that length
+            let start: usize = self.colours[..worst.1].iter().map(Colour::len).sum();
+            let col = &self.colours[worst.1];
+            let k = (start..start + col.len())
+                .find(|&c| self.lens[c] / col.rest == worst.0)
+                .unwrap_or(start);
+            let kind = ["structural", "shear", "bending"][self.links.kind[k] as usize];
             let msg = format!(
                 "the {kind} link between particles {} and {} is stretched to {:.1}× its rest length (limit {STRETCH_LIMIT}×)",
-                self.links.i[c], self.links.j[c], worst.0
+                self.links.i[k], self.links.j[k], worst.0
             );
             self.explode(msg);
         }
@@ -639,25 +728,28 @@ impl Cloth {
             Some(d) => d,
             None => {
                 self.apply_grab();
-                self.begin_substep();
+                self.load_soa();
+                self.begin_substep(true);
                 DebugProjection {
                     substep: 0,
                     iteration: 0,
                 }
             }
         };
-        self.iterate(true);
+        self.iterate(true, d.iteration == 0);
         d.iteration += 1;
         if d.iteration == iters {
             self.end_substep();
+            // x, v after every substep, as the step leaves them after its last
+            self.store_soa();
             d.substep += 1;
             d.iteration = 0;
             if d.substep == subs {
                 self.debug = None;
-                self.finish_step();
+                self.finish_step(true);
                 return Ok(None);
             }
-            self.begin_substep();
+            self.begin_substep(true);
         }
         self.debug = Some(d);
         Ok(self.debug)
@@ -673,9 +765,12 @@ impl Cloth {
         &self.debug_dp
     }
 
-    /// Predicted positions p (m) of the position-based solvers (the debug view draws them).
-    pub fn predicted(&self) -> &[f32] {
-        &self.pred
+    /// Predicted positions p (m) of the position-based solvers, flat xyz (the debug view draws
+    /// them).
+    pub fn predicted(&self) -> Vec<f32> {
+        let mut out = vec![0.0; 3 * self.grid.len()];
+        to_flat(&self.pred, &mut out);
+        out
     }
 
     /// Grabs particle `i` and drags it toward `target` (m), clamped to a box of ±3 cloth sizes
@@ -744,7 +839,7 @@ impl Cloth {
         self.verlet_ready = false;
         self.exploded = None;
         self.debug = None;
-        self.measure();
+        self.measure(false);
         Ok(())
     }
 
@@ -880,4 +975,43 @@ impl Cloth {
     pub fn trace_hash(&self) -> u64 {
         self.trace.value()
     }
+}
+
+/// Algorithm 1 line 3 for one coordinate of every particle: v ← v + h (g − air (v − wind))
+/// where w ≠ 0. Its own function so that the slices are known not to alias (vectorised).
+fn external_forces(v: &mut [f32], w: &[f32], h: f32, g: f32, air: f32, wind: f32) {
+    let n = v.len().min(w.len());
+    let (v, w) = (&mut v[..n], &w[..n]);
+    for i in 0..n {
+        let nv = v[i] + h * (g - air * (v[i] - wind));
+        v[i] = select(w[i] != 0.0, nv, v[i]);
+    }
+}
+
+/// Algorithm 1 line 5 for one coordinate: p ← x + h v.
+fn predict(p: &mut [f32], x: &[f32], v: &[f32], h: f32) {
+    let n = p.len().min(x.len()).min(v.len());
+    let (p, x, v) = (&mut p[..n], &x[..n], &v[..n]);
+    for i in 0..n {
+        p[i] = x[i] + h * v[i];
+    }
+}
+
+/// Algorithm 1 line 10 for one coordinate: v ← (p − x)/h, x ← p where w ≠ 0.
+fn update_velocities(v: &mut [f32], x: &mut [f32], p: &[f32], w: &[f32], h: f32) {
+    let n = v.len().min(x.len()).min(p.len()).min(w.len());
+    let (v, x, p, w) = (&mut v[..n], &mut x[..n], &p[..n], &w[..n]);
+    for i in 0..n {
+        let (free, xi, vi, pi) = (w[i] != 0.0, x[i], v[i], p[i]);
+        v[i] = select(free, (pi - xi) / h, vi);
+        x[i] = select(free, pi, xi);
+    }
+}
+
+/// `if c { a } else { b }` as a bit mask, which LLVM keeps branch-free (an `if` that stores a
+/// value back in place becomes a conditional store, which stops the vectoriser).
+#[inline(always)]
+fn select(c: bool, a: f32, b: f32) -> f32 {
+    let m = u32::from(c).wrapping_neg();
+    f32::from_bits((a.to_bits() & m) | (b.to_bits() & !m))
 }

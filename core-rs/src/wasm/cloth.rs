@@ -79,7 +79,7 @@ impl ClothJs {
 
     /// Predicted positions p (m) of PBD/XPBD, flat xyz (a copy).
     pub fn predicted(&self) -> Vec<f32> {
-        self.cloth.predicted().to_vec()
+        self.cloth.predicted()
     }
 
     /// Velocities (m/s), flat xyz (a copy).
