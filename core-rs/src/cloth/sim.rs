@@ -479,7 +479,13 @@ impl Cloth {
         if !penalty && (obs.ground || obs.sphere.is_some() || obs.capsule.is_some()) {
             let ground_only = obs.sphere.is_none() && obs.capsule.is_none();
             let (pred, vs, out) = (&self.pred, &self.vs, &mut self.contacts);
-            for (i, (&wi, &y)) in self.w.iter().zip(&pred[1]).enumerate() {
+            // with the ground alone, a branch-free (vectorised) pass first: any free particle
+            // below y = 0?
+            let any_below = !ground_only
+                || (self.w.iter().zip(&pred[1]))
+                    .fold(false, |acc, (&wi, &y)| acc | ((wi != 0.0) & (y < 0.0)));
+            let scan = if any_below { self.w.len() } else { 0 };
+            for (i, (&wi, &y)) in self.w[..scan].iter().zip(&pred[1]).enumerate() {
                 // with the ground alone, only particles below y = 0 can collide
                 let below = y < 0.0;
                 if wi == 0.0 || (ground_only && !below) {
