@@ -275,10 +275,6 @@ def _sample(q, u, v):
     return _lerp(bottom, top, fy)
 
 
-def _backtrace(v1, v2, px, py, s):
-    return px - s * _sample(v1, px, py - F(0.5)), py - s * _sample(v2, px - F(0.5), py)
-
-
 def stats_numpy(p: np.ndarray, eta, v1, v2) -> np.ndarray:
     """The 8 values of stats.wgsl (volume in float64 here, the rest exact as on the GPU)."""
     fin = lambda a: a[np.isfinite(a)]  # noqa: E731
@@ -297,23 +293,27 @@ def stats_numpy(p: np.ndarray, eta, v1, v2) -> np.ndarray:
 
 
 def step_numpy(p: np.ndarray, g, eta, v1, v2):
-    """One step (advect, height, velocity, boundary) in float32; returns new (eta, v1, v2)."""
+    """One step (advect, height, velocity with the walls) in float32; returns new (eta, v1, v2, dt)."""
     nx, ny = int(p["nx"][0]), int(p["ny"][0])
     scheme = int(p["scheme"][0])
     dx, a, damping = F(p["dx"][0]), F(p["a"][0]), F(p["damping"][0])
     dt = F(stats_numpy(p, eta, v1, v2)[4]) if p["auto_dt"][0] else F(p["dt"][0])
     s = dt / dx
-    # advect — slide "advect(η), advect(v1), advect(v2)"
+    # advect — slide "advect(η), advect(v1), advect(v2)": at a face centre p the face's own
+    # velocity is its stored value and the other component the bilinear mean of its four
+    # neighbours (sample there, as water.wgsl's advect_v1/advect_v2); at a cell centre both are
+    # the means of the two faces on either side.
     jj, ii = np.meshgrid(np.arange(ny, dtype=F), np.arange(nx + 1, dtype=F), indexing="ij")
-    bx, by = _backtrace(v1, v2, ii, jj + F(0.5), s)
-    v1b = _sample(v1, bx, by - F(0.5))
+    py = jj + F(0.5)
+    v1b = _sample(v1, ii - s * v1, py - s * _sample(v2, ii - F(0.5), py) - F(0.5))
     jj, ii = np.meshgrid(np.arange(ny + 1, dtype=F), np.arange(nx, dtype=F), indexing="ij")
-    bx, by = _backtrace(v1, v2, ii + F(0.5), jj, s)
-    v2b = _sample(v2, bx - F(0.5), by)
+    px = ii + F(0.5)
+    v2b = _sample(v2, px - s * _sample(v1, px, jj - F(0.5)) - F(0.5), jj - s * v2)
     if scheme == 0:
         jj, ii = np.meshgrid(np.arange(ny, dtype=F), np.arange(nx, dtype=F), indexing="ij")
-        bx, by = _backtrace(v1, v2, ii + F(0.5), jj + F(0.5), s)
-        eta2 = _sample(eta, bx - F(0.5), by - F(0.5))
+        u = _lerp(v1[:, :-1], v1[:, 1:], F(0.5))
+        v = _lerp(v2[:-1, :], v2[1:, :], F(0.5))
+        eta2 = _sample(eta, ii + F(0.5) - s * u - F(0.5), jj + F(0.5) - s * v - F(0.5))
         # height — slide "η ← η − η·div(v)·Δt"
         div = ((v1b[:, 1:] - v1b[:, :-1]) + (v2b[1:, :] - v2b[:-1, :])) / dx
         eta_new = eta2 - eta2 * div * dt
@@ -354,7 +354,7 @@ def step_numpy(p: np.ndarray, g, eta, v1, v2):
         upper = np.where(hl > hr, eta_new[:-1, :], eta_new[1:, :])
         vy = np.where(upper <= DRY, F(0), vy)
     v2n[1:ny, :] = vy
-    # boundary — reflecting walls
+    # boundary — reflecting walls (set by velocity_* in the kernels)
     v1n[:, 0] = v1n[:, nx] = 0
     v2n[0, :] = v2n[ny, :] = 0
     return eta_new.astype(F), v1n.astype(F), v2n.astype(F), dt
@@ -404,10 +404,11 @@ class ClWater:
         self.ngroups = min(WG, -(-n // WG))
         self.gsize = (-(-(s.nx + 1) // WG2) * WG2, -(-(s.ny + 1) // WG2) * WG2)
         k = self.prog
-        self.k_advect = k.advect
-        self.k_height = k.height
-        self.k_velocity = k.velocity
-        self.k_boundary = k.boundary
+        # a step: advect_<scheme>, height_<scheme>, velocity_<scheme> (see water.wgsl)
+        name = SCHEMES[s.scheme]
+        self.k_advect = getattr(k, f"advect_{name}")
+        self.k_height = getattr(k, f"height_{name}")
+        self.k_velocity = getattr(k, f"velocity_{name}")
         self.k_brush = k.brush
         self.k_init = k.init
         self.k_sp = self.sprog.stats_partial
@@ -430,8 +431,7 @@ class ClWater:
             self.enqueue_stats()
         self._grid(self.k_advect, self.eta, self.v1, self.v2, self.eta2, self.v1b, self.v2b, self.stats)
         self._grid(self.k_height, self.eta, self.eta2, self.v1b, self.v2b, self.stats)
-        self._grid(self.k_velocity, self.g, self.eta, self.v1, self.v2, self.v1b, self.v2b, self.stats)
-        return self._grid(self.k_boundary, self.v1, self.v2)
+        return self._grid(self.k_velocity, self.g, self.eta, self.v1, self.v2, self.v1b, self.v2b, self.stats)
 
     def step(self, n: int) -> float:
         """Runs n steps; returns the wall time (s). Simulated time is tracked in self.time."""

@@ -13,7 +13,8 @@ pub mod npy;
 pub mod runner;
 pub mod scenario;
 
-/// The solver kernels (init, advect, height, velocity, boundary, brush), shared with the browser.
+/// The solver kernels (init; advect_*, height_*, velocity_* for each scheme; brush), shared
+/// with the browser.
 pub const WATER_WGSL: &str = include_str!("../../web/src/demos/shallow_water/water.wgsl");
 /// The reductions (stats_partial, stats_final), shared with the browser.
 pub const STATS_WGSL: &str = include_str!("../../web/src/demos/shallow_water/stats.wgsl");

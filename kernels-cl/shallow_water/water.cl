@@ -6,7 +6,8 @@
 //   0 P (__constant Params*, the 64 bytes of the WGSL uniform)   1 g    2 eta   3 v1   4 v2
 //   5 eta2   6 v1b   7 v2b   8 stats (read only here: stats[4] is the auto time step)
 // Layout: eta, g [j*nx + i]; v1 [j*(nx+1) + i] on x-faces; v2 [j*nx + i] on y-faces.
-// Launch the grid kernels on a 2-D range covering (nx+1) x (ny+1) work items.
+// Launch the grid kernels on a 2-D range covering (nx+1) x (ny+1) work items. A step is
+// advect_<scheme>, height_<scheme>, velocity_<scheme> (the walls are set by velocity_*).
 // See the WGSL file for the slide line each kernel implements; the expressions are the same,
 // in the same order.
 
@@ -74,10 +75,19 @@ static float sample_v2(PP P, __global const float* v2, float2 p) {
     return sample_q(v2, P->nx, P->ny + 1u, p.x - 0.5f, p.y);
 }
 
-// Semi-Lagrangian backtrace p - dt v(p)/dx (in cells).
-static float2 backtrace(PP P, __global const float* v1, __global const float* v2, float2 p, float dt) {
-    const float s = dt / P->dx;
-    return (float2)(p.x - s * sample_v1(P, v1, p), p.y - s * sample_v2(P, v2, p));
+// Advected x velocity of x-face (i, j): v1 at p - s v(p), p the face centre (v1 there is the
+// face's own value, v2 the bilinear mean of its four neighbours).
+static float advect_v1(PP P, __global const float* v1, __global const float* v2, uint i, uint j, float s) {
+    const float2 p = (float2)((float)i, (float)j + 0.5f);
+    const float u = v1[j * (P->nx + 1u) + i];
+    return sample_v1(P, v1, (float2)(p.x - s * u, p.y - s * sample_v2(P, v2, p)));
+}
+
+// Advected y velocity of y-face (i, j), as advect_v1.
+static float advect_v2(PP P, __global const float* v1, __global const float* v2, uint i, uint j, float s) {
+    const float2 p = (float2)((float)i + 0.5f, (float)j);
+    const float u = v2[j * P->nx + i];
+    return sample_v2(P, v2, (float2)(p.x - s * sample_v1(P, v1, p), p.y - s * u));
 }
 
 // init: still water up to P->level, eta = max(level - g, 0), v = 0.
@@ -91,24 +101,31 @@ __kernel void init(PP P, F g, F eta, F v1, F v2) {
     if (i < P->nx && j <= P->ny) v2[j * P->nx + i] = 0.0f;
 }
 
-// advect - slide "advect(eta), advect(v1), advect(v2)": q_b(x) = q(x - dt v(x)), bilinear.
-__kernel void advect(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
+// advect_course - slide "advect(eta), advect(v1), advect(v2)": q_b(x) = q(x - dt v(x)),
+// bilinear, all three fields in one pass.
+__kernel void advect_course(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
     const uint i = get_global_id(0), j = get_global_id(1);
-    const float dt = step_dt(P, stats);
-    const float fi = (float)i, fj = (float)j;
-    if (i <= P->nx && j < P->ny) {
-        v1b[j * (P->nx + 1u) + i] = sample_v1(P, v1, backtrace(P, v1, v2, (float2)(fi, fj + 0.5f), dt));
+    const float s = step_dt(P, stats) / P->dx;
+    if (i <= P->nx && j < P->ny) v1b[j * (P->nx + 1u) + i] = advect_v1(P, v1, v2, i, j, s);
+    if (i < P->nx && j <= P->ny) v2b[j * P->nx + i] = advect_v2(P, v1, v2, i, j, s);
+    if (i < P->nx && j < P->ny) {
+        const uint f = j * (P->nx + 1u) + i;
+        const float u = lerp1(v1[f], v1[f + 1u], 0.5f);
+        const uint c = j * P->nx + i;
+        const float v = lerp1(v2[c], v2[c + P->nx], 0.5f);
+        eta2[c] = sample_eta(P, eta, (float2)((float)i + 0.5f - s * u, (float)j + 0.5f - s * v));
     }
-    if (i < P->nx && j <= P->ny) {
-        v2b[j * P->nx + i] = sample_v2(P, v2, backtrace(P, v1, v2, (float2)(fi + 0.5f, fj), dt));
-    }
+}
+
+// advect_conservative - advects v only and copies eta (its fluxes move the water).
+__kernel void advect_conservative(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
+    const uint i = get_global_id(0), j = get_global_id(1);
+    const float s = step_dt(P, stats) / P->dx;
+    if (i <= P->nx && j < P->ny) v1b[j * (P->nx + 1u) + i] = advect_v1(P, v1, v2, i, j, s);
+    if (i < P->nx && j <= P->ny) v2b[j * P->nx + i] = advect_v2(P, v1, v2, i, j, s);
     if (i < P->nx && j < P->ny) {
         const uint c = j * P->nx + i;
-        if (P->scheme == 0u) {
-            eta2[c] = sample_eta(P, eta, backtrace(P, v1, v2, (float2)(fi + 0.5f, fj + 0.5f), dt));
-        } else {
-            eta2[c] = eta[c];
-        }
+        eta2[c] = eta[c];
     }
 }
 
@@ -137,55 +154,70 @@ static float flux_y(PP P, __global const float* eta2, __global const float* v1b,
     return u * eta2[up * P->nx + i] * outflow_limit(P, v1b, v2b, i, up, s);
 }
 
-// height - course: slide "eta <- eta - eta div(v) dt"; conservative: upwinded fluxes, eta >= 0.
-__kernel void height(PP P, F eta, F eta2, F v1b, F v2b, __global const float* stats) {
+// height_course - slide "eta <- eta - eta div(v) dt".
+__kernel void height_course(PP P, F eta, F eta2, F v1b, F v2b, __global const float* stats) {
     const uint i = get_global_id(0), j = get_global_id(1);
     if (i >= P->nx || j >= P->ny) return;
     const float dt = step_dt(P, stats);
     const uint c = j * P->nx + i;
     const uint w = P->nx + 1u;
-    if (P->scheme == 0u) {
-        const float div = ((v1b[j * w + i + 1u] - v1b[j * w + i]) + (v2b[(j + 1u) * P->nx + i] - v2b[j * P->nx + i])) / P->dx;
-        eta[c] = eta2[c] - eta2[c] * div * dt;
-    } else {
-        const float s = dt / P->dx;
-        const float net = (flux_x(P, eta2, v1b, v2b, i + 1u, j, s) - flux_x(P, eta2, v1b, v2b, i, j, s))
-            + (flux_y(P, eta2, v1b, v2b, i, j + 1u, s) - flux_y(P, eta2, v1b, v2b, i, j, s));
-        eta[c] = fmax(eta2[c] - s * net, 0.0f);
-    }
+    const float div = ((v1b[j * w + i + 1u] - v1b[j * w + i]) + (v2b[(j + 1u) * P->nx + i] - v2b[j * P->nx + i])) / P->dx;
+    eta[c] = eta2[c] - eta2[c] * div * dt;
 }
 
-// Face velocity between cells l and r: slide "v <- v - dt a (h_r - h_l)/dx", damping, wet/dry.
+// height_conservative - upwinded fluxes, eta >= 0.
+__kernel void height_conservative(PP P, F eta, F eta2, F v1b, F v2b, __global const float* stats) {
+    const uint i = get_global_id(0), j = get_global_id(1);
+    if (i >= P->nx || j >= P->ny) return;
+    const float s = step_dt(P, stats) / P->dx;
+    const uint c = j * P->nx + i;
+    const float net = (flux_x(P, eta2, v1b, v2b, i + 1u, j, s) - flux_x(P, eta2, v1b, v2b, i, j, s))
+        + (flux_y(P, eta2, v1b, v2b, i, j + 1u, s) - flux_y(P, eta2, v1b, v2b, i, j, s));
+    eta[c] = fmax(eta2[c] - s * net, 0.0f);
+}
+
+// Face velocity between cells l and r: slide "v <- v - dt a (h_r - h_l)/dx", damping.
 static float face_velocity(PP P, __global const float* g, __global const float* eta, float vb, uint l, uint r, float dt) {
     const float hl = eta[l] + g[l];
     const float hr = eta[r] + g[r];
-    if (P->scheme == 1u) {
-        const uint upper = hl > hr ? l : r;
-        if (eta[upper] <= DRY) return 0.0f;
-    }
     const float v = vb - dt * P->a * (hr - hl) / P->dx;
     return v * fmax(0.0f, 1.0f - P->damping * dt);
 }
 
-// velocity - slide "v1 += -dt a dh/dx, v2 += -dt a dh/dy" on the interior faces.
-__kernel void velocity(PP P, F g, F eta, F v1, F v2, F v1b, F v2b, __global const float* stats) {
+// face_velocity with the wet/dry rules: a dry higher cell exerts no force, nothing flows.
+static float face_velocity_wet_dry(PP P, __global const float* g, __global const float* eta, float vb, uint l, uint r, float dt) {
+    const uint upper = eta[l] + g[l] > eta[r] + g[r] ? l : r;
+    if (eta[upper] <= DRY) return 0.0f;
+    return face_velocity(P, g, eta, vb, l, r, dt);
+}
+
+// velocity_course - slide "v1 += -dt a dh/dx, v2 += -dt a dh/dy" on the interior faces;
+// slide "boundary": reflecting walls, v.n = 0.
+__kernel void velocity_course(PP P, F g, F eta, F v1, F v2, F v1b, F v2b, __global const float* stats) {
     const uint i = get_global_id(0), j = get_global_id(1);
     const float dt = step_dt(P, stats);
     if (i <= P->nx && j < P->ny) {
         const uint f = j * (P->nx + 1u) + i;
-        v1[f] = (i > 0u && i < P->nx) ? face_velocity(P, g, eta, v1b[f], j * P->nx + i - 1u, j * P->nx + i, dt) : v1b[f];
+        v1[f] = (i > 0u && i < P->nx) ? face_velocity(P, g, eta, v1b[f], j * P->nx + i - 1u, j * P->nx + i, dt) : 0.0f;
     }
     if (i < P->nx && j <= P->ny) {
         const uint f = j * P->nx + i;
-        v2[f] = (j > 0u && j < P->ny) ? face_velocity(P, g, eta, v2b[f], (j - 1u) * P->nx + i, j * P->nx + i, dt) : v2b[f];
+        v2[f] = (j > 0u && j < P->ny) ? face_velocity(P, g, eta, v2b[f], (j - 1u) * P->nx + i, j * P->nx + i, dt) : 0.0f;
     }
 }
 
-// boundary - reflecting walls, v.n = 0.
-__kernel void boundary(PP P, F v1, F v2) {
+// velocity_conservative - velocity_course with the wet/dry rules.
+__kernel void velocity_conservative(PP P, F g, F eta, F v1, F v2, F v1b, F v2b, __global const float* stats) {
     const uint i = get_global_id(0), j = get_global_id(1);
-    if (j < P->ny && (i == 0u || i == P->nx)) v1[j * (P->nx + 1u) + i] = 0.0f;
-    if (i < P->nx && (j == 0u || j == P->ny)) v2[j * P->nx + i] = 0.0f;
+    const float dt = step_dt(P, stats);
+    if (i <= P->nx && j < P->ny) {
+        const uint f = j * (P->nx + 1u) + i;
+        v1[f] = (i > 0u && i < P->nx) ? face_velocity_wet_dry(P, g, eta, v1b[f], j * P->nx + i - 1u, j * P->nx + i, dt) : 0.0f;
+    }
+    if (i < P->nx && j <= P->ny) {
+        const uint f = j * P->nx + i;
+        v2[f] = (j > 0u && j < P->ny) ? face_velocity_wet_dry(P, g, eta, v2b[f], (j - 1u) * P->nx + i, j * P->nx + i, dt) : 0.0f;
+    }
 }
 
 // brush: adds amount * max(0, 1 - d^2/r^2) to eta (mode 0, eta >= 0) or g (mode 1).

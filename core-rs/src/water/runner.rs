@@ -67,9 +67,24 @@ impl Params {
 }
 
 /// Entry points of water.wgsl, in the order of [`WaterGpu`]'s kernels.
-const WATER_ENTRIES: [&str; 6] = ["init", "advect", "height", "velocity", "boundary", "brush"];
-/// Workgroup side of the grid kernels (`@workgroup_size(8, 8)`).
-const WG2: u32 = 8;
+const WATER_ENTRIES: [&str; 8] = [
+    "init",
+    "advect_course",
+    "height_course",
+    "velocity_course",
+    "advect_conservative",
+    "height_conservative",
+    "velocity_conservative",
+    "brush",
+];
+/// Index in [`WATER_ENTRIES`] of `init`, of the first pass of each scheme's step (its three
+/// passes follow), and of `brush`.
+const INIT: usize = 0;
+const STEP: [usize; 2] = [1, 4];
+const BRUSH: usize = 7;
+/// Workgroup of the grid kernels (`WG_X`, `WG_Y` in water.wgsl).
+const WG_X: u32 = 8;
+const WG_Y: u32 = 8;
 /// Workgroup size of the reductions.
 const WG: u32 = 256;
 
@@ -123,8 +138,8 @@ impl<'c> WaterGpu<'c> {
             ));
         }
         let groups = (s.nx + 1)
-            .div_ceil(WG2 as usize)
-            .max((s.ny + 1).div_ceil(WG2 as usize));
+            .div_ceil(WG_X as usize)
+            .max((s.ny + 1).div_ceil(WG_Y as usize));
         if groups > ctx.limits().max_compute_workgroups_per_dimension as usize {
             return Err(format!("grid {}×{}: too many workgroups", s.nx, s.ny));
         }
@@ -198,7 +213,7 @@ impl<'c> WaterGpu<'c> {
         Bound {
             kernel: &self.kernels[k],
             group: &self.group,
-            workgroups: [(p.nx + 1).div_ceil(WG2), (p.ny + 1).div_ceil(WG2), 1],
+            workgroups: [(p.nx + 1).div_ceil(WG_X), (p.ny + 1).div_ceil(WG_Y), 1],
         }
     }
 
@@ -221,13 +236,18 @@ impl<'c> WaterGpu<'c> {
 
     /// Bytes read and written per cell per step by the step's passes, counted from the kernels
     /// (4 bytes per f32 access, each face or cell counted once per kernel that touches it;
-    /// neighbour reads assumed to hit the cache). Advect: reads v1, v2 (and η for course),
-    /// writes v1b, v2b, η2: 24 B (course 28). Height: reads η2, v1b, v2b, writes η: 16 B.
-    /// Velocity: reads η, g, v1b, v2b, writes v1, v2: 24 B. Boundary: ~0. Auto dt adds the
-    /// reductions: reads η, v1, v2: 12 B.
-    pub fn bytes_per_cell_step(scheme: u32, auto_dt: bool) -> f64 {
-        let advect = if scheme == 0 { 28.0 } else { 24.0 };
-        advect + 16.0 + 24.0 + if auto_dt { 12.0 } else { 0.0 }
+    /// neighbour reads assumed to hit the cache), the same for both schemes. Advect: reads
+    /// v1, v2, η (course: to advect it; conservative: to copy it), writes v1b, v2b, η2: 24 B.
+    /// Height: reads η2, v1b, v2b, writes η: 16 B. Velocity (with the walls): reads η, g, v1b,
+    /// v2b, writes v1, v2: 24 B. Auto dt adds the reductions: reads η, v1, v2: 12 B.
+    pub fn bytes_per_cell_step(_scheme: u32, auto_dt: bool) -> f64 {
+        24.0 + 16.0 + 24.0 + if auto_dt { 12.0 } else { 0.0 }
+    }
+
+    /// The three passes of a step of the current scheme.
+    fn step_passes(&self) -> [Bound<'_>; 3] {
+        let k = STEP[(self.params.scheme as usize).min(1)];
+        [self.grid(k), self.grid(k + 1), self.grid(k + 2)]
     }
 
     /// Advances n steps; returns the GPU wall time (s).
@@ -236,7 +256,8 @@ impl<'c> WaterGpu<'c> {
         if self.params.auto_dt != 0 {
             for _ in 0..n {
                 let [a, b] = self.stats_passes();
-                let passes = [a, b, self.grid(1), self.grid(2), self.grid(3), self.grid(4)];
+                let [c, d, e] = self.step_passes();
+                let passes = [a, b, c, d, e];
                 seconds += self.ctx.dispatch_bound(&passes, 1)?;
                 let st: Vec<f32> = self.ctx.read(&self.stats)?;
                 self.time += st[stat::DT] as f64;
@@ -244,7 +265,7 @@ impl<'c> WaterGpu<'c> {
             }
             return Ok(seconds);
         }
-        let passes = [self.grid(1), self.grid(2), self.grid(3), self.grid(4)];
+        let passes = self.step_passes();
         let mut left = n;
         while left > 0 {
             // at most 256 steps per submission, so that a long run is not one huge command buffer
@@ -270,7 +291,7 @@ impl<'c> WaterGpu<'c> {
     pub fn init(&mut self, level: f32) -> Result<(), String> {
         self.params.level = level;
         self.ctx.write(&self.uniform, &[self.params])?;
-        self.ctx.dispatch_bound(&[self.grid(0)], 1).map(|_| ())
+        self.ctx.dispatch_bound(&[self.grid(INIT)], 1).map(|_| ())
     }
 
     /// Adds `amount`·max(0, 1 − d²/r²) to η (mode 0) or g (mode 1) around (x, y) (m).
@@ -289,7 +310,7 @@ impl<'c> WaterGpu<'c> {
             p.brush_amount,
         ) = (mode, x, y, r, amount);
         self.ctx.write(&self.uniform, &[self.params])?;
-        self.ctx.dispatch_bound(&[self.grid(5)], 1).map(|_| ())
+        self.ctx.dispatch_bound(&[self.grid(BRUSH)], 1).map(|_| ())
     }
 
     /// Reads the four fields back.

@@ -49,7 +49,7 @@ export function fieldLength(name: FieldName, nx: number, ny: number): number {
 export function maxGrid(limits: GPUSupportedLimits): { n: number; why: string } {
   const byBinding = Math.floor(Math.sqrt(limits.maxStorageBufferBindingSize / 4)) - 1;
   const byBuffer = Math.floor(Math.sqrt(limits.maxBufferSize / 4)) - 1;
-  const byGroups = limits.maxComputeWorkgroupsPerDimension * 8 - 1;
+  const byGroups = limits.maxComputeWorkgroupsPerDimension * Math.min(WG_X, WG_Y) - 1;
   const n = Math.min(byBinding, byBuffer, byGroups);
   const why =
     n === byBinding
@@ -60,9 +60,25 @@ export function maxGrid(limits: GPUSupportedLimits): { n: number; why: string } 
   return { n, why };
 }
 
-const WATER_ENTRIES = ['init', 'advect', 'height', 'velocity', 'boundary', 'brush'] as const;
+const WATER_ENTRIES = [
+  'init',
+  'advect_course',
+  'height_course',
+  'velocity_course',
+  'advect_conservative',
+  'height_conservative',
+  'velocity_conservative',
+  'brush',
+] as const;
 type WaterEntry = (typeof WATER_ENTRIES)[number];
-
+/** The three passes of a step of each scheme (water.wgsl), indexed by SimParams.scheme. */
+const STEP_PASSES: readonly (readonly WaterEntry[])[] = [
+  ['advect_course', 'height_course', 'velocity_course'],
+  ['advect_conservative', 'height_conservative', 'velocity_conservative'],
+];
+/** Workgroup of the grid kernels (WG_X × WG_Y in water.wgsl). */
+export const WG_X = 8;
+export const WG_Y = 8;
 export class WaterSim {
   readonly nx: number;
   readonly ny: number;
@@ -141,8 +157,8 @@ export class WaterSim {
   }
 
   /** Bytes moved per cell per step, counted from the kernels (see core-rs water::runner). */
-  static bytesPerCellStep(scheme: number, autoDt: boolean): number {
-    return (scheme === 0 ? 28 : 24) + 16 + 24 + (autoDt ? 12 : 0);
+  static bytesPerCellStep(_scheme: number, autoDt: boolean): number {
+    return 24 + 16 + 24 + (autoDt ? 12 : 0);
   }
 
   setParams(p: Partial<SimParams>): void {
@@ -195,7 +211,7 @@ export class WaterSim {
   private gridGroups(pass: GPUComputePassEncoder, e: WaterEntry): void {
     pass.setPipeline(this.pipes[e]);
     pass.setBindGroup(0, this.group);
-    pass.dispatchWorkgroups(Math.ceil((this.nx + 1) / 8), Math.ceil((this.ny + 1) / 8));
+    pass.dispatchWorkgroups(Math.ceil((this.nx + 1) / WG_X), Math.ceil((this.ny + 1) / WG_Y));
   }
 
   private statsPasses(pass: GPUComputePassEncoder): void {
@@ -212,12 +228,10 @@ export class WaterSim {
     if (n <= 0) return;
     const enc = this.device.createCommandEncoder({ label: 'water step' });
     const pass = enc.beginComputePass();
+    const passes = STEP_PASSES[this.p.scheme] ?? STEP_PASSES[0]!;
     for (let k = 0; k < n; k++) {
       if (this.p.autoDt) this.statsPasses(pass);
-      this.gridGroups(pass, 'advect');
-      this.gridGroups(pass, 'height');
-      this.gridGroups(pass, 'velocity');
-      this.gridGroups(pass, 'boundary');
+      for (const e of passes) this.gridGroups(pass, e);
     }
     pass.end();
     this.device.queue.submit([enc.finish()]);

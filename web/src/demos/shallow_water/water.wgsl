@@ -8,12 +8,14 @@
 //   h = η + g            the water surface (m)
 // eta2, v1b, v2b hold the advected fields between the passes of a step.
 //
-// One step, both schemes (the host dispatches the passes in this order):
+// One step is three passes (the host dispatches them in this order), one entry point per
+// scheme so that no kernel carries the other scheme's code (SwiftShader, a CPU, runs both sides
+// of a branch whenever it cannot prove the branch uniform):
 //   [stats_partial, stats_final]  auto dt only: dt = C·dx/(|v|max + √(a·hmax))  (stats.wgsl)
-//   advect     semi-Lagrangian advection of v1, v2 (and η for "course")  → eta2, v1b, v2b
-//   height     η update from the advected fields                        → eta
-//   velocity   v update from the pressure gradient −a ∇h                 → v1, v2
-//   boundary   reflecting walls: v1 = 0 on x = 0, L_x; v2 = 0 on y = 0, L_y
+//   advect_*    semi-Lagrangian advection of v1, v2 (and η for "course")  → eta2, v1b, v2b
+//   height_*    η update from the advected fields                         → eta
+//   velocity_*  v update from the pressure gradient −a ∇h, and the reflecting walls
+//               (v1 = 0 on x = 0, L_x; v2 = 0 on y = 0, L_y)               → v1, v2
 // Scheme 0 "course" is the slides' pseudo-code (with its typos fixed); scheme 1
 // "conservative" updates η from upwinded face fluxes (volume conserved, η ≥ 0) and applies
 // the wet/dry rules on the faces.
@@ -55,6 +57,10 @@ struct Params {
 const S_DT: u32 = 4u;
 /// A cell with η at most this (m) is dry (conservative scheme).
 const DRY: f32 = 1e-4;
+// The grid kernels run in workgroups of 8 × 8 invocations (chosen by measurement on SwiftShader,
+// see docs/benchmarks.md "Shallow water"; written as literals: wgpu 30 does not find the entry
+// points of a module whose @workgroup_size names constants). The hosts (sim.ts WG_X/WG_Y,
+// runner.rs, water.py WG2) dispatch ⌈(nx+1)/8⌉ × ⌈(ny+1)/8⌉ workgroups.
 
 /// The time step of this step (s).
 fn step_dt() -> f32 {
@@ -107,12 +113,6 @@ fn sample_v2(p: vec2<f32>) -> f32 {
     return lerp1(bottom, top, cy.y);
 }
 
-/// Semi-Lagrangian backtrace of grid point p: p − Δt·v(p)/dx (in cells).
-fn backtrace(p: vec2<f32>, dt: f32) -> vec2<f32> {
-    let s = dt / P.dx;
-    return vec2<f32>(p.x - s * sample_v1(p), p.y - s * sample_v2(p));
-}
-
 /// init: still water up to the surface P.level, η = max(level − g, 0), v = 0.
 @compute @workgroup_size(8, 8)
 fn init(@builtin(global_invocation_id) id: vec3<u32>) {
@@ -130,28 +130,61 @@ fn init(@builtin(global_invocation_id) id: vec3<u32>) {
     }
 }
 
-/// advect — slide "advect(η), advect(v1), advect(v2)": q_b(x) = q(x − Δt·v(x)), bilinear.
-/// The conservative scheme advects v only and copies η (its fluxes move the water).
+/// Advected x velocity of x-face (i, j) — slide "advect(v1)": v1 at the point p − s·v(p), p the
+/// face centre, s = Δt/dx. At p itself v1 is the face's own value and v2 the bilinear mean of
+/// its four neighbours (what sample_v1 and sample_v2 return there, without the interpolation
+/// that has weights 0 and 1).
+fn advect_v1(i: u32, j: u32, s: f32) -> f32 {
+    let p = vec2<f32>(f32(i), f32(j) + 0.5);
+    let u = v1[j * (P.nx + 1u) + i];
+    return sample_v1(vec2<f32>(p.x - s * u, p.y - s * sample_v2(p)));
+}
+
+/// Advected y velocity of y-face (i, j) — slide "advect(v2)", as advect_v1.
+fn advect_v2(i: u32, j: u32, s: f32) -> f32 {
+    let p = vec2<f32>(f32(i) + 0.5, f32(j));
+    let u = v2[j * P.nx + i];
+    return sample_v2(vec2<f32>(p.x - s * sample_v1(p), p.y - s * u));
+}
+
+/// advect_course — slide "advect(η), advect(v1), advect(v2)": q_b(x) = q(x − Δt·v(x)),
+/// bilinear, all three fields in one pass. At a cell centre v1 and v2 are the means of the two
+/// faces on either side.
 @compute @workgroup_size(8, 8)
-fn advect(@builtin(global_invocation_id) id: vec3<u32>) {
+fn advect_course(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
     let j = id.y;
-    let dt = step_dt();
-    let fi = f32(i);
-    let fj = f32(j);
+    let s = step_dt() / P.dx;
     if (i <= P.nx && j < P.ny) {
-        v1b[j * (P.nx + 1u) + i] = sample_v1(backtrace(vec2<f32>(fi, fj + 0.5), dt));
+        v1b[j * (P.nx + 1u) + i] = advect_v1(i, j, s);
     }
     if (i < P.nx && j <= P.ny) {
-        v2b[j * P.nx + i] = sample_v2(backtrace(vec2<f32>(fi + 0.5, fj), dt));
+        v2b[j * P.nx + i] = advect_v2(i, j, s);
+    }
+    if (i < P.nx && j < P.ny) {
+        let f = j * (P.nx + 1u) + i;
+        let u = lerp1(v1[f], v1[f + 1u], 0.5);
+        let c = j * P.nx + i;
+        let v = lerp1(v2[c], v2[c + P.nx], 0.5);
+        eta2[c] = sample_eta(vec2<f32>(f32(i) + 0.5 - s * u, f32(j) + 0.5 - s * v));
+    }
+}
+
+/// advect_conservative — advects v only and copies η (its fluxes move the water).
+@compute @workgroup_size(8, 8)
+fn advect_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    let j = id.y;
+    let s = step_dt() / P.dx;
+    if (i <= P.nx && j < P.ny) {
+        v1b[j * (P.nx + 1u) + i] = advect_v1(i, j, s);
+    }
+    if (i < P.nx && j <= P.ny) {
+        v2b[j * P.nx + i] = advect_v2(i, j, s);
     }
     if (i < P.nx && j < P.ny) {
         let c = j * P.nx + i;
-        if (P.scheme == 0u) {
-            eta2[c] = sample_eta(backtrace(vec2<f32>(fi + 0.5, fj + 0.5), dt));
-        } else {
-            eta2[c] = eta[c];
-        }
+        eta2[c] = eta[c];
     }
 }
 
@@ -194,11 +227,10 @@ fn flux_y(i: u32, j: u32, s: f32) -> f32 {
     return u * eta2[up * P.nx + i] * outflow_limit(i, up, s);
 }
 
-/// height — course: slide "η ← η − η·div(v)·Δt" (the slide's typo fixed), with
+/// height_course — slide "η ← η − η·div(v)·Δt" (the slide's typo fixed), with
 /// div(v) = (v1[i+1] − v1[i] + v2[j+1] − v2[j]) / dx.
-/// Conservative: η ← max(η − Δt/dx·(F1[i+1] − F1[i] + F2[j+1] − F2[j]), 0) with upwinded fluxes.
 @compute @workgroup_size(8, 8)
-fn height(@builtin(global_invocation_id) id: vec3<u32>) {
+fn height_course(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
     let j = id.y;
     if (i >= P.nx || j >= P.ny) {
@@ -207,71 +239,94 @@ fn height(@builtin(global_invocation_id) id: vec3<u32>) {
     let dt = step_dt();
     let c = j * P.nx + i;
     let w = P.nx + 1u;
-    if (P.scheme == 0u) {
-        let div = ((v1b[j * w + i + 1u] - v1b[j * w + i]) + (v2b[(j + 1u) * P.nx + i] - v2b[j * P.nx + i])) / P.dx;
-        eta[c] = eta2[c] - eta2[c] * div * dt;
-    } else {
-        let s = dt / P.dx;
-        let net = (flux_x(i + 1u, j, s) - flux_x(i, j, s)) + (flux_y(i, j + 1u, s) - flux_y(i, j, s));
-        eta[c] = max(eta2[c] - s * net, 0.0);
+    let div = ((v1b[j * w + i + 1u] - v1b[j * w + i]) + (v2b[(j + 1u) * P.nx + i] - v2b[j * P.nx + i])) / P.dx;
+    eta[c] = eta2[c] - eta2[c] * div * dt;
+}
+
+/// height_conservative — η ← max(η − Δt/dx·(F1[i+1] − F1[i] + F2[j+1] − F2[j]), 0) with
+/// upwinded fluxes.
+@compute @workgroup_size(8, 8)
+fn height_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    let j = id.y;
+    if (i >= P.nx || j >= P.ny) {
+        return;
     }
+    let s = step_dt() / P.dx;
+    let c = j * P.nx + i;
+    let net = (flux_x(i + 1u, j, s) - flux_x(i, j, s)) + (flux_y(i, j + 1u, s) - flux_y(i, j, s));
+    eta[c] = max(eta2[c] - s * net, 0.0);
 }
 
 /// New velocity on a face between cells l (behind) and r (ahead): slide
-/// "v ← v − Δt·a·(h_r − h_l)/dx", then damping. Conservative scheme, wet/dry rules: when the
-/// cell with the higher surface is dry, it exerts no pressure force and nothing flows (v = 0);
-/// this also makes v = 0 between two dry cells.
+/// "v ← v − Δt·a·(h_r − h_l)/dx", then damping.
 fn face_velocity(vb: f32, l: u32, r: u32, dt: f32) -> f32 {
     let hl = eta[l] + g[l];
     let hr = eta[r] + g[r];
-    if (P.scheme == 1u) {
-        var upper = r;
-        if (hl > hr) {
-            upper = l;
-        }
-        if (eta[upper] <= DRY) {
-            return 0.0;
-        }
-    }
     let v = vb - dt * P.a * (hr - hl) / P.dx;
     return v * max(0.0, 1.0 - P.damping * dt);
 }
 
-/// velocity — slide "v1 += −Δt·a·∂h/∂x, v2 += −Δt·a·∂h/∂y" on the interior faces, from the new
-/// η; wall faces keep their advected value for `boundary` to set.
+/// face_velocity with the wet/dry rules of the conservative scheme: when the cell with the
+/// higher surface is dry, it exerts no pressure force and nothing flows (v = 0); this also
+/// makes v = 0 between two dry cells.
+fn face_velocity_wet_dry(vb: f32, l: u32, r: u32, dt: f32) -> f32 {
+    var upper = r;
+    if (eta[l] + g[l] > eta[r] + g[r]) {
+        upper = l;
+    }
+    if (eta[upper] <= DRY) {
+        return 0.0;
+    }
+    return face_velocity(vb, l, r, dt);
+}
+
+/// velocity_course — slide "v1 += −Δt·a·∂h/∂x, v2 += −Δt·a·∂h/∂y" on the interior faces, from
+/// the new η; slide "boundary": reflecting walls, v·n = 0 on the faces of the box's sides.
 @compute @workgroup_size(8, 8)
-fn velocity(@builtin(global_invocation_id) id: vec3<u32>) {
+fn velocity_course(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
     let j = id.y;
     let dt = step_dt();
     if (i <= P.nx && j < P.ny) {
         let f = j * (P.nx + 1u) + i;
+        var v = 0.0;
         if (i > 0u && i < P.nx) {
-            v1[f] = face_velocity(v1b[f], j * P.nx + i - 1u, j * P.nx + i, dt);
-        } else {
-            v1[f] = v1b[f];
+            v = face_velocity(v1b[f], j * P.nx + i - 1u, j * P.nx + i, dt);
         }
+        v1[f] = v;
     }
     if (i < P.nx && j <= P.ny) {
         let f = j * P.nx + i;
+        var v = 0.0;
         if (j > 0u && j < P.ny) {
-            v2[f] = face_velocity(v2b[f], (j - 1u) * P.nx + i, j * P.nx + i, dt);
-        } else {
-            v2[f] = v2b[f];
+            v = face_velocity(v2b[f], (j - 1u) * P.nx + i, j * P.nx + i, dt);
         }
+        v2[f] = v;
     }
 }
 
-/// boundary — reflecting walls: no flow through the sides of the box, v·n = 0.
+/// velocity_conservative — velocity_course with the wet/dry rules.
 @compute @workgroup_size(8, 8)
-fn boundary(@builtin(global_invocation_id) id: vec3<u32>) {
+fn velocity_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
     let j = id.y;
-    if (j < P.ny && (i == 0u || i == P.nx)) {
-        v1[j * (P.nx + 1u) + i] = 0.0;
+    let dt = step_dt();
+    if (i <= P.nx && j < P.ny) {
+        let f = j * (P.nx + 1u) + i;
+        var v = 0.0;
+        if (i > 0u && i < P.nx) {
+            v = face_velocity_wet_dry(v1b[f], j * P.nx + i - 1u, j * P.nx + i, dt);
+        }
+        v1[f] = v;
     }
-    if (i < P.nx && (j == 0u || j == P.ny)) {
-        v2[j * P.nx + i] = 0.0;
+    if (i < P.nx && j <= P.ny) {
+        let f = j * P.nx + i;
+        var v = 0.0;
+        if (j > 0u && j < P.ny) {
+            v = face_velocity_wet_dry(v2b[f], (j - 1u) * P.nx + i, j * P.nx + i, dt);
+        }
+        v2[f] = v;
     }
 }
 
