@@ -33,6 +33,8 @@ DRY = np.float32(1e-4)
 #: Workgroup sizes: grid kernels 8 × 8, reductions 256.
 WG2 = 8
 WG = 256
+# MAXT of stats.wgsl / stats.cl: the most work items of stats_partial, one record of 5 each
+STATS_MAXT = 16384
 #: Names of the 8 values of the ``stats`` buffer (stats.wgsl).
 STATS = ("volume", "vmax", "hmax", "cfl", "dt_auto", "non_finite", "hmin", "unused")
 
@@ -396,12 +398,12 @@ class ClWater:
         buf = lambda a: cl.Buffer(ctx, mf.READ_WRITE | mf.COPY_HOST_PTR, hostbuf=np.ascontiguousarray(a, np.float32))  # noqa: E731
         self.g, self.eta, self.v1, self.v2 = buf(s.g), buf(s.eta), buf(s.v1), buf(s.v2)
         self.eta2, self.v1b, self.v2b = buf(s.eta), buf(s.v1), buf(s.v2)
-        self.partial = buf(np.zeros(WG * 8, np.float32))
+        self.partial = buf(np.zeros(STATS_MAXT * 5, np.float32))
         self.stats = buf(np.zeros(8, np.float32))
         self.set_params(s.params())
         self.time = 0.0
         n = max((s.nx + 1) * s.ny, s.nx * (s.ny + 1))
-        self.ngroups = min(WG, -(-n // WG))
+        self.nthreads = min(STATS_MAXT, -(-n // 64) * 64)  # threads() of stats.wgsl / stats.cl
         self.gsize = (-(-(s.nx + 1) // WG2) * WG2, -(-(s.ny + 1) // WG2) * WG2)
         k = self.prog
         # a step: advect_<scheme>, height_<scheme>, velocity_<scheme> (see water.wgsl)
@@ -423,7 +425,7 @@ class ClWater:
 
     def enqueue_stats(self):
         q = self.dev.queue
-        self.k_sp(q, (self.ngroups * WG,), (WG,), self.P, self.eta, self.v1, self.v2, self.partial)
+        self.k_sp(q, (self.nthreads,), (64,), self.P, self.eta, self.v1, self.v2, self.partial)
         return self.k_sf(q, (WG,), (WG,), self.P, self.partial, self.stats)
 
     def enqueue_step(self):

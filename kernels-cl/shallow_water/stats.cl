@@ -1,8 +1,8 @@
 // OpenCL C port of web/src/demos/shallow_water/stats.wgsl: volume, max |v|, max depth, CFL
 // number and auto time step, in two passes (same names and argument order as the WGSL).
-//   0 P  1 eta  2 v1  3 v2  4 partial (NG x 8 floats)  5 stats (8 floats, layout in the WGSL)
-// Launch stats_partial with local size 256 and NG = min(256, ceil(max(v1, v2 count)/256))
-// groups, stats_final with one group of 256.
+//   0 P  1 eta  2 v1  3 v2  4 partial (T x 5 floats)  5 stats (8 floats, layout in the WGSL)
+// Launch stats_partial with local size 64 and T = min(16384, ceil(n/64)*64) work items
+// (n = max(v1, v2 count)), each writing its own record; stats_final with one group of 256.
 
 #pragma OPENCL FP_CONTRACT OFF
 
@@ -26,14 +26,16 @@ typedef struct {
 } Params;
 
 #define WG 256u
-#define REC 8u
+#define WG1 64u
+#define MAXT 16384u
+#define REC 5u
 #define BIG 3.0e38f
 
 typedef __constant const Params* PP;
 
-static uint groups(PP P) {
+static uint threads(PP P) {
     const uint n = max((P->nx + 1u) * P->ny, P->nx * (P->ny + 1u));
-    return min(WG, (n + WG - 1u) / WG);
+    return min(MAXT, (n + WG1 - 1u) / WG1 * WG1);
 }
 
 static bool non_finite(float x) {
@@ -57,15 +59,13 @@ static void reduce_shared(uint t, __local float* s_sum, __local float* s_vmax, _
 
 __kernel void stats_partial(PP P, __global const float* eta, __global const float* v1, __global const float* v2,
                    __global float* partial) {
-    __local float s_sum[256], s_vmax[256], s_hmax[256], s_hmin[256], s_bad[256];
-    const uint t = get_local_id(0);
-    const uint wid = get_group_id(0);
-    const uint stride = groups(P) * WG;
+    const uint i = get_global_id(0);
+    const uint stride = threads(P);
     const uint cells = P->nx * P->ny;
     const uint n1 = (P->nx + 1u) * P->ny;
     const uint n2 = P->nx * (P->ny + 1u);
     float sum = 0.0f, vmax = 0.0f, hmax = 0.0f, hmin = BIG, bad = 0.0f;
-    for (uint k = wid * WG + t; k < cells; k += stride) {
+    for (uint k = i; k < cells; k += stride) {
         const float e = eta[k];
         if (non_finite(e)) {
             bad += 1.0f;
@@ -75,48 +75,40 @@ __kernel void stats_partial(PP P, __global const float* eta, __global const floa
             hmin = fmin(hmin, e);
         }
     }
-    for (uint k = wid * WG + t; k < n1; k += stride) {
+    for (uint k = i; k < n1; k += stride) {
         const float u = v1[k];
         if (non_finite(u)) bad += 1.0f; else vmax = fmax(vmax, fabs(u));
     }
-    for (uint k = wid * WG + t; k < n2; k += stride) {
+    for (uint k = i; k < n2; k += stride) {
         const float u = v2[k];
         if (non_finite(u)) bad += 1.0f; else vmax = fmax(vmax, fabs(u));
+    }
+    const uint r = i * REC;
+    partial[r] = sum;
+    partial[r + 1u] = vmax;
+    partial[r + 2u] = hmax;
+    partial[r + 3u] = hmin;
+    partial[r + 4u] = bad;
+}
+
+__kernel void stats_final(PP P, __global const float* partial, __global float* stats) {
+    __local float s_sum[256], s_vmax[256], s_hmax[256], s_hmin[256], s_bad[256];
+    const uint t = get_local_id(0);
+    const uint nt = threads(P);
+    float sum = 0.0f, vmax = 0.0f, hmax = 0.0f, hmin = BIG, bad = 0.0f;
+    for (uint k = t; k < nt; k += WG) {
+        const uint r = k * REC;
+        sum += partial[r];
+        vmax = fmax(vmax, partial[r + 1u]);
+        hmax = fmax(hmax, partial[r + 2u]);
+        hmin = fmin(hmin, partial[r + 3u]);
+        bad += partial[r + 4u];
     }
     s_sum[t] = sum;
     s_vmax[t] = vmax;
     s_hmax[t] = hmax;
     s_hmin[t] = hmin;
     s_bad[t] = bad;
-    reduce_shared(t, s_sum, s_vmax, s_hmax, s_hmin, s_bad);
-    if (t == 0u) {
-        const uint r = wid * REC;
-        partial[r] = s_sum[0];
-        partial[r + 1u] = s_vmax[0];
-        partial[r + 2u] = s_hmax[0];
-        partial[r + 3u] = s_hmin[0];
-        partial[r + 4u] = s_bad[0];
-    }
-}
-
-__kernel void stats_final(PP P, __global const float* partial, __global float* stats) {
-    __local float s_sum[256], s_vmax[256], s_hmax[256], s_hmin[256], s_bad[256];
-    const uint t = get_local_id(0);
-    const uint ng = groups(P);
-    if (t < ng) {
-        const uint r = t * REC;
-        s_sum[t] = partial[r];
-        s_vmax[t] = partial[r + 1u];
-        s_hmax[t] = partial[r + 2u];
-        s_hmin[t] = partial[r + 3u];
-        s_bad[t] = partial[r + 4u];
-    } else {
-        s_sum[t] = 0.0f;
-        s_vmax[t] = 0.0f;
-        s_hmax[t] = 0.0f;
-        s_hmin[t] = BIG;
-        s_bad[t] = 0.0f;
-    }
     reduce_shared(t, s_sum, s_vmax, s_hmax, s_hmin, s_bad);
     if (t == 0u) {
         const float vmax = s_vmax[0];

@@ -85,8 +85,10 @@ const BRUSH: usize = 7;
 /// Workgroup of the grid kernels (`WG_X`, `WG_Y` in water.wgsl).
 const WG_X: u32 = 8;
 const WG_Y: u32 = 8;
-/// Workgroup size of the reductions.
-const WG: u32 = 256;
+/// stats.wgsl: workgroup of stats_partial (`WG1`) and its most threads (`MAXT`), each writing
+/// one record of 5 values to `partial`; stats_final is one workgroup.
+const STATS_WG1: u32 = 64;
+const STATS_MAXT: u32 = 16384;
 
 /// Named indices into the `stats` buffer (see stats.wgsl).
 pub mod stat {
@@ -184,7 +186,7 @@ impl<'c> WaterGpu<'c> {
         ];
         debug_assert_eq!(f.eta.len(), cells);
         let stats = ctx.storage(&[0.0_f32; 8])?;
-        let partial = ctx.storage(&vec![0.0_f32; (WG * 8) as usize])?;
+        let partial = ctx.storage(&vec![0.0_f32; (STATS_MAXT * 5) as usize])?;
         let mut all: Vec<&wgpu::Buffer> = vec![&uniform];
         all.extend(bufs.iter());
         all.push(&stats);
@@ -224,7 +226,11 @@ impl<'c> WaterGpu<'c> {
             Bound {
                 kernel: &self.stats_kernels[0],
                 group: &self.stats_group,
-                workgroups: [n.div_ceil(WG).min(WG), 1, 1],
+                workgroups: [
+                    (n.div_ceil(STATS_WG1) * STATS_WG1).min(STATS_MAXT) / STATS_WG1,
+                    1,
+                    1,
+                ],
             },
             Bound {
                 kernel: &self.stats_kernels[1],

@@ -29,6 +29,8 @@ export interface SimParams {
   cfl: number;
 }
 
+/** MAXT of stats.wgsl: the most threads (and partial records of 5 values) of stats_partial. */
+const STATS_MAX_THREADS = 16384;
 /** The 8 values of stats.wgsl. */
 export interface Stats {
   volume: number;
@@ -117,7 +119,7 @@ export class WaterSim {
     };
     this.uniform = device.createBuffer({ label: 'water params', size: 64, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
     this.stats = mk('stats', 8);
-    this.partial = mk('partial', 256 * 8);
+    this.partial = mk('partial', STATS_MAX_THREADS * 5);
 
     const entry = (binding: number, type: GPUBufferBindingType): GPUBindGroupLayoutEntry => ({
       binding,
@@ -218,7 +220,8 @@ export class WaterSim {
     const n = Math.max((this.nx + 1) * this.ny, this.nx * (this.ny + 1));
     pass.setBindGroup(0, this.statsGroup);
     pass.setPipeline(this.statPipes[0]);
-    pass.dispatchWorkgroups(Math.min(256, Math.ceil(n / 256)));
+    // threads() of stats.wgsl: one per value, at most STATS_MAX_THREADS, in groups of 64
+    pass.dispatchWorkgroups(Math.min(STATS_MAX_THREADS, Math.ceil(n / 64) * 64) / 64);
     pass.setPipeline(this.statPipes[1]);
     pass.dispatchWorkgroups(1);
   }

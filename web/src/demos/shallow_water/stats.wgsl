@@ -1,9 +1,11 @@
 // GPU reductions of the shallow-water chapter: volume, max |v|, max depth, CFL number and the
 // auto time step dt = C·dx/(|v|max + √(a·hmax)) (slide "CFL condition").
 //
-// Two passes. stats_partial: NG ≤ 256 workgroups of 256 threads, each thread walks the fields
-// with a grid stride, then the workgroup reduces in shared memory and writes 8 partial values.
-// stats_final: one workgroup reduces the NG partials and writes `stats`:
+// Two passes. stats_partial: T = min(16384, ⌈n/64⌉·64) threads in workgroups of 64 (n = the
+// larger face count); each thread walks the fields with a grid stride and writes its own
+// record of 5 partial values (no workgroup barrier: a CPU WebGPU such as SwiftShader pays
+// dearly for barriers in many workgroups). stats_final: one workgroup of 256 threads, each
+// folding T/256 records, then a shared-memory tree, writes `stats`:
 //   stats[0] volume Σ η dx² (m³)          stats[1] max over faces of |v1|, |v2| (m/s)
 //   stats[2] max depth max η (m)          stats[3] CFL number Δt·(|v|max + √(a·hmax))/dx
 //   stats[4] auto time step (s)           stats[5] number of non-finite values in η, v1, v2
@@ -36,9 +38,13 @@ struct Params {
 @group(0) @binding(4) var<storage, read_write> partial: array<f32>;
 @group(0) @binding(5) var<storage, read_write> stats: array<f32>;
 
+/// Workgroup of stats_final (and of the shared-memory tree).
 const WG: u32 = 256u;
-/// Values per partial record: Σ η, max |v|, max η, min η, non-finite count (then 3 unused).
-const REC: u32 = 8u;
+/// Workgroup of stats_partial and the most threads it runs (records in `partial`).
+const WG1: u32 = 64u;
+const MAXT: u32 = 16384u;
+/// Values per partial record: Σ η, max |v|, max η, min η, non-finite count.
+const REC: u32 = 5u;
 /// A huge finite value that starts a min.
 const BIG: f32 = 3.0e38;
 
@@ -53,10 +59,10 @@ fn non_finite(x: f32) -> bool {
     return (bitcast<u32>(x) & 0x7f800000u) == 0x7f800000u;
 }
 
-/// Number of workgroups of stats_partial: one thread per value, at most 256 groups.
-fn groups() -> u32 {
+/// Threads of stats_partial (a multiple of WG1): one per value, at most MAXT.
+fn threads() -> u32 {
     let n = max((P.nx + 1u) * P.ny, P.nx * (P.ny + 1u));
-    return min(WG, (n + WG - 1u) / WG);
+    return min(MAXT, (n + WG1 - 1u) / WG1 * WG1);
 }
 
 /// Shared-memory tree reduction of the five accumulators (all threads of the group call it).
@@ -74,10 +80,10 @@ fn reduce_shared(t: u32) {
     workgroupBarrier();
 }
 
-@compute @workgroup_size(256)
-fn stats_partial(@builtin(local_invocation_id) lid: vec3<u32>, @builtin(workgroup_id) wid: vec3<u32>) {
-    let t = lid.x;
-    let stride = groups() * WG;
+@compute @workgroup_size(64)
+fn stats_partial(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    let stride = threads();
     let cells = P.nx * P.ny;
     let n1 = (P.nx + 1u) * P.ny;
     let n2 = P.nx * (P.ny + 1u);
@@ -86,7 +92,7 @@ fn stats_partial(@builtin(local_invocation_id) lid: vec3<u32>, @builtin(workgrou
     var hmax = 0.0;
     var hmin = BIG;
     var bad = 0.0;
-    for (var k = wid.x * WG + t; k < cells; k += stride) {
+    for (var k = i; k < cells; k += stride) {
         let e = eta[k];
         if (non_finite(e)) {
             bad += 1.0;
@@ -96,7 +102,7 @@ fn stats_partial(@builtin(local_invocation_id) lid: vec3<u32>, @builtin(workgrou
             hmin = min(hmin, e);
         }
     }
-    for (var k = wid.x * WG + t; k < n1; k += stride) {
+    for (var k = i; k < n1; k += stride) {
         let u = v1[k];
         if (non_finite(u)) {
             bad += 1.0;
@@ -104,7 +110,7 @@ fn stats_partial(@builtin(local_invocation_id) lid: vec3<u32>, @builtin(workgrou
             vmax = max(vmax, abs(u));
         }
     }
-    for (var k = wid.x * WG + t; k < n2; k += stride) {
+    for (var k = i; k < n2; k += stride) {
         let u = v2[k];
         if (non_finite(u)) {
             bad += 1.0;
@@ -112,40 +118,36 @@ fn stats_partial(@builtin(local_invocation_id) lid: vec3<u32>, @builtin(workgrou
             vmax = max(vmax, abs(u));
         }
     }
-    s_sum[t] = sum;
-    s_vmax[t] = vmax;
-    s_hmax[t] = hmax;
-    s_hmin[t] = hmin;
-    s_bad[t] = bad;
-    reduce_shared(t);
-    if (t == 0u) {
-        let r = wid.x * REC;
-        partial[r] = s_sum[0];
-        partial[r + 1u] = s_vmax[0];
-        partial[r + 2u] = s_hmax[0];
-        partial[r + 3u] = s_hmin[0];
-        partial[r + 4u] = s_bad[0];
-    }
+    let r = i * REC;
+    partial[r] = sum;
+    partial[r + 1u] = vmax;
+    partial[r + 2u] = hmax;
+    partial[r + 3u] = hmin;
+    partial[r + 4u] = bad;
 }
 
 @compute @workgroup_size(256)
 fn stats_final(@builtin(local_invocation_id) lid: vec3<u32>) {
     let t = lid.x;
-    let ng = groups();
-    if (t < ng) {
-        let r = t * REC;
-        s_sum[t] = partial[r];
-        s_vmax[t] = partial[r + 1u];
-        s_hmax[t] = partial[r + 2u];
-        s_hmin[t] = partial[r + 3u];
-        s_bad[t] = partial[r + 4u];
-    } else {
-        s_sum[t] = 0.0;
-        s_vmax[t] = 0.0;
-        s_hmax[t] = 0.0;
-        s_hmin[t] = BIG;
-        s_bad[t] = 0.0;
+    let nt = threads();
+    var sum = 0.0;
+    var vmax = 0.0;
+    var hmax = 0.0;
+    var hmin = BIG;
+    var bad = 0.0;
+    for (var k = t; k < nt; k += WG) {
+        let r = k * REC;
+        sum += partial[r];
+        vmax = max(vmax, partial[r + 1u]);
+        hmax = max(hmax, partial[r + 2u]);
+        hmin = min(hmin, partial[r + 3u]);
+        bad += partial[r + 4u];
     }
+    s_sum[t] = sum;
+    s_vmax[t] = vmax;
+    s_hmax[t] = hmax;
+    s_hmin[t] = hmin;
+    s_bad[t] = bad;
     reduce_shared(t);
     if (t == 0u) {
         let vmax = s_vmax[0];
