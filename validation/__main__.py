@@ -5,6 +5,7 @@ Commands:
   sweep   run the integrators' stability sweep (kernels-cl/integrators/sweep.cl) and write
           its arrays (.npy) and a JSON summary to --out
   water   run a shallow-water scenario (kernels-cl/shallow_water/*.cl) and write its fields
+  ragdoll-bench  time the ragdoll of `pantin ragdoll describe` rebuilt in pybullet (Bullet)
 
 A new command is a function ``cmd_<name>(args) -> int`` plus one ``add_parser`` block in
 :func:`parser`.
@@ -104,6 +105,19 @@ def cmd_water(args) -> int:
     return main_water(args)
 
 
+def cmd_ragdoll_bench(args) -> int:
+    from . import ragdoll_pybullet as rp
+
+    if args.describe:
+        desc = json.loads(Path(args.describe).read_text(encoding="utf-8"))
+    else:
+        cli = Path(args.pantin) if args.pantin else Path(__file__).resolve().parent.parent / "target" / "release" / "pantin"
+        desc = rp.describe_from_cli(cli, Path(args.bvh), args.frame)
+    out = rp.bench(desc, args.count, args.seconds, args.formulation, args.iterations, args.dt, args.friction)
+    print(json.dumps(out))
+    return 0
+
+
 def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="python -m validation", description="Pantin's oracle (pyopencl on PoCL, numpy).")
     sub = ap.add_subparsers(dest="command", required=True)
@@ -136,6 +150,20 @@ def parser() -> argparse.ArgumentParser:
     wa.add_argument("--numpy", action="store_true", help="run the numpy reference instead of OpenCL")
     wa.add_argument("--out", required=True, help="output folder: step_<n>/{eta,g,v1,v2}.npy, result.json")
     wa.set_defaults(func=cmd_water)
+
+    rb = sub.add_parser("ragdoll-bench", help="time N ragdolls of `pantin ragdoll describe` in pybullet (Bullet)")
+    src = rb.add_mutually_exclusive_group(required=True)
+    src.add_argument("--describe", help="a JSON file written by `pantin ragdoll describe`")
+    src.add_argument("--bvh", help="a BVH file: runs `pantin ragdoll describe --bvh FILE` (see --pantin)")
+    rb.add_argument("--pantin", help="the CLI to run with --bvh (default target/release/pantin)")
+    rb.add_argument("--frame", type=int, default=0, help="the clip's frame the ragdoll starts in (with --bvh), default 0")
+    rb.add_argument("--count", type=int, default=1, help="ragdolls on a grid 1.5 m apart, default 1")
+    rb.add_argument("--seconds", type=float, default=2.0, help="simulated seconds (steps = seconds / dt), default 2")
+    rb.add_argument("--formulation", default="multibody", help="multibody (reduced coordinates) or maximal (constraints), default multibody")
+    rb.add_argument("--iterations", type=int, default=4, help="solver iterations, default 4 (rapier's default)")
+    rb.add_argument("--dt", type=float, default=1 / 60, help="time step (s), default 1/60")
+    rb.add_argument("--friction", type=float, default=0.5, help="friction coefficient on the ground, default 0.5 (rapier's default)")
+    rb.set_defaults(func=cmd_ragdoll_bench)
     return ap
 
 
