@@ -2,7 +2,7 @@
 // files parsed in the worker (file picker and the automation API), malformed files keeping the
 // previous clip, export and re-import, unit overrides.
 import { execFileSync } from 'node:child_process';
-import { existsSync, readFileSync, statSync } from 'node:fs';
+import { existsSync, readFileSync, statSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { test, expect, load, openPaused, noErrors } from './fixtures';
@@ -124,5 +124,83 @@ test('export of a frame range reads back with the same poses; units can be overr
   expect(await yHeight()).toBeLessThan(0.5 * hz);
   await page.evaluate(() => window.pantin.set('unit', 'cm'));
   expect((await info(page)).scale).toBe(0.01);
+  noErrors(watch);
+});
+
+test('a 100 MB file streams through the worker with progress while the page stays responsive', async ({ page, watch }, testInfo) => {
+  // ~100 MB: the CMU walk's header and its 343 frames repeated, with the Frames: line to match
+  const src = corpus('cmu_02_01_walk.bvh');
+  const m = /Frames:\s*\d+\s*\r?\nFrame Time:[^\n]*\n/.exec(src);
+  if (!m) throw new Error('cmu_02_01_walk.bvh has no Frames: / Frame Time: lines');
+  const head = src.slice(0, m.index);
+  const body = Buffer.from(src.slice(m.index + m[0].length).replace(/\s+$/, '') + '\n');
+  const repeats = Math.ceil(100e6 / body.length);
+  const framesPer = body.toString().split('\n').filter((l) => l.trim()).length;
+  const frames = repeats * framesPer;
+  const file = testInfo.outputPath('huge.bvh');
+  writeFileSync(file, Buffer.concat([Buffer.from(`${head}Frames: ${frames}\nFrame Time: 0.008333\n`), ...Array(repeats).fill(body)]));
+  const bytes = statSync(file).size;
+  expect(bytes).toBeGreaterThan(100e6);
+
+  await load(page, './?demo=mocap');
+  await openPaused(page, 'mocap', { clip: 'walk' });
+  // no drawing (SwiftShader draws on the CPU, ~5 frames per second here): animation frames then
+  // come at the display rate unless the main thread is busy, so their gaps measure its blocking
+  await page.evaluate(() => window.pantin.rendering(false));
+  // every animation frame records its time and what the progress bar and status line show
+  await page.evaluate(() => {
+    const w = window as unknown as { ticks: { t: number; p: number | null; s: string }[]; stopTicks: boolean };
+    w.ticks = [];
+    w.stopTicks = false;
+    const bar = document.querySelector('.mocap-panel progress') as HTMLProgressElement;
+    const st = document.querySelector('.mocap-panel [data-k="status"]') as HTMLElement;
+    const tick = () => {
+      w.ticks.push({ t: performance.now(), p: bar.hidden ? null : bar.value, s: st.textContent ?? '' });
+      if (!w.stopTicks) requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+  });
+  const t0 = await page.evaluate(() => performance.now());
+  await page.locator('.mocap-panel input[type=file]').setInputFiles(file);
+  await expect.poll(async () => (await info(page)).frames, { timeout: 90_000 }).toBe(frames);
+  const all = await page.evaluate(() => {
+    const w = window as unknown as { ticks: { t: number; p: number | null; s: string }[]; stopTicks: boolean };
+    w.stopTicks = true;
+    return w.ticks;
+  });
+  // the load, as the page showed it: from the first frame with the progress bar to the first
+  // frame without it after that
+  const first = all.findIndex((k) => k.t >= t0 && k.p !== null);
+  const end = all.findIndex((k, i) => i > first && k.p === null);
+  expect(first, 'a frame showed the progress bar').toBeGreaterThanOrEqual(0);
+  expect(end, 'a frame after the load hid the progress bar').toBeGreaterThan(first);
+  const ticks = all.slice(first, end + 1);
+
+  // progress: the bar was shown with many intermediate values, while reading (MB counted in the
+  // status line) and while building the clip
+  const shown = new Set(ticks.map((k) => k.p).filter((p): p is number => p !== null && p > 0 && p < 1));
+  expect(shown.size, 'distinct progress values seen in animation frames').toBeGreaterThanOrEqual(10);
+  expect(ticks.some((k) => k.s.includes(`/ ${(bytes / 1e6).toFixed(1)} MB`) && k.p! > 0 && k.p! < 1)).toBe(true);
+  expect(ticks.some((k) => k.s.includes(`/ ${frames} frames`))).toBe(true);
+  // the main thread stayed responsive: with drawing off, animation frames come at the display
+  // rate (60 Hz) unless the main thread is busy. Measured here: ~45 per second, longest gap
+  // ~120 ms (the values' check); the bounds leave room for a loaded machine, and a parse on the
+  // main thread (> 2 s for 100 MB) or building the clip in one go (~0.6 s) would break them.
+  const secs = (ticks.at(-1)!.t - ticks[0]!.t) / 1000;
+  const maxGap = Math.max(...ticks.slice(1).map((k, i) => k.t - ticks[i]!.t));
+  const note = `${(bytes / 1e6).toFixed(1)} MB, ${frames} frames loaded in ${secs.toFixed(1)} s, ${(ticks.length / secs).toFixed(0)} animation frames per second, longest gap ${maxGap.toFixed(0)} ms, ${shown.size} progress values`;
+  testInfo.annotations.push({ type: 'numbers', description: note });
+  console.log(note);
+  expect(ticks.length / secs, 'animation frames per second during the load').toBeGreaterThanOrEqual(15);
+  expect(maxGap, 'longest gap between animation frames during the load, ms').toBeLessThan(500);
+
+  const i = await info(page);
+  expect(i.names).toHaveLength(31);
+  expect(await page.locator('.mocap-panel progress').isHidden()).toBe(true);
+  // the repeats are exact copies: the last frame is the walk's last frame
+  const world = (f: number) => page.evaluate((f) => window.pantin.call('frameWorld', f), f) as Promise<Float32Array>;
+  const last = Array.from(await world(frames - 1));
+  expect(last.every(Number.isFinite)).toBe(true);
+  expect(last).toEqual(Array.from(await world(framesPer - 1)));
   noErrors(watch);
 });

@@ -379,27 +379,45 @@ pub struct Clip {
 impl Clip {
     /// The skeleton and motion of a parsed file.
     pub fn from_bvh(b: &Bvh) -> Clip {
+        let mut clip = Clip::empty_for(b);
+        clip.push_bvh_frames(b, b.frames);
+        clip
+    }
+
+    /// The skeleton of a parsed file without frames yet (room reserved for all of them), to be
+    /// filled by [`Clip::push_bvh_frames`] a slice at a time.
+    pub fn empty_for(b: &Bvh) -> Clip {
         let skeleton = Skeleton::from_bvh(b);
         let n = skeleton.len();
-        let mut clip = Clip {
+        Clip {
             frame_time: b.frame_time,
             translation: Vec::with_capacity(b.frames * n),
             rotation: Vec::with_capacity(b.frames * n),
             skeleton,
-        };
+        }
+    }
+
+    /// Appends up to `count` of the file's frames after those already in the clip; returns how
+    /// many were added (0 once the clip holds them all).
+    pub fn push_bvh_frames(&mut self, b: &Bvh, count: usize) -> usize {
         let c = b.channels();
-        for f in 0..b.frames {
+        let from = self.frames();
+        let to = (from + count).min(b.frames);
+        if self.skeleton.is_empty() {
+            return 0;
+        }
+        for f in from..to {
             let values = &b.motion[f * c..(f + 1) * c];
-            for j in &clip.skeleton.joints {
+            for j in &self.skeleton.joints {
                 let (t, r) = joint_local(
                     j,
                     &values[j.channel_start..j.channel_start + j.channels.len()],
                 );
-                clip.translation.push(t);
-                clip.rotation.push(r);
+                self.translation.push(t);
+                self.rotation.push(r);
             }
         }
-        clip
+        to - from
     }
 
     /// Number of frames.

@@ -155,3 +155,27 @@ fn bones_and_children() {
     assert_eq!(s.joints[1].rotation_dofs(), 1);
     assert!(s.joints[0].has_position());
 }
+
+#[test]
+fn a_clip_built_a_slice_at_a_time_equals_one_built_at_once() {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../web/public/motions/walk.bvh"
+    ))
+    .expect("web/public/motions/walk.bvh (node scripts/motion-library.mjs)");
+    let b = bvh::parse(&text).unwrap();
+    let whole = Clip::from_bvh(&b);
+    let mut sliced = Clip::empty_for(&b);
+    assert_eq!(sliced.frames(), 0);
+    let mut added = Vec::new();
+    loop {
+        let n = sliced.push_bvh_frames(&b, 7);
+        if n == 0 {
+            break;
+        }
+        added.push(n);
+    }
+    assert_eq!(added.iter().sum::<usize>(), b.frames);
+    assert!(added[..added.len() - 1].iter().all(|&n| n == 7));
+    assert_eq!(sliced, whole);
+}

@@ -53,6 +53,139 @@ impl BvhStreamJs {
         let b = s.finish().map_err(|e| js_err(e.to_string()))?;
         Ok(MocapClipJs::build(b))
     }
+
+    /// Ends the stream without building the clip (a worker's job: the page builds it with
+    /// [`MocapClipBuilderJs`]). Throws like `finish`.
+    pub fn finish_parts(&mut self) -> Result<BvhPartsJs, JsError> {
+        let s = self
+            .s
+            .take()
+            .ok_or_else(|| js_err("stream already finished".into()))?;
+        let bvh = s.finish().map_err(|e| js_err(e.to_string()))?;
+        Ok(BvhPartsJs { bvh })
+    }
+}
+
+/// A parsed file taken apart for a hand-over between threads: hierarchy text, values, warnings.
+#[wasm_bindgen]
+pub struct BvhPartsJs {
+    bvh: Bvh,
+}
+
+#[wasm_bindgen]
+impl BvhPartsJs {
+    /// The hierarchy and MOTION header, without frames.
+    pub fn header_text(&self) -> String {
+        header_text(&self.bvh)
+    }
+
+    /// All channel values, frame-major; moves them out (a second call gives none).
+    pub fn take_motion(&mut self) -> Vec<f64> {
+        std::mem::take(&mut self.bvh.motion)
+    }
+
+    /// Parser warnings, "line L: ..." each.
+    pub fn warnings(&self) -> Vec<String> {
+        warning_texts(&self.bvh)
+    }
+}
+
+/// Builds a clip from the parts of [`BvhPartsJs`] a slice at a time, so that a page can take in
+/// a huge clip between animation frames: `new`, `push_values` (chunks of the motion), `seal`,
+/// `step` until it returns true, `finish`.
+#[wasm_bindgen]
+pub struct MocapClipBuilderJs {
+    bvh: Bvh,
+    values: Vec<f64>,
+    clip: Clip,
+    sealed: bool,
+}
+
+#[wasm_bindgen]
+impl MocapClipBuilderJs {
+    /// Throws on a header that does not parse. `values` is how many motion values will come.
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        header: &str,
+        values: f64,
+        warnings: Vec<String>,
+    ) -> Result<MocapClipBuilderJs, JsError> {
+        let mut bvh = bvh::parse_hierarchy(header).map_err(|e| js_err(e.to_string()))?;
+        bvh.warnings = warnings
+            .into_iter()
+            .map(|m| bvh::Warning {
+                line: 0,
+                message: m,
+            })
+            .collect();
+        let clip = Clip::empty_for(&bvh);
+        Ok(MocapClipBuilderJs {
+            bvh,
+            values: Vec::with_capacity(values.max(0.0) as usize),
+            clip,
+            sealed: false,
+        })
+    }
+
+    /// Appends motion values (frame-major, as `BvhPartsJs::take_motion` gave them).
+    pub fn push_values(&mut self, chunk: &[f64]) {
+        self.values.extend_from_slice(chunk);
+    }
+
+    /// Ends the values. Throws when they do not make whole frames or one is not finite (with
+    /// its frame and joint).
+    pub fn seal(&mut self) -> Result<(), JsError> {
+        if !self.sealed {
+            self.bvh
+                .set_motion(std::mem::take(&mut self.values))
+                .map_err(js_err)?;
+            self.clip = Clip::empty_for(&self.bvh);
+            self.sealed = true;
+        }
+        Ok(())
+    }
+
+    /// Frames in the file (0 until sealed).
+    pub fn frames(&self) -> f64 {
+        self.bvh.frames as f64
+    }
+
+    /// Frames built so far.
+    pub fn built(&self) -> f64 {
+        self.clip.frames() as f64
+    }
+
+    /// Builds up to `count` more frames; true when all are built. Seals first.
+    pub fn step(&mut self, count: u32) -> Result<bool, JsError> {
+        self.seal()?;
+        self.clip.push_bvh_frames(&self.bvh, count as usize);
+        Ok(self.clip.frames() >= self.bvh.frames || self.clip.skeleton.is_empty())
+    }
+
+    /// The clip (seals and builds what is left first).
+    pub fn finish(mut self) -> Result<MocapClipJs, JsError> {
+        self.seal()?;
+        self.clip.push_bvh_frames(&self.bvh, usize::MAX);
+        let units = Units::detect(&self.clip);
+        Ok(MocapClipJs {
+            bvh: self.bvh,
+            clip: self.clip,
+            units,
+        })
+    }
+}
+
+/// The hierarchy and MOTION header of `b`, without frames (and without copying them).
+fn header_text(b: &Bvh) -> String {
+    Bvh {
+        joints: b.joints.clone(),
+        end_sites: b.end_sites.clone(),
+        frame_time: b.frame_time,
+        frames: 0,
+        motion: Vec::new(),
+        warnings: Vec::new(),
+    }
+    .to_text()
 }
 
 /// A parsed BVH clip.
@@ -102,26 +235,14 @@ impl MocapClipJs {
         motion: Vec<f64>,
         warnings: Vec<String>,
     ) -> Result<MocapClipJs, JsError> {
-        let mut b = bvh::parse_hierarchy(header).map_err(|e| js_err(e.to_string()))?;
-        b.set_motion(motion).map_err(js_err)?;
-        b.warnings = warnings
-            .into_iter()
-            .map(|m| bvh::Warning {
-                line: 0,
-                message: m,
-            })
-            .collect();
-        Ok(MocapClipJs::build(b))
+        let mut b = MocapClipBuilderJs::new(header, 0.0, warnings)?;
+        b.values = motion;
+        b.finish()
     }
 
     /// The hierarchy and MOTION header, without frames.
     pub fn header_text(&self) -> String {
-        Bvh {
-            motion: Vec::new(),
-            frames: 0,
-            ..self.bvh.clone()
-        }
-        .to_text()
+        header_text(&self.bvh)
     }
 
     /// All channel values, frame-major (file units, degrees).
@@ -131,17 +252,7 @@ impl MocapClipJs {
 
     /// Parser warnings, "line L: ..." each.
     pub fn warnings(&self) -> Vec<String> {
-        self.bvh
-            .warnings
-            .iter()
-            .map(|w| {
-                if w.line > 0 {
-                    w.to_string()
-                } else {
-                    w.message.clone()
-                }
-            })
-            .collect()
+        warning_texts(&self.bvh)
     }
 
     pub fn joint_count(&self) -> u32 {
@@ -265,4 +376,17 @@ pub fn bvh_parse_frames(text: &str) -> Result<u32, JsError> {
     bvh::parse(text)
         .map(|b| b.frames as u32)
         .map_err(|e| js_err(e.to_string()))
+}
+
+fn warning_texts(b: &Bvh) -> Vec<String> {
+    b.warnings
+        .iter()
+        .map(|w| {
+            if w.line > 0 {
+                w.to_string()
+            } else {
+                w.message.clone()
+            }
+        })
+        .collect()
 }

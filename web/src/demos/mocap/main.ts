@@ -43,6 +43,12 @@ function library(): Promise<LibraryEntry[]> {
 }
 
 /** The URL of the wasm file, for the worker's own instance of the core. */
+/** Building a clip from a worker's parts: at most this long between two animation frames (ms), */
+const BUILD_SLICE_MS = 12;
+/** … in steps of this many frames, */
+const BUILD_STEP_FRAMES = 256;
+/** … after copying the values this many at a time (8 MB). */
+const BUILD_COPY_VALUES = 1 << 20;
 const WASM_URL = new URL('../../pkg/pantin_core_bg.wasm', import.meta.url).href;
 
 export async function create(ctx: DemoContext): Promise<DemoInstance> {
@@ -55,6 +61,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   let t = 0;
   let lastError = '';
   let loading = '';
+  /** Counts local loads: a load that a newer one overtook drops its result. */
+  let loadSeq = 0;
   let trails: number[][] = [];
   let world: Float32Array = new Float32Array(0);
 
@@ -168,6 +176,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
 
   /** Parses a local file in a worker, with progress; resolves true once the clip is shown. */
   function loadFile(file: Blob, name: string): Promise<boolean> {
+    const seq = ++loadSeq;
     return new Promise((resolve) => {
       const worker = new Worker(new URL('./parse.worker.ts', import.meta.url), { type: 'module' });
       loading = `${fr() ? 'lecture de' : 'reading'} ${name} …`;
@@ -177,34 +186,77 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       progress.value = 0;
       const done = (ok: boolean) => {
         worker.terminate();
-        progress.hidden = true;
-        loading = '';
-        status();
+        if (seq === loadSeq) {
+          progress.hidden = true;
+          loading = '';
+          status();
+        }
         resolve(ok);
       };
-      worker.onerror = (e) => {
-        fail(name, e.message || 'worker failed');
+      // an overtaken load reports nothing: the newer one owns the status line
+      const failed = (message: string) => {
+        if (seq === loadSeq) fail(name, message);
         done(false);
       };
+      worker.onerror = (e) => failed(e.message || 'worker failed');
       worker.onmessage = (e: MessageEvent<WorkerReply>) => {
         const m = e.data;
         if (m.kind === 'progress') {
+          if (seq !== loadSeq) return;
           progress.value = m.total > 0 ? m.bytes / m.total : 1;
           loading = `${fr() ? 'lecture de' : 'reading'} ${name}: ${(m.bytes / 1e6).toFixed(1)} / ${(m.total / 1e6).toFixed(1)} MB`;
           status();
         } else if (m.kind === 'error') {
-          fail(name, m.message);
-          done(false);
+          failed(m.message);
         } else {
-          try {
-            setClip(core.MocapClipJs.from_parts(m.header, m.motion, m.warnings), { name, source: fr() ? 'fichier local' : 'local file', licence: fr() ? 'celle du fichier' : 'that of the file' });
-            done(true);
-          } catch (err) {
-            fail(name, err instanceof Error ? err.message : String(err));
-            done(false);
-          }
+          void build(m).then(
+            (next) => {
+              if (seq !== loadSeq) {
+                next?.free(); // a newer load started meanwhile: it wins
+                done(false);
+              } else if (next) {
+                setClip(next, { name, source: fr() ? 'fichier local' : 'local file', licence: fr() ? 'celle du fichier' : 'that of the file' });
+                done(true);
+              } else done(false);
+            },
+            (err: unknown) => failed(err instanceof Error ? err.message : String(err)),
+          );
         }
       };
+      /** The clip from the worker's parts, built in slices of about BUILD_SLICE_MS between frames. */
+      async function build(m: Extract<WorkerReply, { kind: 'done' }>): Promise<MocapClipJs | null> {
+        const b = new core.MocapClipBuilderJs(m.header, m.motion.length, m.warnings);
+        const pause = () => new Promise((r) => setTimeout(r, 0));
+        const show = (done: number, what: string) => {
+          progress.value = done;
+          loading = `${fr() ? 'construction du clip' : 'building the clip'} ${name}: ${what}`;
+          status();
+        };
+        try {
+          // the values, in chunks (a copy into the core's memory), then the frames
+          for (let i = 0; i < m.motion.length && seq === loadSeq; i += BUILD_COPY_VALUES) {
+            b.push_values(m.motion.subarray(i, i + BUILD_COPY_VALUES));
+            show(i / m.motion.length, `${Math.round((100 * i) / m.motion.length)} %`);
+            await pause();
+          }
+          b.seal();
+          const total = b.frames();
+          for (let finished = false; !finished && seq === loadSeq; ) {
+            const t0 = performance.now();
+            while (!finished && performance.now() - t0 < BUILD_SLICE_MS) finished = b.step(BUILD_STEP_FRAMES);
+            show(total > 0 ? b.built() / total : 1, `${b.built()} / ${total} ${fr() ? 'trames' : 'frames'}`);
+            await pause();
+          }
+        } catch (e) {
+          b.free();
+          throw e;
+        }
+        if (seq !== loadSeq) {
+          b.free();
+          return null;
+        }
+        return b.finish();
+      }
       worker.postMessage({ file, wasmUrl: WASM_URL });
     });
   }

@@ -1,6 +1,7 @@
 // Parses a local BVH file off the main thread: the file is read as a stream of text chunks
 // fed to the core's streaming parser (its own WASM instance, loaded here), with progress
-// messages. The result goes back as the hierarchy text plus the motion values (transferred).
+// messages. The result goes back as the hierarchy text plus the motion values (transferred); the
+// page builds the clip from them in slices (MocapClipBuilderJs) so that it keeps drawing.
 import init, { BvhStreamJs } from '../../pkg/pantin_core.js';
 
 export type WorkerRequest = { file: Blob; wasmUrl: string };
@@ -35,12 +36,13 @@ scope.onmessage = async (e) => {
       }
     }
     scope.postMessage({ kind: 'progress', bytes: file.size, total: file.size });
-    const clip = parser.finish();
+    // the clip itself is built by the page, a slice of frames per animation frame
+    const parts = parser.finish_parts();
     parser.free();
     parser = null;
-    const motion = clip.motion();
-    const reply: WorkerReply = { kind: 'done', header: clip.header_text(), motion, warnings: clip.warnings() };
-    clip.free();
+    const motion = parts.take_motion();
+    const reply: WorkerReply = { kind: 'done', header: parts.header_text(), motion, warnings: parts.warnings() };
+    parts.free();
     scope.postMessage(reply, [motion.buffer]);
   } catch (err) {
     parser?.free();
