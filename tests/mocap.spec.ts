@@ -204,3 +204,47 @@ test('a 100 MB file streams through the worker with progress while the page stay
   expect(last).toEqual(Array.from(await world(framesPer - 1)));
   noErrors(watch);
 });
+
+test('NaN in the motion is reported with its line, frame and joint, and the previous clip is kept', async ({ page, watch }) => {
+  await load(page, './?demo=mocap');
+  await openPaused(page, 'mocap', { clip: 'jump' });
+  const before = await info(page);
+  const src = corpus('cmu_02_01_walk.bvh');
+  const lines = src.split('\n');
+  // the joint of each channel, from the header
+  const owner: string[] = [];
+  let joint = '';
+  for (const l of lines) {
+    const t = l.trim().split(/\s+/);
+    if (t[0] === 'ROOT' || t[0] === 'JOINT') joint = t.slice(1).join(' ');
+    if (t[0] === 'CHANNELS') for (let k = 0; k < Number(t[1]); k++) owner.push(`${joint} ${t[2 + k]}`);
+    if (t[0] === 'MOTION') break;
+  }
+  const first = lines.findIndex((l) => l.startsWith('Frame Time')) + 1; // 0-based index of frame 0's line
+  const frame = 100;
+  const channel = 40;
+  const values = lines[first + frame]!.trim().split(/\s+/);
+  expect(values).toHaveLength(owner.length);
+  values[channel] = 'nan';
+  lines[first + frame] = values.join(' ');
+  const bad = lines.join('\n');
+  const [name, ch] = owner[channel]!.split(' ');
+  const expectMessage = (m: string) => {
+    expect(m).toContain(`line ${first + frame + 1},`);
+    expect(m).toContain(`frame ${frame}`);
+    expect(m).toContain(`joint '${name}'`);
+    expect(m).toContain(ch!);
+  };
+  // main thread and worker (the file picker's path) alike
+  expect(await page.evaluate((t) => window.pantin.call('loadText', t, 'nan.bvh'), bad)).toBe(false);
+  expectMessage((await page.evaluate(() => window.pantin.call('error'))) as string);
+  await page.locator('.mocap-panel input[type=file]').setInputFiles({ name: 'nan.bvh', mimeType: 'text/plain', buffer: Buffer.from(bad) });
+  await expect(page.locator('.mocap-panel [data-k="status"]')).toContainText(`frame ${frame}`);
+  expectMessage(await page.locator('.mocap-panel [data-k="status"]').innerText());
+  await expect(page.locator('.mocap-panel [data-k="status"]')).toContainText(/previous clip is kept|clip précédent est conservé/);
+  expect(await info(page)).toEqual(before);
+  // and the state that plays is still finite
+  await page.evaluate(() => window.pantin.step(10));
+  expect(Array.from((await page.evaluate(() => window.pantin.state().world)) as Float32Array).every(Number.isFinite)).toBe(true);
+  noErrors(watch);
+});
