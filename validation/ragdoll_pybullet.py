@@ -144,11 +144,13 @@ def check_description(desc: dict) -> None:
     if len(roots) != 1:
         raise ValueError(f"ragdoll description: expected one root body, found {len(roots)}")
     for i, b in enumerate(bodies):
-        if b["parent"] >= i:
-            raise ValueError(f"ragdoll description: body {i} ({b['name']}) comes before its parent {b['parent']}")
+        if b["parent"] >= len(bodies) or b["parent"] == i:
+            raise ValueError(f"ragdoll description: body {i} ({b['name']}) has parent {b['parent']}")
         vals = [b["radius"], b["half_height"], b["mass"], *b["inertia"], *b["position"], *b["rotation"]]
         if not all(math.isfinite(v) for v in vals) or b["radius"] <= 0 or b["mass"] <= 0 or min(b["inertia"]) <= 0:
             raise ValueError(f"ragdoll description: body {i} ({b['name']}) has a non-finite or non-positive value")
+    if len(tree_order(desc)) != len(bodies):
+        raise ValueError("ragdoll description: the bodies' parents do not make one tree")
     children = {j["child"] for j in joints}
     if len(children) != len(joints) or children != {i for i in range(len(bodies)) if i not in roots}:
         raise ValueError("ragdoll description: every non-root body needs exactly one joint to its parent")
@@ -157,6 +159,22 @@ def check_description(desc: dict) -> None:
             raise ValueError(f"ragdoll description: joint {j['name']} joins {j['parent']}–{j['child']}, not the child's parent")
         if j["kind"] not in ("ball", "hinge"):
             raise ValueError(f"ragdoll description: joint {j['name']} has unknown kind {j['kind']!r}")
+
+
+def tree_order(desc: dict) -> list[int]:
+    """The bodies depth first from the root, children in index order (those reachable from it).
+    A multibody made by ``createMultiBody`` numbers its links in this order whatever the order
+    given (pybullet walks the tree as its URDF importer does), so the links are given in it."""
+    bodies = desc["bodies"]
+    kids: dict[int, list[int]] = {}
+    for i, b in enumerate(bodies):
+        kids.setdefault(b["parent"], []).append(i)
+    order, todo = [], list(kids.get(-1, []))[:1]
+    while todo:
+        i = todo.pop()
+        order.append(i)
+        todo.extend(reversed(kids.get(i, [])))
+    return order
 
 
 def total_mass(desc: dict) -> float:
@@ -191,6 +209,13 @@ class Ragdolls:
             gx, gz = k % side, k // side
             offset = np.array([(gx - (side - 1) / 2) * GRID_SPACING_M, DROP_HEIGHT_M, (gz - (side - 1) / 2) * GRID_SPACING_M])
             self.units.append(self._multibody(offset) if formulation == "multibody" else self._maximal(offset))
+        # every body where the description puts it (this also catches a link numbering that
+        # differs from the one assumed)
+        ref = np.array([b["position"] for b in desc["bodies"]])
+        for r, pose in enumerate(self.poses()):
+            d = pose[:, :3] - ref
+            if not np.allclose(d, d[0], atol=1e-6):
+                raise RuntimeError(f"pybullet ragdoll {r}: bodies not where the description puts them (max error {np.abs(d - d[0]).max():.3g} m)")
 
     def _capsule(self, b: dict, at: Frame | None = None) -> int:
         at = at or _f([0, 0, 0])
@@ -222,7 +247,7 @@ class Ragdolls:
         # link frame of each body: the base's is its body frame, a link's is its joint frame on the
         # child side; the child's body (= inertial) frame relative to it is C⁻¹
         link_of_body: dict[int, Frame] = {root: _f([0, 0, 0])}  # body frame relative to its link frame
-        order = [i for i in range(len(bodies)) if i != root]
+        order = tree_order(self.desc)[1:]  # a multibody's links come after their parents
         index = {b: k for k, b in enumerate(order)}
         masses, shapes, pos, orn, ipos, iorn, parents, types, axes = [], [], [], [], [], [], [], [], []
         for i in order:

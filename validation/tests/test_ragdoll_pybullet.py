@@ -130,3 +130,27 @@ def test_a_description_that_breaks_the_contract_is_refused(desc):
     bad["bodies"][2]["mass"] = float("nan")
     with pytest.raises(ValueError, match="non-finite"):
         rp.check_description(bad)
+
+
+@pytest.mark.parametrize("formulation", rp.FORMULATIONS)
+def test_bodies_in_any_order(desc, formulation):
+    """A description whose bodies are listed children first still builds, each body in place
+    (pybullet numbers a multibody's links depth first whatever the order given)."""
+    n = len(desc["bodies"])
+    perm = list(reversed(range(n)))  # new index k holds old body perm[k]
+    new_of = {old: k for k, old in enumerate(perm)}
+    d = json.loads(json.dumps(desc))
+    d["bodies"] = [dict(desc["bodies"][old], parent=new_of.get(desc["bodies"][old]["parent"], -1)) for old in perm]
+    for j in d["joints"]:
+        j["parent"], j["child"] = new_of[j["parent"]], new_of[j["child"]]
+    rp.check_description(d)
+    p, rag = _world(d, 2, formulation)
+    try:
+        poses = rag.poses()
+        ref = np.array([b["position"] for b in d["bodies"]])
+        for r in range(2):
+            off = poses[r, :, :3] - ref
+            assert np.allclose(off, off[0], atol=1e-9)
+        assert sum(p.getDynamicsInfo(u, link)[0] for u, link in rag.units[0]) == pytest.approx(rp.total_mass(desc), rel=1e-12)
+    finally:
+        p.disconnect()
