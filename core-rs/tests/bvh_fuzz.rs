@@ -2,12 +2,16 @@
 //! accepts is consistent, what it rejects has a line and column inside the text.
 //!
 //! 10 000 mutations by default (a few seconds); `PANTIN_FUZZ_ITERS=1000000 cargo test
-//! --release -p pantin-core --test bvh_fuzz` runs longer locally. The seed is printed on failure.
+//! --release -p pantin-core --test bvh_fuzz` runs longer locally, and the cargo-fuzz target
+//! core-rs/fuzz (`cargo +nightly fuzz run bvh`, README) checks the same invariants
+//! (tests/common/bvh_invariants.rs) on inputs libFuzzer evolves. The iteration is printed on
+//! failure.
 
 use std::path::PathBuf;
 
-use pantin_core::bvh::{self, BvhStream};
-use pantin_core::skeleton::Clip;
+#[path = "common/bvh_invariants.rs"]
+mod bvh_invariants;
+use bvh_invariants::{check, Outcome};
 
 /// xorshift64*: a small deterministic generator (no dependency).
 struct Rng(u64);
@@ -150,47 +154,10 @@ fn ten_thousand_mutations_never_panic() {
     for it in 0..iters {
         let src = &seeds[it % seeds.len()];
         let text = mutate(&mut r, src);
-        let lines = text.split('\n').count();
-        let one = bvh::parse(&text);
-        // the streaming parser must agree, with chunks cut anywhere
-        let mut s = BvhStream::new();
         let cut = r.below(text.len() + 1);
-        let cut = (0..=cut)
-            .rev()
-            .find(|&c| text.is_char_boundary(c))
-            .unwrap_or(0);
-        let streamed = s
-            .push(&text[..cut])
-            .and_then(|_| s.push(&text[cut..]))
-            .and_then(|_| s.finish());
-        assert_eq!(one, streamed, "iteration {it}: streaming differs");
-        match one {
-            Ok(b) => {
-                ok += 1;
-                assert_eq!(b.motion.len(), b.frames * b.channels(), "iteration {it}");
-                assert!(b.motion.iter().all(|v| v.is_finite()), "iteration {it}");
-                for (i, j) in b.joints.iter().enumerate() {
-                    assert!(j.parent.is_none_or(|p| p < i), "iteration {it}");
-                }
-                let clip = Clip::from_bvh(&b);
-                if clip.frames() > 0 {
-                    let _ = clip.fk(clip.frames() - 1);
-                }
-                // and what it accepts it can write and read back
-                let again = bvh::parse(&b.to_text())
-                    .unwrap_or_else(|e| panic!("iteration {it}: rewritten file fails: {e}"));
-                assert_eq!(again.motion, b.motion, "iteration {it}");
-            }
-            Err(e) => {
-                rejected += 1;
-                assert!(
-                    e.line >= 1 && e.line <= lines,
-                    "iteration {it}: line {} of {lines}: {e}",
-                    e.line
-                );
-                assert!(e.column >= 1, "iteration {it}: {e}");
-                assert!(!e.message.is_empty());
-            }
+        match check(&text, cut, &format!("iteration {it}")) {
+            Outcome::Accepted => ok += 1,
+            Outcome::Rejected => rejected += 1,
         }
     }
     // the mutations must exercise both paths
