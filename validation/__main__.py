@@ -113,7 +113,7 @@ def cmd_ragdoll_bench(args) -> int:
     else:
         cli = Path(args.pantin) if args.pantin else Path(__file__).resolve().parent.parent / "target" / "release" / "pantin"
         desc = rp.describe_from_cli(cli, Path(args.bvh), args.frame)
-    out = rp.bench(desc, args.count, args.seconds, args.formulation, args.iterations, args.dt, args.friction)
+    out = rp.bench(desc, args.count, args.seconds, args.formulation, args.iterations, args.dt, args.friction, args.damping)
     print(json.dumps(out))
     return 0
 
@@ -162,7 +162,8 @@ def parser() -> argparse.ArgumentParser:
     rb.add_argument("--formulation", default="multibody", help="multibody (reduced coordinates) or maximal (constraints), default multibody")
     rb.add_argument("--iterations", type=int, default=4, help="solver iterations, default 4 (rapier's default)")
     rb.add_argument("--dt", type=float, default=1 / 60, help="time step (s), default 1/60")
-    rb.add_argument("--friction", type=float, default=0.5, help="friction coefficient on the ground, default 0.5 (rapier's default)")
+    rb.add_argument("--friction", type=float, default=0.8, help="friction coefficient, default 0.8 (the core's default)")
+    rb.add_argument("--damping", type=float, default=0.5, help="angular damping of the bodies (1/s), default 0.5 (the core's default)")
     rb.set_defaults(func=cmd_ragdoll_bench)
     return ap
 

@@ -3,7 +3,7 @@ the ragdoll work) rebuilt in pybullet 3.2.7 (Bullet, the engine of the course's 
 and stepped like ``pantin ragdoll bench``.
 
 ``python -m validation ragdoll-bench --describe ragdoll.json --count N --seconds S
-[--formulation multibody|maximal] [--iterations K] [--dt 1/60] [--friction 0.5]`` prints one JSON
+[--formulation multibody|maximal] [--iterations K] [--dt 1/60] [--friction 0.8] [--damping 0.5]`` prints one JSON
 object with the fields of ``pantin ragdoll bench`` (``ms_per_step, count, bodies, formulation,
 iterations, steps, hash``) plus ``engine`` and ``min_height``.
 
@@ -15,7 +15,11 @@ What is the same as in the Rust core:
 - the world pose of every body; gravity 9.81 m/s² along -Y; a static ground plane y = 0;
 - N ragdolls on a square grid 1.5 m apart, lifted 1 m, passive, time step ``dt``;
 - solver iterations (``setPhysicsEngineParameter(numSolverIterations=K)``, no sub-steps);
-- no damping (pybullet's default 0.04 linear and angular damping is set to 0) and restitution 0.
+- restitution 0, no linear damping (pybullet's default 0.04 is set to 0), and the core's
+  angular damping of the bodies (``WorldParams::damping``, 0.5 1/s by default: rapier scales ω
+  by 1 / (1 + d·dt) per step). Bullet's rigid bodies scale ω by (1 − b)^dt, so b = 1 − e^(−d)
+  gives the same decay rate; Bullet's multibody links use b in their own law (a torque
+  −I·ω·b·(1 + |ω|) in btMultiBody), so there it matches only at low speed.
 
 What differs, honestly:
 - ``multibody`` (default; rapier's multibody joints): one ``createMultiBody`` per ragdoll, the root
@@ -37,8 +41,9 @@ What differs, honestly:
   no revolute joint between two rigid bodies). pybullet's constraints have no angle limits, so no
   limit is applied in this formulation. The two bodies of each joint do not collide
   (``setCollisionFilterPair``); other pairs of one ragdoll do.
-- Friction: Bullet multiplies the two bodies' coefficients, rapier averages them (its default
-  rule); every body and the ground get √μ so that the product is μ on contact with the ground.
+- Friction (0.8 by default, the core's default): Bullet multiplies the two bodies' coefficients,
+  rapier averages them (its default rule); every body and the ground get √μ so that the product
+  is μ on contact with the ground (and between ragdolls).
 - Bullet's contact model (ERP/CFM split impulse, contact breaking threshold) is its own.
 
 The hash is an FNV-1a 64 of the final body positions and rotations (float64, little endian): it is
@@ -65,6 +70,9 @@ GRAVITY = 9.81
 #: half the distance between the two point-to-point constraints of a hinge (maximal formulation)
 HINGE_HALF_SPAN_M = 0.05
 FORMULATIONS = ("multibody", "maximal")
+#: the Rust core's defaults (ragdoll::world::WorldParams), which `pantin ragdoll bench` uses
+DEFAULT_FRICTION = 0.8
+DEFAULT_DAMPING = 0.5
 #: the Rust core's names for the same two formulations
 ALIASES = {"impulse": "maximal"}
 
@@ -191,13 +199,15 @@ def _joint_by_child(desc: dict) -> dict[int, dict]:
 class Ragdolls:
     """N copies of one description in a pybullet world (DIRECT)."""
 
-    def __init__(self, p, desc: dict, count: int, formulation: str, friction: float):
+    def __init__(self, p, desc: dict, count: int, formulation: str, friction: float, damping: float = 0.0):
         formulation = ALIASES.get(formulation, formulation)
         if formulation not in FORMULATIONS:
             raise ValueError(f"formulation {formulation!r}: one of {', '.join(FORMULATIONS)}")
         check_description(desc)
         self.p, self.desc, self.formulation = p, desc, formulation
         self.mu = math.sqrt(max(friction, 0.0))  # Bullet multiplies the pair's coefficients
+        # angular damping: rate d (1/s) as Bullet's coefficient (see the module's notes)
+        self.damping = damping if formulation == "multibody" else 1.0 - math.exp(-damping)
         # rigid bodies and a multibody's base: the shape in the body frame; a multibody's links:
         # in the link frame (the joint frame on the child side, C), i.e. at C⁻¹
         jc = _joint_by_child(desc)
@@ -236,7 +246,7 @@ class Ragdolls:
             lateralFriction=self.mu,
             restitution=0.0,
             linearDamping=0.0,
-            angularDamping=0.0,
+            angularDamping=self.damping,
         )
 
     def _multibody(self, offset: np.ndarray) -> list[tuple[int, int]]:
@@ -400,14 +410,23 @@ def fnv1a64(data: bytes) -> str:
     return f"{h:016x}"
 
 
-def bench(desc: dict, count: int, seconds: float, formulation: str = "multibody", iterations: int = 4, dt: float = 1 / 60, friction: float = 0.5) -> dict:
+def bench(
+    desc: dict,
+    count: int,
+    seconds: float,
+    formulation: str = "multibody",
+    iterations: int = 4,
+    dt: float = 1 / 60,
+    friction: float = DEFAULT_FRICTION,
+    damping: float = DEFAULT_DAMPING,
+) -> dict:
     """Builds ``count`` ragdolls, steps ``round(seconds / dt)`` times and times stepSimulation."""
     if count < 1 or seconds <= 0 or dt <= 0 or iterations < 1:
         raise ValueError("ragdoll-bench: count, seconds, dt and iterations must be positive")
     p = new_world(dt, iterations)
     try:
         add_ground(p, friction)
-        rag = Ragdolls(p, desc, count, formulation, friction)
+        rag = Ragdolls(p, desc, count, formulation, friction, damping)
         steps = max(1, round(seconds / dt))
         elapsed = 0.0
         for _ in range(steps):

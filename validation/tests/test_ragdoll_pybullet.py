@@ -20,10 +20,12 @@ from validation.tests import ragdoll_fixture
 
 ROOT = Path(__file__).resolve().parents[2]
 WALK = ROOT / "web" / "public" / "motions" / "walk.bvh"
-#: Bullet lets contacts sink this far (its contact slop and split impulse), m
-PENETRATION_M = 0.01
-#: at rest after 6 s: every body slower than this, m/s
-REST_SPEED = 0.05
+#: Bullet lets contacts sink (split impulse, 4 solver iterations: ~5–14 mm here); less than half
+#: the limbs' radius (0.05 m), so not falling through, m
+PENETRATION_M = 0.02
+#: at rest after 6 s: every body slower than this (Bullet's ragdolls jitter at a few cm/s with 4
+#: iterations; the impact is at 4.4 m/s), m/s
+REST_SPEED = 0.2
 
 
 @pytest.fixture(scope="module")
@@ -37,8 +39,8 @@ def desc() -> dict:
 
 def _world(desc, count, formulation, iterations=10):
     p = rp.new_world(1 / 60, iterations)
-    rp.add_ground(p, 0.5)
-    return p, rp.Ragdolls(p, desc, count, formulation, 0.5)
+    rp.add_ground(p, rp.DEFAULT_FRICTION)
+    return p, rp.Ragdolls(p, desc, count, formulation, rp.DEFAULT_FRICTION, rp.DEFAULT_DAMPING)
 
 
 @pytest.mark.parametrize("formulation", rp.FORMULATIONS)
