@@ -6,6 +6,7 @@ pub mod collisions;
 pub mod gpu;
 pub mod hash;
 pub mod integrators;
+pub mod ragdoll;
 pub mod skeleton;
 pub mod sweep;
 #[cfg(feature = "wasm")]

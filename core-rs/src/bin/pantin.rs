@@ -90,6 +90,7 @@ fn run(args: &[String]) -> CliResult<()> {
         "help" | "--help" | "-h" => {
             print!("{HELP}\n{}\n{}", pantin_core::skeleton::cli::HELP, pantin_core::water::cli::HELP);
             print!("\n{}", pantin_core::cloth::cli::HELP);
+            print!("\n{}", pantin_core::ragdoll::cli::HELP);
             Ok(())
         }
         "integrators" => cmd_integrators(rest),
@@ -100,6 +101,13 @@ fn run(args: &[String]) -> CliResult<()> {
         "water" => pantin_core::water::cli::run(rest).map_err(|e| match e {
             pantin_core::water::cli::WaterCliError::Usage(m) => CliError::Usage(m),
             pantin_core::water::cli::WaterCliError::Run(m) => CliError::Run(m),
+        }),
+        "ragdoll" => pantin_core::ragdoll::cli::run(rest).map_err(|(c, m)| {
+            if c == 2 {
+                CliError::Usage(m)
+            } else {
+                CliError::Run(m)
+            }
         }),
         "mocap" => pantin_core::skeleton::cli::run(rest).map_err(|e| match e {
             MocapCliError::Usage(m) => CliError::Usage(m),

@@ -1,0 +1,23 @@
+//! Ragdolls built from any skeleton, simulated with rapier3d (pinned 0.36.1, with
+//! `enhanced-determinism` so WASM and native agree bit for bit).
+//!
+//! - [`segment`]: the joint-name classifier and the per-segment tables (capsule radius,
+//!   de Leva 1996 mass fractions, joint limits);
+//! - [`build`]: skeleton → [`RagdollDesc`] (one capsule per body, masses and inertias, ball
+//!   and hinge joints with their frames and limits, collision exclusions, warnings);
+//! - [`world`]: the rapier world ([`RagdollWorld`]): ground, both joint formulations, go limp,
+//!   joint drift, state hash, and the joint read-outs, torques and motors for PD control;
+//! - [`mocap`]: body poses and finite-difference velocities of a clip at a time;
+//! - [`cli`]: `pantin ragdoll describe|bench|run`.
+
+pub mod build;
+pub mod cli;
+pub mod mocap;
+pub mod segment;
+pub mod world;
+
+pub use build::{
+    build, BodyDesc, BuildOptions, JointDesc, JointKind, Limits, RagdollDesc, MAX_JOINTS,
+};
+pub use segment::{classify, classify_skeleton, Segment, Side};
+pub use world::{BodyState, Formulation, Hit, RagdollWorld, WorldParams};

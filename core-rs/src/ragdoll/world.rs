@@ -1,0 +1,780 @@
+//! The rapier3d world that simulates ragdolls: ground, balls, obstacles, two joint
+//! formulations, hand-over from the mocap ("go limp"), joint drift, state hash, and the joint
+//! read-outs, torques and motors the PD controllers use.
+//!
+//! Formulations (slide 23):
+//! - [`Formulation::Impulse`]: every body is a free rigid body (maximal coordinates) and the
+//!   joints are constraints solved for their impulses each step — the Lagrange-multiplier
+//!   family (Baraff 1996). The joints can drift apart; the drift is measured.
+//! - [`Formulation::Multibody`]: each body tree is one multibody in reduced coordinates (joint
+//!   angles), Featherstone's articulated-body formulation; the joints cannot separate.
+//!   rapier limits a multibody ball joint on its integrated angular coordinates, which equal
+//!   the rotation vector only while the rotation keeps one axis.
+
+use glam::{DQuat, DVec3, Quat, Vec3};
+use rapier3d::prelude::*;
+
+use super::build::{JointKind, Limits, RagdollDesc};
+use crate::hash::Fnv64;
+
+/// Joint formulation.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Formulation {
+    /// Maximal coordinates, constraint impulses (rapier `ImpulseJointSet`).
+    Impulse,
+    /// Reduced coordinates (rapier `MultibodyJointSet`).
+    Multibody,
+}
+
+impl Formulation {
+    pub fn name(self) -> &'static str {
+        match self {
+            Formulation::Impulse => "impulse",
+            Formulation::Multibody => "multibody",
+        }
+    }
+
+    pub fn parse(s: &str) -> Result<Formulation, String> {
+        match s {
+            "impulse" => Ok(Formulation::Impulse),
+            "multibody" => Ok(Formulation::Multibody),
+            other => Err(format!(
+                "unknown formulation '{other}' (expected impulse or multibody)"
+            )),
+        }
+    }
+}
+
+/// Parameters of a world (SI units).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorldParams {
+    /// Gravity (m/s², downwards).
+    pub gravity: f64,
+    /// Friction coefficient of every collider.
+    pub friction: f64,
+    /// Restitution of every collider.
+    pub restitution: f64,
+    /// Solver iterations per step.
+    pub iterations: usize,
+    /// Time step (s).
+    pub dt: f64,
+    /// Angular damping of ragdoll bodies (1/s): passive joint friction.
+    pub damping: f64,
+    pub formulation: Formulation,
+}
+
+impl Default for WorldParams {
+    fn default() -> Self {
+        WorldParams {
+            gravity: 9.81,
+            friction: 0.8,
+            restitution: 0.0,
+            iterations: 8,
+            dt: 1.0 / 60.0,
+            damping: 0.5,
+            formulation: Formulation::Impulse,
+        }
+    }
+}
+
+/// Ranges accepted by [`WorldParams::check`] (min, max), also used to clamp URL parameters.
+pub const GRAVITY_RANGE: (f64, f64) = (0.0, 30.0);
+pub const FRICTION_RANGE: (f64, f64) = (0.0, 2.0);
+pub const RESTITUTION_RANGE: (f64, f64) = (0.0, 1.0);
+pub const ITERATIONS_RANGE: (usize, usize) = (1, 64);
+pub const DT_RANGE: (f64, f64) = (1e-4, 0.05);
+pub const DAMPING_RANGE: (f64, f64) = (0.0, 20.0);
+
+impl WorldParams {
+    /// Checks every field against its range.
+    pub fn check(&self) -> Result<(), String> {
+        let f = |name: &str, v: f64, r: (f64, f64)| {
+            if v.is_finite() && v >= r.0 && v <= r.1 {
+                Ok(())
+            } else {
+                Err(format!("{name} must be in [{}, {}], got {v}", r.0, r.1))
+            }
+        };
+        f("gravity", self.gravity, GRAVITY_RANGE)?;
+        f("friction", self.friction, FRICTION_RANGE)?;
+        f("restitution", self.restitution, RESTITUTION_RANGE)?;
+        f("dt", self.dt, DT_RANGE)?;
+        f("damping", self.damping, DAMPING_RANGE)?;
+        if self.iterations < ITERATIONS_RANGE.0 || self.iterations > ITERATIONS_RANGE.1 {
+            return Err(format!(
+                "iterations must be in [{}, {}], got {}",
+                ITERATIONS_RANGE.0, ITERATIONS_RANGE.1, self.iterations
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A body's pose (world, m) and velocities (linear of the centre of mass, angular; world).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyState {
+    pub position: DVec3,
+    pub rotation: DQuat,
+    pub linvel: DVec3,
+    pub angvel: DVec3,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum JointHandle {
+    Impulse(ImpulseJointHandle),
+    Multibody(MultibodyJointHandle),
+    /// rapier refused the multibody link (never expected for a tree).
+    None,
+}
+
+struct Instance {
+    desc: RagdollDesc,
+    bodies: Vec<RigidBodyHandle>,
+    joints: Vec<JointHandle>,
+}
+
+/// Collision filter: bodies of one ragdoll listed in its `no_collide` never touch.
+struct Filter {
+    /// no_collide tables per ragdoll (copied from the descriptions).
+    tables: Vec<(usize, Vec<bool>)>,
+}
+
+const RAGDOLL_FLAG: u128 = 1 << 127;
+
+fn tag(ragdoll: usize, body: usize) -> u128 {
+    RAGDOLL_FLAG | ((ragdoll as u128) << 32) | body as u128
+}
+
+fn untag(d: u128) -> Option<(usize, usize)> {
+    (d & RAGDOLL_FLAG != 0).then_some((
+        ((d >> 32) & 0xffff_ffff) as usize,
+        (d & 0xffff_ffff) as usize,
+    ))
+}
+
+impl PhysicsHooks for Filter {
+    fn filter_contact_pair(&self, ctx: &PairFilterContext) -> Option<SolverFlags> {
+        let a = untag(ctx.colliders[ctx.collider1].user_data);
+        let b = untag(ctx.colliders[ctx.collider2].user_data);
+        if let (Some((ra, ba)), Some((rb, bb))) = (a, b) {
+            if ra == rb {
+                let (n, t) = &self.tables[ra];
+                if t[ba * n + bb] {
+                    return None;
+                }
+            }
+        }
+        Some(SolverFlags::COMPUTE_RIGID_IMPULSES)
+    }
+}
+
+/// What a picking ray hit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Hit {
+    /// Ragdoll `ragdoll`, body `body`.
+    Body { ragdoll: usize, body: usize },
+    /// The ground, a ball or an obstacle.
+    Scenery,
+}
+
+/// A world of ragdolls on a ground plane (y = 0), with balls and obstacles.
+pub struct RagdollWorld {
+    params: WorldParams,
+    world: PhysicsWorld,
+    filter: Filter,
+    ragdolls: Vec<Instance>,
+    balls: Vec<RigidBodyHandle>,
+    obstacles: Vec<RigidBodyHandle>,
+    steps: u64,
+}
+
+fn v3(v: DVec3) -> Vec3 {
+    Vec3::new(v.x as f32, v.y as f32, v.z as f32)
+}
+
+fn q4(q: DQuat) -> Quat {
+    Quat::from_xyzw(q.x as f32, q.y as f32, q.z as f32, q.w as f32).normalize()
+}
+
+fn dv(v: Vec3) -> DVec3 {
+    DVec3::new(v.x as f64, v.y as f64, v.z as f64)
+}
+
+fn dq(q: Quat) -> DQuat {
+    DQuat::from_xyzw(q.x as f64, q.y as f64, q.z as f64, q.w as f64)
+}
+
+fn pose(p: DVec3, q: DQuat) -> Pose {
+    Pose::from_parts(v3(p), q4(q))
+}
+
+impl RagdollWorld {
+    /// An empty world with a ground plane.
+    pub fn new(params: WorldParams) -> Result<RagdollWorld, String> {
+        params.check()?;
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vec3::new(0.0, -(params.gravity as f32), 0.0);
+        world.integration_parameters.dt = params.dt as f32;
+        world.integration_parameters.num_solver_iterations = params.iterations;
+        let ground =
+            world.insert_body(RigidBodyBuilder::fixed().translation(Vec3::new(0.0, -0.5, 0.0)));
+        world.insert_collider(
+            ColliderBuilder::cuboid(200.0, 0.5, 200.0)
+                .friction(params.friction as f32)
+                .restitution(params.restitution as f32)
+                .build(),
+            Some(ground),
+        );
+        Ok(RagdollWorld {
+            params,
+            world,
+            filter: Filter { tables: Vec::new() },
+            ragdolls: Vec::new(),
+            balls: Vec::new(),
+            obstacles: Vec::new(),
+            steps: 0,
+        })
+    }
+
+    pub fn params(&self) -> WorldParams {
+        self.params
+    }
+
+    /// Changes gravity, friction, restitution, iterations, dt and damping at once (the
+    /// formulation of existing ragdolls stays; it applies to ragdolls added later).
+    pub fn set_params(&mut self, p: WorldParams) -> Result<(), String> {
+        p.check()?;
+        self.params = p;
+        self.world.gravity = Vec3::new(0.0, -(p.gravity as f32), 0.0);
+        self.world.integration_parameters.dt = p.dt as f32;
+        self.world.integration_parameters.num_solver_iterations = p.iterations;
+        for (_, c) in self.world.colliders.iter_mut() {
+            c.set_friction(p.friction as f32);
+            c.set_restitution(p.restitution as f32);
+        }
+        for inst in &self.ragdolls {
+            for &h in &inst.bodies {
+                self.world.bodies[h].set_angular_damping(p.damping as f32);
+            }
+        }
+        Ok(())
+    }
+
+    /// Number of ragdolls.
+    pub fn ragdoll_count(&self) -> usize {
+        self.ragdolls.len()
+    }
+
+    /// The description of ragdoll `r`.
+    pub fn desc(&self, r: usize) -> &RagdollDesc {
+        &self.ragdolls[r].desc
+    }
+
+    /// Total number of ragdoll bodies.
+    pub fn body_count(&self) -> usize {
+        self.ragdolls.iter().map(|i| i.bodies.len()).sum()
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Simulated time (s) at the current dt.
+    pub fn time(&self) -> f64 {
+        self.steps as f64 * self.params.dt
+    }
+
+    /// Adds a ragdoll in the given body poses (world, m) and velocities, with the world's
+    /// formulation; returns its index. The poses are used as given: pass them through
+    /// [`RagdollDesc::project`] first when they come from a mocap pose.
+    pub fn add_ragdoll(
+        &mut self,
+        desc: &RagdollDesc,
+        poses: &[(DVec3, DQuat)],
+        vels: Option<&[(DVec3, DVec3)]>,
+    ) -> Result<usize, String> {
+        if poses.len() != desc.len() {
+            return Err(format!("{} poses for {} bodies", poses.len(), desc.len()));
+        }
+        let r = self.ragdolls.len();
+        let mut bodies = Vec::with_capacity(desc.len());
+        for (i, b) in desc.bodies.iter().enumerate() {
+            let (p, q) = poses[i];
+            let rb = RigidBodyBuilder::dynamic()
+                .pose(pose(p, q))
+                .angular_damping(self.params.damping as f32)
+                .can_sleep(false)
+                .build();
+            let h = self.world.insert_body(rb);
+            let mp = MassProperties::new(
+                Vec3::ZERO,
+                b.mass as f32,
+                Vec3::new(
+                    b.inertia[0] as f32,
+                    b.inertia[1] as f32,
+                    b.inertia[2] as f32,
+                ),
+            );
+            let col = ColliderBuilder::capsule_y(b.half_height as f32, b.radius as f32)
+                .mass_properties(mp)
+                .friction(self.params.friction as f32)
+                .restitution(self.params.restitution as f32)
+                .user_data(tag(r, i))
+                .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS)
+                .build();
+            self.world.insert_collider(col, Some(h));
+            bodies.push(h);
+        }
+        let mut joints = Vec::with_capacity(desc.joints.len());
+        for j in &desc.joints {
+            let mask = match j.kind {
+                JointKind::Ball => JointAxesMask::LOCKED_SPHERICAL_AXES,
+                JointKind::Hinge => JointAxesMask::LOCKED_REVOLUTE_AXES,
+            };
+            let mut g = GenericJointBuilder::new(mask)
+                .local_frame1(pose(j.anchor_parent, j.frame_parent))
+                .local_frame2(pose(j.anchor_child, j.frame_child))
+                .contacts_enabled(false);
+            match j.limits {
+                Limits::Ball { swing, twist } => {
+                    g = g
+                        .limits(JointAxis::AngX, [-swing[0] as f32, swing[0] as f32])
+                        .limits(JointAxis::AngZ, [-swing[1] as f32, swing[1] as f32])
+                        .limits(JointAxis::AngY, [twist[0] as f32, twist[1] as f32]);
+                }
+                Limits::Hinge([lo, hi]) => {
+                    g = g.limits(JointAxis::AngX, [lo as f32, hi as f32]);
+                }
+            }
+            let g = g.build();
+            let (b1, b2) = (bodies[j.parent], bodies[j.child]);
+            joints.push(match self.params.formulation {
+                Formulation::Impulse => {
+                    JointHandle::Impulse(self.world.impulse_joints.insert(b1, b2, g, true))
+                }
+                Formulation::Multibody => match self.world.multibody_joints.insert(b1, b2, g, true)
+                {
+                    Some(h) => JointHandle::Multibody(h),
+                    None => JointHandle::None,
+                },
+            });
+        }
+        self.filter
+            .tables
+            .push((desc.len(), desc.no_collide.clone()));
+        self.ragdolls.push(Instance {
+            desc: desc.clone(),
+            bodies,
+            joints,
+        });
+        let zero = vec![(DVec3::ZERO, DVec3::ZERO); desc.len()];
+        self.set_state(r, poses, vels.unwrap_or(&zero))?;
+        Ok(r)
+    }
+
+    /// Sets every body's pose and velocities (go limp). Impulse formulation: the bodies take
+    /// them as given. Multibody: the root takes its pose and velocity, each joint the relative
+    /// rotation and angular velocity of its two bodies (hinges: about their axis), and the
+    /// rigid bodies are placed again from the joint coordinates.
+    pub fn set_state(
+        &mut self,
+        r: usize,
+        poses: &[(DVec3, DQuat)],
+        vels: &[(DVec3, DVec3)],
+    ) -> Result<(), String> {
+        let inst = self
+            .ragdolls
+            .get(r)
+            .ok_or_else(|| format!("no ragdoll {r}"))?;
+        if poses.len() != inst.bodies.len() || vels.len() != inst.bodies.len() {
+            return Err("pose/velocity count differs from the body count".into());
+        }
+        for (i, &h) in inst.bodies.iter().enumerate() {
+            let b = &mut self.world.bodies[h];
+            b.set_position(pose(poses[i].0, poses[i].1), true);
+            b.set_linvel(v3(vels[i].0), true);
+            b.set_angvel(v3(vels[i].1), true);
+            b.reset_forces(false);
+            b.reset_torques(false);
+        }
+        if self.params.formulation == Formulation::Multibody
+            || inst
+                .joints
+                .iter()
+                .any(|j| matches!(j, JointHandle::Multibody(_)))
+        {
+            let rot: Vec<DQuat> = poses.iter().map(|p| p.1).collect();
+            let q = inst.desc.joint_rotations(&rot);
+            let mut touched = Vec::new();
+            for (k, j) in inst.desc.joints.iter().enumerate() {
+                let JointHandle::Multibody(h) = inst.joints[k] else {
+                    continue;
+                };
+                let Some((mb, link_id)) = self.world.multibody_joints.get_mut(h) else {
+                    continue;
+                };
+                let link = mb.link_mut(link_id).expect("link of a joint handle");
+                let jr = dq(link.joint.joint_rot());
+                let (wp, wc) = (vels[j.parent].1, vels[j.child].1);
+                let frame_w = rot[j.parent] * j.frame_parent;
+                let w_rel = frame_w.inverse() * (wc - wp);
+                let assembly = link.assembly_id();
+                match j.kind {
+                    JointKind::Ball => {
+                        let d = (q[k] * jr.inverse()).normalize();
+                        let d = if d.w < 0.0 { -d } else { d };
+                        let disp = d.to_scaled_axis();
+                        link.joint.apply_displacement(&[
+                            disp.x as f32,
+                            disp.y as f32,
+                            disp.z as f32,
+                        ]);
+                        let mut gv = mb.generalized_velocity_mut();
+                        gv[assembly] = w_rel.x as f32;
+                        gv[assembly + 1] = w_rel.y as f32;
+                        gv[assembly + 2] = w_rel.z as f32;
+                    }
+                    JointKind::Hinge => {
+                        let t = super::build::twist_about(q[k], DVec3::X);
+                        let t = if t.w < 0.0 { -t } else { t };
+                        let angle = 2.0 * t.x.atan2(t.w);
+                        let cur = link.joint.coords()[3] as f64;
+                        link.joint.apply_displacement(&[(angle - cur) as f32]);
+                        let mut gv = mb.generalized_velocity_mut();
+                        gv[assembly] = w_rel.x as f32;
+                    }
+                }
+                touched.push(h);
+            }
+            // root velocities (free joint: world linear velocity of the centre of mass, then
+            // world angular velocity) and forward kinematics, once per multibody
+            for (i, b) in inst.desc.bodies.iter().enumerate() {
+                if b.parent.is_some() {
+                    continue;
+                }
+                let Some(k) = inst.desc.joints.iter().position(|j| j.parent == i) else {
+                    continue;
+                };
+                let JointHandle::Multibody(h) = inst.joints[k] else {
+                    continue;
+                };
+                let Some((mb, _)) = self.world.multibody_joints.get_mut(h) else {
+                    continue;
+                };
+                {
+                    let mut gv = mb.generalized_velocity_mut();
+                    let (l, a) = vels[i];
+                    if gv.len() >= 6 {
+                        for (d, x) in [l.x, l.y, l.z, a.x, a.y, a.z].iter().enumerate() {
+                            gv[d] = *x as f32;
+                        }
+                    }
+                }
+                mb.forward_kinematics(&self.world.bodies, true);
+                mb.update_rigid_bodies(&mut self.world.bodies, false);
+            }
+            let _ = touched;
+        }
+        Ok(())
+    }
+
+    /// Advances one step.
+    pub fn step(&mut self) {
+        self.world.step_with_events(&self.filter, &());
+        self.steps += 1;
+    }
+
+    /// State of body `b` of ragdoll `r`.
+    pub fn body(&self, r: usize, b: usize) -> BodyState {
+        let rb = &self.world.bodies[self.ragdolls[r].bodies[b]];
+        let p = rb.position();
+        BodyState {
+            position: dv(p.translation),
+            rotation: dq(p.rotation),
+            linvel: dv(rb.linvel()),
+            angvel: dv(rb.angvel()),
+        }
+    }
+
+    /// States of every body of ragdoll `r`.
+    pub fn bodies(&self, r: usize) -> Vec<BodyState> {
+        (0..self.ragdolls[r].bodies.len())
+            .map(|b| self.body(r, b))
+            .collect()
+    }
+
+    /// Joint drift of every ragdoll: separation of the two anchors of each joint (m), max and
+    /// mean over all joints of all ragdolls.
+    pub fn joint_drift(&self) -> (f64, f64) {
+        let (mut max, mut sum, mut n) = (0.0f64, 0.0, 0usize);
+        for (r, inst) in self.ragdolls.iter().enumerate() {
+            let st = self.bodies(r);
+            for j in &inst.desc.joints {
+                let a = st[j.parent].position + st[j.parent].rotation * j.anchor_parent;
+                let b = st[j.child].position + st[j.child].rotation * j.anchor_child;
+                let d = (a - b).length();
+                max = max.max(d);
+                sum += d;
+                n += 1;
+            }
+        }
+        (max, if n > 0 { sum / n as f64 } else { 0.0 })
+    }
+
+    /// Joint `j` of ragdoll `r`: the child's rotation relative to the parent in the joint frame,
+    /// `q = (R_p F_p)⁻¹ (R_c F_c)`, and the relative angular velocity `ω_c − ω_p` expressed in
+    /// the parent's joint frame `R_p F_p`.
+    pub fn joint_state(&self, r: usize, j: usize) -> (DQuat, DVec3) {
+        let inst = &self.ragdolls[r];
+        let jd = &inst.desc.joints[j];
+        let p = self.body(r, jd.parent);
+        let c = self.body(r, jd.child);
+        let fp = p.rotation * jd.frame_parent;
+        let fc = c.rotation * jd.frame_child;
+        (
+            (fp.inverse() * fc).normalize(),
+            fp.inverse() * (c.angvel - p.angvel),
+        )
+    }
+
+    /// Applies torque `tau` (world, N·m) to the child of joint `j` and `−tau` to its parent
+    /// for the next step (rapier clears user forces after each step? no: they persist until
+    /// reset, so this resets first).
+    pub fn apply_joint_torque(&mut self, r: usize, j: usize, tau: DVec3) {
+        let inst = &self.ragdolls[r];
+        let jd = &inst.desc.joints[j];
+        let (hp, hc) = (inst.bodies[jd.parent], inst.bodies[jd.child]);
+        self.world.bodies[hc].add_torque(v3(tau), true);
+        self.world.bodies[hp].add_torque(v3(-tau), true);
+    }
+
+    /// Adds force and torque (world) at the root body's centre of mass ("hand of god").
+    pub fn apply_root_wrench(&mut self, r: usize, force: DVec3, torque: DVec3) {
+        let inst = &self.ragdolls[r];
+        let Some(root) = inst.desc.bodies.iter().position(|b| b.parent.is_none()) else {
+            return;
+        };
+        let h = inst.bodies[root];
+        self.world.bodies[h].add_force(v3(force), true);
+        self.world.bodies[h].add_torque(v3(torque), true);
+    }
+
+    /// Clears the forces and torques added by [`Self::apply_joint_torque`] and
+    /// [`Self::apply_root_wrench`] (they stay on the bodies until cleared).
+    pub fn clear_forces(&mut self, r: usize) {
+        for &h in &self.ragdolls[r].bodies {
+            let b = &mut self.world.bodies[h];
+            b.reset_forces(false);
+            b.reset_torques(false);
+        }
+    }
+
+    /// rapier's joint motor on joint `j` (implicit PD): target angles per joint-frame axis
+    /// (x, y, z; a hinge uses x only), stiffness and damping (per axis, N·m/rad, N·m·s/rad).
+    /// Stiffness and damping 0 switch the motor off.
+    pub fn set_joint_motor(
+        &mut self,
+        r: usize,
+        j: usize,
+        target: [f64; 3],
+        stiffness: f64,
+        damping: f64,
+    ) {
+        let inst = &self.ragdolls[r];
+        let kind = inst.desc.joints[j].kind;
+        let axes: &[(JointAxis, usize)] = match kind {
+            JointKind::Ball => &[
+                (JointAxis::AngX, 0),
+                (JointAxis::AngY, 1),
+                (JointAxis::AngZ, 2),
+            ],
+            JointKind::Hinge => &[(JointAxis::AngX, 0)],
+        };
+        let apply = |g: &mut GenericJoint| {
+            for &(ax, i) in axes {
+                g.set_motor_model(ax, MotorModel::ForceBased);
+                g.set_motor_position(ax, target[i] as f32, stiffness as f32, damping as f32);
+            }
+        };
+        match inst.joints[j] {
+            JointHandle::Impulse(h) => {
+                if let Some(jt) = self.world.impulse_joints.get_mut(h, true) {
+                    apply(&mut jt.data);
+                }
+            }
+            JointHandle::Multibody(h) => {
+                if let Some((mb, id)) = self.world.multibody_joints.get_mut(h) {
+                    if let Some(link) = mb.link_mut(id) {
+                        apply(&mut link.joint.data);
+                    }
+                }
+            }
+            JointHandle::None => {}
+        }
+    }
+
+    /// Joint coordinates rapier limits for the multibody formulation (ball: its integrated
+    /// angular coordinates; hinge: the angle), `None` for impulse joints.
+    pub fn multibody_coords(&self, r: usize, j: usize) -> Option<[f64; 3]> {
+        match self.ragdolls[r].joints[j] {
+            JointHandle::Multibody(h) => {
+                let (mb, id) = self.world.multibody_joints.get(h)?;
+                let c = mb.link(id)?.joint().coords();
+                Some([c[3] as f64, c[4] as f64, c[5] as f64])
+            }
+            _ => None,
+        }
+    }
+
+    /// Adds a ball (radius m, density kg/m³) with a velocity; returns its index.
+    pub fn add_ball(&mut self, position: DVec3, velocity: DVec3, radius: f64, mass: f64) -> usize {
+        let h = self.world.insert_body(
+            RigidBodyBuilder::dynamic()
+                .translation(v3(position))
+                .linvel(v3(velocity))
+                .can_sleep(false)
+                .ccd_enabled(true)
+                .build(),
+        );
+        let vol = 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3);
+        self.world.insert_collider(
+            ColliderBuilder::ball(radius as f32)
+                .density((mass / vol) as f32)
+                .friction(self.params.friction as f32)
+                .restitution(self.params.restitution as f32)
+                .build(),
+            Some(h),
+        );
+        self.balls.push(h);
+        self.balls.len() - 1
+    }
+
+    /// Ball positions (m).
+    pub fn balls(&self) -> Vec<DVec3> {
+        self.balls
+            .iter()
+            .map(|&h| dv(self.world.bodies[h].translation()))
+            .collect()
+    }
+
+    /// Adds a fixed box (centre, half extents, m); returns its index.
+    pub fn add_box(&mut self, centre: DVec3, half: DVec3) -> usize {
+        let h = self
+            .world
+            .insert_body(RigidBodyBuilder::fixed().translation(v3(centre)).build());
+        self.world.insert_collider(
+            ColliderBuilder::cuboid(half.x as f32, half.y as f32, half.z as f32)
+                .friction(self.params.friction as f32)
+                .restitution(self.params.restitution as f32)
+                .build(),
+            Some(h),
+        );
+        self.obstacles.push(h);
+        self.obstacles.len() - 1
+    }
+
+    /// Removes every ball and box.
+    pub fn clear_scenery(&mut self) {
+        for h in self.balls.drain(..).chain(self.obstacles.drain(..)) {
+            self.world.remove_body_with_colliders(h, true);
+        }
+    }
+
+    /// First thing a ray hits (origin, direction; world), with the distance along the ray.
+    pub fn cast_ray(&self, origin: DVec3, dir: DVec3, max: f64) -> Option<(Hit, f64)> {
+        let d = dir.normalize_or_zero();
+        if d == DVec3::ZERO {
+            return None;
+        }
+        let ray = Ray::new(v3(origin), v3(d));
+        let (c, toi) = self
+            .world
+            .cast_ray(&ray, max as f32, true, QueryFilter::default())?;
+        let hit = match untag(self.world.colliders[c].user_data) {
+            Some((ragdoll, body)) => Hit::Body { ragdoll, body },
+            None => Hit::Scenery,
+        };
+        Some((hit, toi as f64))
+    }
+
+    /// Largest body speed (m/s) and true when a body's state is not finite.
+    pub fn max_speed(&self) -> (f64, bool) {
+        let mut m = 0.0f64;
+        let mut bad = false;
+        for inst in &self.ragdolls {
+            for &h in &inst.bodies {
+                let b = &self.world.bodies[h];
+                let v = b.linvel();
+                let p = b.translation();
+                if !(v.is_finite()
+                    && p.is_finite()
+                    && b.angvel().is_finite()
+                    && b.rotation().is_finite())
+                {
+                    bad = true;
+                } else {
+                    m = m.max(v.length() as f64);
+                }
+            }
+        }
+        (m, bad)
+    }
+
+    /// Why the simulation should stop, if it should: a non-finite state, a body faster than
+    /// 100 m/s, or one farther than 1 km.
+    pub fn explosion(&self) -> Option<String> {
+        let (v, bad) = self.max_speed();
+        if bad {
+            return Some(format!(
+                "a body's state is not finite (NaN or infinity) after step {}",
+                self.steps
+            ));
+        }
+        if v > 100.0 {
+            return Some(format!(
+                "a body moves at {v:.0} m/s after step {} (runaway: limit 100 m/s)",
+                self.steps
+            ));
+        }
+        for inst in &self.ragdolls {
+            for &h in &inst.bodies {
+                let p = self.world.bodies[h].translation();
+                if p.length() > 1000.0 {
+                    return Some(format!(
+                        "a body is {:.0} m from the origin after step {}",
+                        p.length(),
+                        self.steps
+                    ));
+                }
+            }
+        }
+        None
+    }
+
+    /// FNV-1a hash of every ragdoll body's and ball's pose and velocities (f32 bit patterns).
+    pub fn hash(&self) -> String {
+        let mut h = Fnv64::new();
+        let mut put = |v: &[f32]| {
+            for x in v {
+                h.write(&x.to_bits().to_le_bytes());
+            }
+        };
+        for inst in &self.ragdolls {
+            for &b in &inst.bodies {
+                let rb = &self.world.bodies[b];
+                let p = rb.position();
+                put(&p.translation.to_array());
+                put(&p.rotation.to_array());
+                put(&rb.linvel().to_array());
+                put(&rb.angvel().to_array());
+            }
+        }
+        for &b in &self.balls {
+            let rb = &self.world.bodies[b];
+            put(&rb.translation().to_array());
+            put(&rb.linvel().to_array());
+        }
+        h.hex()
+    }
+}
