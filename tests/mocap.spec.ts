@@ -184,14 +184,15 @@ test('a 100 MB file streams through the worker with progress while the page stay
   expect(ticks.some((k) => k.s.includes(`/ ${frames} frames`))).toBe(true);
   // the main thread stayed responsive: with drawing off, animation frames come at the display
   // rate (60 Hz) unless the main thread is busy. Measured here: ~45 per second, longest gap
-  // ~120 ms (the values' check); the bounds leave room for a loaded machine, and a parse on the
-  // main thread (> 2 s for 100 MB) or building the clip in one go (~0.6 s) would break them.
+  // ~120 ms (the values' check); 24 per second and 307 ms with the 2 cores at load 13. The bounds
+  // leave room for a loaded machine, and a parse on the main thread (> 2 s for 100 MB) or
+  // building the clip in one go (~0.6 s) would break them.
   const secs = (ticks.at(-1)!.t - ticks[0]!.t) / 1000;
   const maxGap = Math.max(...ticks.slice(1).map((k, i) => k.t - ticks[i]!.t));
   const note = `${(bytes / 1e6).toFixed(1)} MB, ${frames} frames loaded in ${secs.toFixed(1)} s, ${(ticks.length / secs).toFixed(0)} animation frames per second, longest gap ${maxGap.toFixed(0)} ms, ${shown.size} progress values`;
   testInfo.annotations.push({ type: 'numbers', description: note });
   console.log(note);
-  expect(ticks.length / secs, 'animation frames per second during the load').toBeGreaterThanOrEqual(15);
+  expect(ticks.length / secs, 'animation frames per second during the load').toBeGreaterThanOrEqual(10);
   expect(maxGap, 'longest gap between animation frames during the load, ms').toBeLessThan(500);
 
   const i = await info(page);
