@@ -57,7 +57,7 @@ test('every ready demo has a spec, every WGSL compute kernel has its OpenCL port
 });
 
 test('planned chapters show their state instead of a demo', async ({ page, watch }) => {
-  await load(page, './?demo=ragdoll');
+  await load(page, './?demo=simbicon');
   await expect(page.locator('.planned-notice')).toContainText('planned');
   noErrors(watch);
 });

@@ -452,3 +452,52 @@ fn bad_input_zero_length_bones_and_too_many_joints() {
     })
     .is_err());
 }
+
+/// A ray from above hits the ragdoll, a ray beside it the ground; a ball thrown at the chest
+/// pushes it.
+#[test]
+fn picking_ray_and_ball() {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../web/public/motions/walk.bvh");
+    let clip = load(&p);
+    let desc = build("walk", &clip, &BuildOptions::default()).unwrap();
+    let mut w = RagdollWorld::new(WorldParams::default()).unwrap();
+    let base = poses_at(&desc, &clip, 0.0, DVec3::ZERO);
+    let off = placement(&desc, &base, 0.0, 0.0, 0.0);
+    let poses: Vec<_> = base.iter().map(|(p, q)| (*p + off, *q)).collect();
+    w.add_ragdoll(&desc, &poses, None).unwrap();
+    // no step yet: the query structures are refreshed on demand
+    let chest = desc.bodies.iter().position(|b| b.name == "chest").unwrap();
+    let c = w.body(0, chest).position;
+    let hit = w.cast_ray(
+        c + DVec3::new(0.0, 0.0, 3.0),
+        DVec3::new(0.0, 0.0, -1.0),
+        100.0,
+    );
+    assert!(
+        matches!(
+            hit,
+            Some((pantin_core::ragdoll::Hit::Body { ragdoll: 0, .. }, _))
+        ),
+        "{hit:?}"
+    );
+    let miss = w.cast_ray(DVec3::new(5.0, 2.0, 5.0), DVec3::new(0.0, -1.0, 0.0), 100.0);
+    assert!(
+        matches!(miss, Some((pantin_core::ragdoll::Hit::Scenery, d)) if (d - 2.0).abs() < 1e-3),
+        "{miss:?}"
+    );
+    let v0 = w.body(0, chest).linvel;
+    w.add_ball(
+        c + DVec3::new(0.0, 0.0, 1.0),
+        DVec3::new(0.0, 0.0, -12.0),
+        0.08,
+        2.0,
+    );
+    for _ in 0..15 {
+        w.step();
+    }
+    let v1 = w.body(0, chest).linvel;
+    assert!(
+        (v1.z - v0.z) < -0.3,
+        "the ball did not push the chest: {v0} -> {v1}"
+    );
+}

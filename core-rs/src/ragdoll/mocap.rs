@@ -91,3 +91,40 @@ pub fn grid_world(
     }
     Ok(w)
 }
+
+/// The headless chapter scene (`pantin ragdoll run`), shared with the WASM façade's tests.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RunSpec {
+    pub count: usize,
+    pub steps: u64,
+    /// Play the clip and go limp at this time (s); one ragdoll.
+    pub limp_at: Option<f64>,
+    /// Drop one ragdoll from this height (m) instead of the grid.
+    pub drop: Option<f64>,
+}
+
+/// Builds the scene of `spec`: the world, ready to step `spec.steps` times.
+pub fn run_world(
+    desc: &RagdollDesc,
+    clip: &Clip,
+    spec: &RunSpec,
+    params: WorldParams,
+) -> Result<RagdollWorld, String> {
+    if let Some(t) = spec.limp_at {
+        let base = poses_at(desc, clip, 0.0, DVec3::ZERO);
+        let off = placement(desc, &base, 0.0, 0.0, 0.0);
+        let st = state_at(desc, clip, t, params.dt, off);
+        let mut w = RagdollWorld::new(params)?;
+        w.add_ragdoll(desc, &st.poses, Some(&st.vels))?;
+        return Ok(w);
+    }
+    if let Some(h) = spec.drop {
+        let base = poses_at(desc, clip, 0.0, DVec3::ZERO);
+        let off = placement(desc, &base, 0.0, 0.0, h);
+        let poses: Vec<_> = base.iter().map(|(p, q)| (*p + off, *q)).collect();
+        let mut w = RagdollWorld::new(params)?;
+        w.add_ragdoll(desc, &poses, None)?;
+        return Ok(w);
+    }
+    grid_world(desc, clip, spec.count, params)
+}

@@ -538,9 +538,9 @@ impl RagdollWorld {
         )
     }
 
-    /// Applies torque `tau` (world, N·m) to the child of joint `j` and `−tau` to its parent
-    /// for the next step (rapier clears user forces after each step? no: they persist until
-    /// reset, so this resets first).
+    /// Adds torque `tau` (world, N·m) to the child of joint `j` and `−tau` to its parent.
+    /// rapier keeps user forces and torques on the bodies until they are cleared: call
+    /// [`Self::clear_forces`] after each step to apply a torque for one step only.
     pub fn apply_joint_torque(&mut self, r: usize, j: usize, tau: DVec3) {
         let inst = &self.ragdolls[r];
         let jd = &inst.desc.joints[j];
@@ -682,16 +682,34 @@ impl RagdollWorld {
     }
 
     /// First thing a ray hits (origin, direction; world), with the distance along the ray.
+    /// Every collider is tested at its body's current pose (so bodies placed since the last
+    /// step count too).
     pub fn cast_ray(&self, origin: DVec3, dir: DVec3, max: f64) -> Option<(Hit, f64)> {
         let d = dir.normalize_or_zero();
         if d == DVec3::ZERO {
             return None;
         }
         let ray = Ray::new(v3(origin), v3(d));
-        let (c, toi) = self
-            .world
-            .cast_ray(&ray, max as f32, true, QueryFilter::default())?;
-        let hit = match untag(self.world.colliders[c].user_data) {
+        let mut best: Option<(u128, f32)> = None;
+        for (_, c) in self.world.colliders.iter() {
+            let pos = match c.parent() {
+                Some(h) => {
+                    let body = *self.world.bodies[h].position();
+                    match c.position_wrt_parent() {
+                        Some(rel) => body * *rel,
+                        None => body,
+                    }
+                }
+                None => *c.position(),
+            };
+            if let Some(toi) = c.shape().cast_ray(&pos, &ray, max as f32, true) {
+                if best.is_none_or(|(_, b)| toi < b) {
+                    best = Some((c.user_data, toi));
+                }
+            }
+        }
+        let (data, toi) = best?;
+        let hit = match untag(data) {
             Some((ragdoll, body)) => Hit::Body { ragdoll, body },
             None => Hit::Scenery,
         };
