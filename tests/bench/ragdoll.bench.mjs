@@ -38,13 +38,17 @@ export async function run(ctx) {
     window.pantin.rendering(false); // no frames while timing: a CPU WebGPU shares the cores with them
   });
 
+  // V8 compiles WASM in tiers: one untimed run per formulation first
+  for (const [formulation] of FORMULATIONS) {
+    await ctx.page.evaluate((o) => window.pantin.call('bench', o), { count: 4, seconds: 1, formulation, iterations: ITERATIONS, dt: DT });
+  }
   const rows = [];
   for (const count of COUNTS) {
     for (const [formulation, bullet] of FORMULATIONS) {
       const cs = `${count} ragdoll${count > 1 ? 's' : ''}, ${formulation}, ${ITERATIONS} it.`;
       const args = ['--count', String(count), '--seconds', String(SIM_SECONDS), '--formulation', formulation, '--iterations', String(ITERATIONS), '--dt', String(DT)];
       const native = ctx.native(['ragdoll', 'bench', '--bvh', bvh, ...args]);
-      const web = await ctx.page.evaluate((o) => window.pantin.call('bench', o), { count, seconds: SIM_SECONDS, formulation, iterations: ITERATIONS });
+      const web = await ctx.page.evaluate((o) => window.pantin.call('bench', o), { count, seconds: SIM_SECONDS, formulation, iterations: ITERATIONS, dt: DT });
       const pb = spawnSync(py, ['-m', 'validation', 'ragdoll-bench', '--bvh', bvh, '--pantin', cli, ...args.map((a) => (a === formulation ? bullet : a))], { cwd: ctx.root, encoding: 'utf8' });
       if (pb.status !== 0) throw new Error(`pybullet ragdoll bench failed: ${pb.stderr}`);
       const bulletRun = JSON.parse(pb.stdout.trim().split('\n').pop());
@@ -54,6 +58,8 @@ export async function run(ctx) {
           throw new Error(`${cs}: ${who} ran ${r.count} ragdolls / ${r.bodies} bodies / ${r.steps} steps, native ${native.count} / ${native.bodies} / ${native.steps}`);
         }
       }
+      // the same trajectory too: the core promises WASM = native bit for bit
+      if (web.hash !== native.hash) throw new Error(`${cs}: WASM state hash ${web.hash} differs from native ${native.hash}`);
       rows.push({ case: cs, runner: 'native (release)', value: native.ms_per_step, unit: 'ms/step', ratio: 1, baseline: 'native' });
       // ratio = speed relative to native (native ms / WASM ms)
       rows.push({ case: cs, runner: 'WASM (Chromium)', value: web.ms_per_step, unit: 'ms/step', ratio: native.ms_per_step / web.ms_per_step, baseline: 'native', target: 0.5 });
