@@ -2,6 +2,7 @@
 pub mod bvh;
 pub mod cloth;
 pub mod collisions;
+pub mod control;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod gpu;
 pub mod hash;

@@ -1,0 +1,20 @@
+//! PD control of a ragdoll toward the mocap (chapter `pd_tracking`, slides 25–26).
+//!
+//! - [`rotation`]: log/exp maps, slerp and finite-difference angular velocities with `libm`
+//!   (the same bits natively and in WASM);
+//! - [`reference`]: the clip as targets θd(t), θ̇d(t) (metres, Y-up);
+//! - [`pd`]: the explicit PD law τ = kp·(θd ⊖ θ) + kd·(θ̇d − θ̇), hinges, torque limits;
+//! - [`gains`]: joint groups and their default gains, scaled by the segment masses, and the
+//!   stability limit of explicit PD;
+//! - [`metrics`]: the mean joint-angle error per group.
+
+pub mod gains;
+pub mod metrics;
+pub mod pd;
+pub mod reference;
+pub mod rotation;
+
+pub use gains::{joint_gains, GroupGains, GroupScale, JointGroup};
+pub use metrics::TrackingStats;
+pub use pd::{pd_torque, rotation_error, Dof, PdGains};
+pub use reference::{Reference, Targets};
