@@ -6,15 +6,20 @@
 //! - [`pd`]: the explicit PD law τ = kp·(θd ⊖ θ) + kd·(θ̇d − θ̇), hinges, torque limits;
 //! - [`gains`]: joint groups and their default gains, scaled by the segment masses, and the
 //!   stability limit of explicit PD;
-//! - [`metrics`]: the mean joint-angle error per group.
+//! - [`controller`]: the torques of one ragdoll from its bodies' state (engine-free);
+//! - [`metrics`]: the mean joint-angle error per group;
+//! - [`params`]: the lab's parameters by name (mode, root, dt, gains per group).
 
+pub mod controller;
 pub mod gains;
 pub mod metrics;
+pub mod params;
 pub mod pd;
 pub mod reference;
 pub mod rotation;
 
 pub use gains::{joint_gains, GroupGains, GroupScale, JointGroup};
 pub use metrics::TrackingStats;
+pub use params::{Mode, PdParams, Root};
 pub use pd::{pd_torque, rotation_error, Dof, PdGains};
 pub use reference::{Reference, Targets};

@@ -386,3 +386,148 @@ fn tracking_stats_average_per_group() {
     assert_eq!(s.mean(JointGroup::Neck), None);
     assert_eq!(s.mean_all(), 13.0 / 4.0);
 }
+
+mod controller {
+    use super::*;
+    use pantin_core::control::controller::{BodyInfo, Controller, JointInfo};
+    use pantin_core::control::params::PdParams;
+    use pantin_core::control::JointGroup;
+
+    fn walk() -> Reference {
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../web/public/motions/walk.bvh"
+        );
+        let text =
+            std::fs::read_to_string(path).expect("walk.bvh (run node scripts/motion-library.mjs)");
+        Reference::from_bvh(&bvh::parse(&text).unwrap()).unwrap()
+    }
+
+    /// A ragdoll laid out by hand on the walk's skeleton: one body per joint at the middle of
+    /// its first bone, its frame turned by a fixed A (the capsule's axis is not the joint's);
+    /// knees and elbows are hinges about the joint's z.
+    fn toy(r: &Reference) -> Controller {
+        let s = &r.skeleton;
+        let w = r.fk(&r.pose_at(0.0, true));
+        let a = DQuat::from_rotation_x(0.5) * DQuat::from_rotation_z(-0.2);
+        let body_of: Vec<usize> = (0..s.len()).collect();
+        let bodies = (0..s.len())
+            .map(|j| {
+                let tip = s
+                    .children(j)
+                    .first()
+                    .map(|&c| w.position[c])
+                    .or_else(|| {
+                        s.end_sites
+                            .iter()
+                            .position(|e| e.parent == j)
+                            .map(|e| w.end_site[e])
+                    })
+                    .unwrap_or(w.position[j]);
+                BodyInfo {
+                    joint: j,
+                    parent: s.joints[j].parent.map(|p| body_of[p]),
+                    mass: 1.0 + j as f64,
+                    inertia: DVec3::new(0.01, 0.02, 0.01),
+                    position: 0.5 * (w.position[j] + tip),
+                    rotation: w.rotation[j] * a,
+                }
+            })
+            .collect();
+        let joints = (1..s.len())
+            .map(|j| {
+                let name = s.joints[j].name.clone();
+                let hinge = name.contains("knee") || name.contains("elbow");
+                JointInfo {
+                    group: if hinge {
+                        JointGroup::Knees
+                    } else {
+                        JointGroup::Hips
+                    },
+                    name,
+                    parent_body: s.joints[j].parent.unwrap(),
+                    child_body: j,
+                    // the joint's z in the parent body's frame: A⁻¹·z
+                    hinge_axis: hinge.then(|| a.conjugate() * DVec3::Z),
+                    anchor: w.position[j],
+                }
+            })
+            .collect();
+        Controller::new(bodies, joints, &w, &PdParams::default()).unwrap()
+    }
+
+    #[test]
+    fn on_the_mocap_the_torques_and_errors_vanish() {
+        let r = walk();
+        let c = toy(&r);
+        for &t in &[0.0, 0.37, 0.9] {
+            let w = r.world_targets(t, true);
+            let s = c.states_from(&w);
+            let tq = c.torques(&s, &w, true);
+            for (k, (tau, e)) in tq.joint.iter().zip(&tq.error).enumerate() {
+                assert!(*e < 1e-7, "t {t} joint {k}: error {e}");
+                let scale = c.joints[k].gains.kp.max(1e-9);
+                assert!(tau.length() < 1e-5 * scale, "t {t} joint {k}: {tau}");
+            }
+            assert!((c.root_position(&s) - w.pose.position[0]).length() < 1e-12);
+            let (f, m) = c.root_wrench(&s, &w, 10.0, 9.81);
+            assert!(
+                (f - DVec3::new(0.0, c.total_mass * 9.81, 0.0)).length() < 1e-6 * c.total_mass,
+                "{f}"
+            );
+            assert!(m.length() < 1e-6, "{m}");
+        }
+    }
+
+    #[test]
+    fn a_turned_child_is_pulled_back_about_the_same_world_axis() {
+        let r = walk();
+        let c = toy(&r);
+        let w = r.world_targets(0.2, true);
+        let n = DVec3::new(0.3, -0.4, 0.87).normalize();
+        let d = 1e-4;
+        for (k, t) in c.joints.iter().enumerate() {
+            let mut s = c.states_from(&w);
+            let b = t.info.child_body;
+            s[b].rotation = DQuat::from_axis_angle(n, d) * s[b].rotation;
+            let tau = c.torques(&s, &w, true).joint[k];
+            let kp = t.gains.kp;
+            match t.dof {
+                // −kp·δ·n (world): restoring, about the axis it was turned
+                Dof::Ball => assert!(
+                    (tau + n * (kp * d)).length() < 1e-3 * kp * d,
+                    "{}: {tau}",
+                    t.info.name
+                ),
+                // only the hinge axis part: −kp·δ·(n·a)·a with a in world
+                Dof::Hinge { axis } => {
+                    let rp = c.joint_rotation(t.info.parent_body, &s[t.info.parent_body]);
+                    let aw = rp * axis;
+                    let expect = -aw * (kp * d * n.dot(aw));
+                    assert!(
+                        (tau - expect).length() < 1e-3 * kp * d,
+                        "{}: {tau} vs {expect}",
+                        t.info.name
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn gains_follow_the_inertia_of_what_a_joint_moves() {
+        let r = walk();
+        let c = toy(&r);
+        let by = |n: &str| c.joints.iter().find(|t| t.info.name == n).unwrap();
+        // the hip carries thigh + shin + foot, the knee shin + foot, the ankle the foot
+        let (hip, knee, ankle) = (by("right_hip"), by("right_knee"), by("right_ankle"));
+        assert!(hip.inertia > knee.inertia && knee.inertia > ankle.inertia);
+        let w2 = JointGroup::Hips.defaults().omega.powi(2);
+        assert!((hip.gains.kp - w2 * hip.inertia).abs() < 1e-9);
+        assert!(matches!(knee.dof, Dof::Hinge { .. }));
+        // the hinge axis comes back to the joint's z in the parent joint's frame
+        if let Dof::Hinge { axis } = knee.dof {
+            assert!((axis - DVec3::Z).length() < 1e-12, "{axis}");
+        }
+    }
+}

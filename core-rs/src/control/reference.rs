@@ -12,6 +12,7 @@
 
 use glam::{DQuat, DVec3};
 
+use super::controller::WorldTargets;
 use super::rotation::{angular_velocity, axis_rotation, slerp};
 use crate::bvh::Bvh;
 use crate::skeleton::units::{Units, UpAxis};
@@ -249,5 +250,17 @@ impl Reference {
             .map(|(a, b)| angular_velocity(*a, *b, span))
             .collect();
         (v, w)
+    }
+
+    /// The world pose and world velocities of every joint at `t` (what
+    /// [`super::controller::Controller`] tracks).
+    pub fn world_targets(&self, t: f64, looped: bool) -> WorldTargets {
+        let pose = self.fk(&self.pose_at(t, looped));
+        let (linvel, angvel) = self.world_velocities(t, looped);
+        WorldTargets {
+            pose,
+            angvel,
+            linvel,
+        }
     }
 }
