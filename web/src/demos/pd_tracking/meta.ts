@@ -31,7 +31,7 @@ export const meta: DemoMeta = {
     en: 'Joint torques τ = kp(θd − θ) − kd θ̇ drive the ragdoll toward the motion; gains, torque limits, root support.',
     fr: 'Des couples τ = kp(θd − θ) − kd θ̇ amènent la poupée vers le mouvement ; gains, limites, soutien de la racine.',
   },
-  status: 'ready',
+  status: 'planned',
   params: [
     { key: 'clip', label: { en: 'clip', fr: 'clip' }, unit: '', kind: 'enum', default: 'walk', resets: true, group: sim,
       options: LIBRARY.map((c) => opt(c, c.replace('_', ' '))) },
