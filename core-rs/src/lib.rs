@@ -7,6 +7,7 @@ pub mod control;
 pub mod gpu;
 pub mod hash;
 pub mod integrators;
+pub mod ragdoll;
 pub mod skeleton;
 pub mod sweep;
 #[cfg(feature = "wasm")]
