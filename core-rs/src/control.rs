@@ -8,10 +8,18 @@
 //!   stability limit of explicit PD;
 //! - [`controller`]: the torques of one ragdoll from its bodies' state (engine-free);
 //! - [`metrics`]: the mean joint-angle error per group;
+//! - [`engine`]: the ragdoll of [`crate::ragdoll`] in its rapier world, seen by the controller;
+//! - [`lab`]: the lab the CLI and the WASM façade run (targets, torques or motors, hand of
+//!   god, step, errors, hash, blow-up detection);
+//! - `cli`: `pantin pd track` (native);
 //! - [`params`]: the lab's parameters by name (mode, root, dt, gains per group).
 
+#[cfg(not(target_arch = "wasm32"))]
+pub mod cli;
 pub mod controller;
+pub mod engine;
 pub mod gains;
+pub mod lab;
 pub mod metrics;
 pub mod params;
 pub mod pd;

@@ -430,7 +430,8 @@ mod controller {
                     mass: 1.0 + j as f64,
                     inertia: DVec3::new(0.01, 0.02, 0.01),
                     position: 0.5 * (w.position[j] + tip),
-                    rotation: w.rotation[j] * a,
+                    align: a,
+                    offset: w.rotation[j].conjugate() * (0.5 * (tip - w.position[j])),
                 }
             })
             .collect();
@@ -470,7 +471,7 @@ mod controller {
                 assert!(tau.length() < 1e-5 * scale, "t {t} joint {k}: {tau}");
             }
             assert!((c.root_position(&s) - w.pose.position[0]).length() < 1e-12);
-            let (f, m) = c.root_wrench(&s, &w, 10.0, 9.81);
+            let (f, m) = c.root_wrench(&s, &w, 10.0, 9.81, 1e-3);
             assert!(
                 (f - DVec3::new(0.0, c.total_mass * 9.81, 0.0)).length() < 1e-6 * c.total_mass,
                 "{f}"

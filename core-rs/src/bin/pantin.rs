@@ -91,6 +91,7 @@ fn run(args: &[String]) -> CliResult<()> {
             print!("{HELP}\n{}\n{}", pantin_core::skeleton::cli::HELP, pantin_core::water::cli::HELP);
             print!("\n{}", pantin_core::cloth::cli::HELP);
             print!("\n{}", pantin_core::ragdoll::cli::HELP);
+            print!("\n{}", pantin_core::control::cli::HELP);
             Ok(())
         }
         "integrators" => cmd_integrators(rest),
@@ -102,6 +103,7 @@ fn run(args: &[String]) -> CliResult<()> {
             pantin_core::water::cli::WaterCliError::Usage(m) => CliError::Usage(m),
             pantin_core::water::cli::WaterCliError::Run(m) => CliError::Run(m),
         }),
+        "pd" => pantin_core::control::cli::run(rest).map_err(|(c, m)| if c == 2 { CliError::Usage(m) } else { CliError::Run(m) }),
         "ragdoll" => pantin_core::ragdoll::cli::run(rest).map_err(|(c, m)| {
             if c == 2 {
                 CliError::Usage(m)

@@ -41,9 +41,12 @@ pub struct BodyInfo {
     pub mass: f64,
     /// Principal moments of inertia (kg·m²).
     pub inertia: DVec3,
-    /// World pose at build time (the skeleton's pose `build_pose`).
+    /// World position of the centre at build time (for the inertia estimates).
     pub position: DVec3,
-    pub rotation: DQuat,
+    /// `B`: the body frame in its joint's frame (`Q_b = R_j·B`).
+    pub align: DQuat,
+    /// `c`: the body's centre in its joint's frame (m).
+    pub offset: DVec3,
 }
 
 /// What the controller needs of a ragdoll joint.
@@ -119,17 +122,8 @@ impl Controller {
             .iter()
             .position(|b| b.parent.is_none())
             .ok_or("the ragdoll has no root body")?;
-        let align: Vec<DQuat> = bodies
-            .iter()
-            .map(|b| (build_pose.rotation[b.joint].conjugate() * b.rotation).normalize())
-            .collect();
-        let offset: Vec<DVec3> = bodies
-            .iter()
-            .map(|b| {
-                build_pose.rotation[b.joint].conjugate()
-                    * (b.position - build_pose.position[b.joint])
-            })
-            .collect();
+        let align: Vec<DQuat> = bodies.iter().map(|b| b.align).collect();
+        let offset: Vec<DVec3> = bodies.iter().map(|b| b.offset).collect();
         let rb = &bodies[root];
         let total_mass: f64 = bodies.iter().map(|b| b.mass).sum();
         let x_root = build_pose.position[rb.joint];
@@ -225,27 +219,44 @@ impl Controller {
     }
 
     /// The hand of god: world force and torque on the root body pulling the root joint toward
-    /// the mocap's, with natural frequency `omega` for the whole body's mass and inertia, plus
-    /// the body's weight (so the PD does not have to sag to hold it).
+    /// the mocap's, with natural frequency `omega` for the whole body's mass M and inertia I
+    /// (kp = ω²·M, kd = 2ω·M; ω²·I and 2ω·I for the torque), plus the body's weight (so the
+    /// PD does not have to sag to hold it). It acts on the root body alone, whose mass m and
+    /// inertia i are much smaller than M and I, so it is evaluated implicitly (backward Euler
+    /// of that one body over `dt`): F = (kp·e + a·(v_d − v)) / (1 + a·dt/m) with
+    /// a = kp·dt + kd, stable at any dt.
     pub fn root_wrench(
         &self,
         s: &[BodyState],
         w: &WorldTargets,
         omega: f64,
         gravity: f64,
+        dt: f64,
     ) -> (DVec3, DVec3) {
         let r = &s[self.root];
-        let j = self.bodies[self.root].joint;
-        let (m, i) = (self.total_mass, self.total_inertia);
+        let body = &self.bodies[self.root];
+        let j = body.joint;
         let x = self.root_position(s);
         // velocity of the root joint's point, not of the body's centre
         let v = r.linvel + r.angvel.cross(x - r.position);
-        let force = (w.pose.position[j] - x) * (m * omega * omega)
-            + (w.linvel[j] - v) * (2.0 * m * omega)
-            + DVec3::new(0.0, m * gravity, 0.0);
+        let implicit = |big: f64, own: f64, e: DVec3, de: DVec3| {
+            let (kp, kd) = (omega * omega * big, 2.0 * omega * big);
+            let a = kp * dt + kd;
+            (e * kp + de * a) / (1.0 + a * dt / own.max(1e-9))
+        };
+        let force = implicit(
+            self.total_mass,
+            body.mass,
+            w.pose.position[j] - x,
+            w.linvel[j] - v,
+        ) + DVec3::new(0.0, self.total_mass * gravity, 0.0);
         let rot = self.joint_rotation(self.root, r);
-        let torque = log(w.pose.rotation[j] * rot.conjugate()) * (i * omega * omega)
-            + (w.angvel[j] - r.angvel) * (2.0 * i * omega);
+        let torque = implicit(
+            self.total_inertia,
+            mean(body.inertia),
+            log(w.pose.rotation[j] * rot.conjugate()),
+            w.angvel[j] - r.angvel,
+        );
         (force, torque)
     }
 

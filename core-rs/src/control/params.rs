@@ -63,7 +63,11 @@ pub struct PdParams {
     pub mode: Mode,
     /// `root`: 0 hand of god, 1 physical. Default hand of god.
     pub root: Root,
-    /// `dt`: fixed step (s), [`DT_RANGE`]. Default 1/600 s.
+    /// `formulation`: 0 impulse joints (maximal coordinates), 1 multibody (reduced
+    /// coordinates); changing it rebuilds the ragdoll. Default impulse.
+    pub multibody: bool,
+    /// `dt`: fixed step (s), [`DT_RANGE`]. Default 1/2000 s (explicit PD at the default
+    /// gains tracks the walk within 5° there; see `tests/pd_track.rs`).
     pub dt: f64,
     /// `gravity` (m/s², along −y), 0..=30. Default 9.81.
     pub gravity: f64,
@@ -89,7 +93,8 @@ impl Default for PdParams {
         PdParams {
             mode: Mode::Explicit,
             root: Root::HandOfGod,
-            dt: 1.0 / 600.0,
+            multibody: false,
+            dt: 1.0 / 2000.0,
             gravity: 9.81,
             looped: true,
             velocity_target: true,
@@ -104,6 +109,7 @@ pub fn param_names() -> Vec<String> {
     let mut v: Vec<String> = [
         "mode",
         "root",
+        "formulation",
         "dt",
         "gravity",
         "looped",
@@ -160,6 +166,7 @@ impl PdParams {
                     Root::Physical
                 }
             }
+            "formulation" => self.multibody = code(v)? == 1,
             "looped" => self.looped = code(v)? == 1,
             "velocity_target" => self.velocity_target = code(v)? == 1,
             "dt" => {
@@ -205,6 +212,7 @@ impl PdParams {
         Ok(match name {
             "mode" => (self.mode == Mode::Motors) as u32 as f64,
             "root" => (self.root == Root::Physical) as u32 as f64,
+            "formulation" => self.multibody as u32 as f64,
             "looped" => self.looped as u32 as f64,
             "velocity_target" => self.velocity_target as u32 as f64,
             "dt" => self.dt,
