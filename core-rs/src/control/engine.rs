@@ -30,6 +30,10 @@ pub fn group_of(s: Segment) -> JointGroup {
     }
 }
 
+/// What [`Engine::new`] returns: the engine, the controller's view of its bodies and
+/// joints, and the build warnings.
+pub type Built = (Engine, Vec<BodyInfo>, Vec<JointInfo>, Vec<String>);
+
 /// One ragdoll in its world.
 pub struct Engine {
     world: RagdollWorld,
@@ -39,10 +43,7 @@ pub struct Engine {
 
 impl Engine {
     /// Builds the ragdoll of `bvh`'s skeleton and the controller's view of it.
-    pub fn new(
-        bvh: &Bvh,
-        formulation: Formulation,
-    ) -> Result<(Engine, Vec<BodyInfo>, Vec<JointInfo>, Vec<String>), String> {
+    pub fn new(bvh: &Bvh, formulation: Formulation) -> Result<Built, String> {
         let clip = Clip::from_bvh(bvh);
         let desc = ragdoll::build("clip", &clip, &BuildOptions::default())?;
         let params = WorldParams {

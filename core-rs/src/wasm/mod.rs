@@ -20,8 +20,10 @@ mod cloth;
 mod collisions;
 mod integrators;
 mod mocap;
+mod pd;
 
 pub use cloth::*;
 pub use collisions::*;
 pub use integrators::*;
 pub use mocap::*;
+pub use pd::*;
