@@ -31,7 +31,7 @@ export const meta: DemoMeta = {
     en: 'Joint torques τ = kp(θd − θ) − kd θ̇ drive the ragdoll toward the motion; gains, torque limits, root support.',
     fr: 'Des couples τ = kp(θd − θ) − kd θ̇ amènent la poupée vers le mouvement ; gains, limites, soutien de la racine.',
   },
-  status: 'planned',
+  status: 'ready',
   params: [
     { key: 'clip', label: { en: 'clip', fr: 'clip' }, unit: '', kind: 'enum', default: 'walk', resets: true, group: sim,
       options: LIBRARY.map((c) => opt(c, c.replace('_', ' '))) },
@@ -40,7 +40,7 @@ export const meta: DemoMeta = {
       help: { en: 'explicit: τ from the state at the start of the step; motors: the same spring and damper solved with the new velocities', fr: 'explicite : τ calculé au début du pas ; moteurs : le même ressort-amortisseur résolu avec les nouvelles vitesses' } },
     { key: 'root', label: { en: 'root', fr: 'racine' }, unit: '', kind: 'enum', default: 'hand_of_god', group: sim,
       options: [opt('hand_of_god', 'hand of god (virtual force)', 'main de Dieu (force virtuelle)'), opt('physical', 'physical (falls unless balanced)', 'physique (tombe sans équilibre)')] },
-    { key: 'dt', label: { en: 'time step', fr: 'pas de temps' }, unit: 's', kind: 'float', min: 1 / 8000, max: 1 / 20, log: true, default: 1 / 600, group: sim },
+    { key: 'dt', label: { en: 'time step', fr: 'pas de temps' }, unit: 's', kind: 'float', min: 1 / 8000, max: 1 / 20, log: true, default: 1 / 2000, group: sim },
     { key: 'gravity', label: { en: 'gravity', fr: 'gravité' }, unit: 'm/s²', kind: 'float', min: 0, max: 30, step: 0.01, default: 9.81, group: sim },
     { key: 'velocity_target', label: { en: 'damp toward θ̇d', fr: 'amortir vers θ̇d' }, unit: '', kind: 'bool', default: true, group: sim,
       help: { en: 'on: kd·(θ̇d − θ̇); off: the slide’s −kd·θ̇', fr: 'oui : kd·(θ̇d − θ̇) ; non : le −kd·θ̇ de la diapo' } },
