@@ -20,10 +20,12 @@ mod cloth;
 mod collisions;
 mod integrators;
 mod mocap;
+mod pd;
 mod ragdoll;
 
 pub use cloth::*;
 pub use collisions::*;
 pub use integrators::*;
 pub use mocap::*;
+pub use pd::*;
 pub use ragdoll::*;
