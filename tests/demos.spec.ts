@@ -9,6 +9,8 @@ import { test, expect, load, noErrors } from './fixtures';
 const ROOT = fileURLToPath(new URL('..', import.meta.url));
 
 test('every ready demo opens and draws a non-blank canvas, with no errors', async ({ page, watch }) => {
+  // one pass over every ready chapter (two simulated seconds each): its time grows with them
+  test.slow();
   await load(page, './');
   const demos = await page.evaluate(() => window.pantin.demos());
   const ready = demos.filter((d) => d.status === 'ready');
