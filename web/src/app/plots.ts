@@ -131,7 +131,7 @@ export class PlotHost {
       },
       axes: [
         { label: spec.xLabel, size: 36, labelSize: 16, stroke: '#9aa4b2', grid: { stroke: '#2a3140' } },
-        { label: spec.yLabel, size: 72, labelSize: 16, stroke: '#9aa4b2', grid: { stroke: '#2a3140' }, values: spec.logY ? undefined : tickLabels },
+        { label: spec.yLabel, size: 72, labelSize: 16, stroke: '#9aa4b2', grid: { stroke: '#2a3140' }, values: spec.logY ? logTickLabels : tickLabels },
       ],
       hooks: {
         draw: [
@@ -186,6 +186,19 @@ function logRange(_u: uPlot, min: number | null, max: number | null): [number, n
   const lo = min != null && Number.isFinite(min) && min > 0 ? min : 1e-2;
   const hi = max != null && Number.isFinite(max) && max > lo ? max : lo * 10;
   return [lo, hi];
+}
+
+/** Log-axis tick labels: 0.01…1000 written out, smaller or larger as 1e-7; with many ticks only
+ * the powers of ten are labelled (uPlot's own formatter rounds tiny values to "0"). */
+export function logTickLabels(_u: uPlot | null, splits: number[]): string[] {
+  const many = splits.length > 6;
+  return splits.map((v) => {
+    if (!(v > 0) || !Number.isFinite(v)) return '';
+    const e = Math.floor(Math.log10(v) + 1e-9);
+    const m = v / 10 ** e;
+    if (many && Math.abs(m - 1) > 1e-6) return '';
+    return e >= -2 && e < 4 ? String(Number(v.toPrecision(2))) : `${Number(m.toPrecision(2))}e${e}`;
+  });
 }
 
 /** Tick labels with as many digits as the tick spacing needs (tiny drifts such as 1e-8 included). */
