@@ -7,6 +7,7 @@ use pantin_core::cloth::{
     correct_stiffness, pbd_project_links, project_distance, xpbd_project_links, Cloth, ClothParams,
     Colour, Grid, LinkKind, Links, Pin, Soa, Solver,
 };
+use pantin_core::cloth::{spring_forces, spring_forces_runs, SpringScratch};
 use pantin_core::integrators::Method;
 
 /// A small deterministic pseudo-random generator (LCG), uniform in [−1, 1).
@@ -448,6 +449,55 @@ fn bad_input_is_clamped_or_refused() {
         Some(Solver::MassSpring(Method::Rk2))
     );
     assert_eq!(Solver::from_name("xpbd").map(|s| s.code()), Some(6));
+}
+
+/// The mass-spring forces summed over the colours' runs (vectorised) give the same bits as the
+/// link-by-link sum, with coincident particles (no force) and a kind switched off.
+#[test]
+fn spring_forces_over_runs_equal_the_link_by_link_sum_bit_for_bit() {
+    let mut rng = Lcg(5);
+    for (nx, ny) in [(2, 2), (3, 7), (7, 3), (9, 9), (13, 6), (32, 17), (64, 64)] {
+        let grid = Grid::new(nx, ny, 1.0).unwrap();
+        let colours = Colour::build(&grid);
+        let links = Links::from_colours(&colours);
+        let n = grid.len();
+        let mut x = grid.rest_positions(1.0);
+        for a in x.iter_mut() {
+            *a += 0.2 * grid.spacing * rng.next();
+        }
+        x.copy_within(0..3, 3);
+        let v: Vec<f32> = (0..3 * n).map(|_| rng.next()).collect();
+        let f0: Vec<f32> = (0..3 * n).map(|_| 0.1 * rng.next()).collect();
+        for (k, nu) in [
+            ([500.0, 400.0, 30.0], [0.5, 0.2, 0.1]),
+            ([500.0, 0.0, 30.0], [0.5, 0.0, 0.0]),
+        ] {
+            let mut slow = f0.clone();
+            spring_forces(&links, k, nu, &x, &v, &mut slow);
+            let mut sc = SpringScratch::default();
+            to_soa(&x, &mut sc.x);
+            to_soa(&v, &mut sc.v);
+            to_soa(&f0, &mut sc.f);
+            spring_forces_runs(&colours, k, nu, &mut sc);
+            let mut fast = vec![0.0; 3 * n];
+            to_flat(&sc.f, &mut fast);
+            let differ = slow
+                .iter()
+                .zip(&fast)
+                .filter(|(a, b)| a.to_bits() != b.to_bits())
+                .count();
+            assert_eq!(
+                differ,
+                0,
+                "{nx}×{ny}: {differ} of {} components differ",
+                3 * n
+            );
+            assert!(
+                slow.iter().zip(&f0).any(|(a, b)| a != b),
+                "no force was added"
+            );
+        }
+    }
 }
 
 /// The fast colour sweep (vectorised runs) gives the same bits as the link-by-link sweep in

@@ -30,7 +30,7 @@ pub use collide::{
 };
 pub use hash_grid::HashGrid;
 pub use integrate::{step_ode, OdeScratch};
-pub use mass_spring::spring_forces;
+pub use mass_spring::{spring_forces, spring_forces_runs, SpringScratch};
 pub use mesh::{Colour, Grid, LinkKind, Links, Pattern, Pin, Run, GRID_MAX, GRID_MIN};
 pub use params::{ClothParams, Solver, PARAM_NAMES};
 pub use pbd::{

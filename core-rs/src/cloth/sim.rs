@@ -6,7 +6,7 @@ use super::collide::{
 };
 use super::hash_grid::HashGrid;
 use super::integrate::{step_ode, OdeScratch};
-use super::mass_spring::SpringModel;
+use super::mass_spring::{SpringModel, SpringScratch};
 use super::mesh::{Colour, Grid, LinkKind, Links};
 use super::params::{ClothParams, Solver};
 use super::pbd::{correct_stiffness, damp_velocities, project_distance, project_links};
@@ -73,6 +73,8 @@ pub struct Cloth {
     pairs: Vec<(u32, u32)>,
     hash: HashGrid,
     ode: OdeScratch,
+    /// Work arrays of the mass-spring forces.
+    springs: SpringScratch,
     grab: Option<(usize, [f32; 3])>,
     t: f64,
     steps: u64,
@@ -120,6 +122,7 @@ impl Cloth {
             pairs: Vec::new(),
             hash: HashGrid::new(),
             ode: OdeScratch::default(),
+            springs: SpringScratch::default(),
             grab: None,
             t: 0.0,
             steps: 0,
@@ -322,8 +325,10 @@ impl Cloth {
         let p = self.p;
         let dt = p.dt;
         let obs = Obstacles::from_params(&p);
-        let model = SpringModel {
+        let mut model = SpringModel {
             links: &self.links,
+            colours: &self.colours,
+            scratch: &mut self.springs,
             k: [p.k, p.k, p.k * p.bending],
             nu: [p.nu, p.nu, p.nu * p.bending],
             m: self.m,
