@@ -1,6 +1,9 @@
 //! Parses and validates every `*.wgsl` under `web/` with naga, the WGSL front end that wgpu
 //! uses. A new shader is covered without editing this test.
 //!
+//! A line `// #include NAME` is replaced by the file NAME of the same folder first, as
+//! `withIncludes` in web/src/gpu/wgsl.ts does before the browser compiles the shader.
+//!
 //! Validation uses naga's default flags and capabilities, which are those a browser's WebGPU
 //! core gives every shader; a shader that needs more fails here as it would in a page.
 
@@ -22,9 +25,31 @@ fn wgsl_files(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
     Ok(())
 }
 
+/// The source of `path` with its `// #include NAME` lines replaced by the files NAME of the
+/// same folder (one level, as in wgsl.ts).
+fn with_includes(path: &Path) -> Result<String, String> {
+    let source = std::fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"))?;
+    let mut out = String::with_capacity(source.len());
+    for line in source.lines() {
+        match line.strip_prefix("// #include ") {
+            Some(rest) => {
+                let name = rest.split_whitespace().next().unwrap_or("");
+                let inc = path.with_file_name(name);
+                let text = std::fs::read_to_string(&inc).map_err(|e| {
+                    format!("{}: cannot include {}: {e}", path.display(), inc.display())
+                })?;
+                out.push_str(&text);
+            }
+            None => out.push_str(line),
+        }
+        out.push('\n');
+    }
+    Ok(out)
+}
+
 /// The parse or validation error of one shader, with the source lines it points at.
 fn check(path: &Path) -> Result<(), String> {
-    let source = std::fs::read_to_string(path).map_err(|e| format!("cannot read: {e}"))?;
+    let source = with_includes(path)?;
     let shown = path.display().to_string();
     let module = naga::front::wgsl::parse_str(&source).map_err(|e| {
         format!(
@@ -92,7 +117,20 @@ fn checker_rejects_bad_shaders() {
             "@group(0) @binding(0) var<uniform> u: array<f32, 4>;\n\
              @compute @workgroup_size(1) fn main() { _ = u[0]; }",
         ),
+        // an include of a file that is not there
+        (
+            "include.wgsl",
+            "include",
+            "// #include missing.wgsl\n@compute @workgroup_size(1) fn main() {}",
+        ),
+        // the included file's declarations are used: without them `frame` is unknown
+        (
+            "uses.wgsl",
+            "parse",
+            "// #include empty.wgsl\n@fragment fn fs() -> @location(0) vec4f { return frame.eye; }",
+        ),
     ];
+    std::fs::write(dir.join("empty.wgsl"), "").unwrap();
     for (name, stage, src) in cases {
         let path = dir.join(name);
         std::fs::write(&path, src).unwrap();

@@ -2,16 +2,7 @@
 // depth eta, both f32 arrays of nx·ny values, index = j·nx + i, cell size dx. Vertex (i, j) lies
 // at x = x0 + i·dx, z = z0 + j·dx. No vertex buffer: the vertex index names the grid corner.
 
-struct Frame {
-  view_proj: mat4x4f,
-  eye: vec4f,            // xyz: eye position (m)
-  light_dir: vec4f,      // xyz: unit vector toward the light
-  light_color: vec4f,    // rgb: directional light, linear
-  sky: vec4f,            // rgb: ambient light from above, linear
-  ground_ambient: vec4f, // rgb: ambient light from below, linear
-  ground: vec4f,         // x: ground side (m), y: ground height (m), z: grid step (m)
-  output: vec4f,         // x: 1 if the shader applies the sRGB curve (target is not an -srgb format)
-}
+// #include frame.wgsl (struct Frame, `frame` at group 0 binding 0, srgb_to_linear, to_target, shade)
 
 // Layout mirrors `writeFieldParams` in renderer.ts.
 struct Field {
@@ -28,35 +19,9 @@ struct Field {
   misc: vec4f,            // x: depth (m) at which water takes the deep colour
 }
 
-@group(0) @binding(0) var<uniform> frame: Frame;
 @group(1) @binding(0) var<uniform> field: Field;
 @group(1) @binding(1) var<storage, read> g: array<f32>;
 @group(1) @binding(2) var<storage, read> eta: array<f32>;
-
-fn srgb_to_linear(c: vec3f) -> vec3f {
-  let lo = c / 12.92;
-  let hi = pow((c + 0.055) / 1.055, vec3f(2.4));
-  return select(hi, lo, c <= vec3f(0.04045));
-}
-
-// Linear light -> the value to write: sRGB-encoded unless the target format encodes itself.
-fn to_target(c: vec3f) -> vec3f {
-  let x = clamp(c, vec3f(0.0), vec3f(1.0));
-  let lo = x * 12.92;
-  let hi = 1.055 * pow(x, vec3f(1.0 / 2.4)) - 0.055;
-  return select(x, select(hi, lo, x <= vec3f(0.0031308)), frame.output.x > 0.5);
-}
-
-// Hemispheric ambient + Lambert diffuse + Blinn-Phong specular (ks · (n·h)^shininess).
-fn shade(albedo: vec3f, n: vec3f, p: vec3f, shininess: f32, ks: f32) -> vec3f {
-  let l = frame.light_dir.xyz;
-  let v = normalize(frame.eye.xyz - p);
-  let h = normalize(l + v);
-  let ndl = max(dot(n, l), 0.0);
-  let ambient = mix(frame.ground_ambient.rgb, frame.sky.rgb, 0.5 + 0.5 * n.y);
-  let spec = ks * pow(max(dot(n, h), 1e-4), shininess) * select(0.0, 1.0, ndl > 0.0);
-  return albedo * (ambient + frame.light_color.rgb * ndl) + frame.light_color.rgb * spec;
-}
 
 // Grid corner (i, j) of vertex `vi`: 6 vertices per cell, two triangles counter-clockwise from above.
 fn corner_of(vi: u32) -> vec2i {

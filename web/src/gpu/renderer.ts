@@ -9,6 +9,7 @@ import heightfieldWgsl from './heightfield.wgsl?raw';
 import linesWgsl from './lines.wgsl?raw';
 import meshWgsl from './mesh.wgsl?raw';
 import shapesWgsl from './shapes.wgsl?raw';
+import { withIncludes } from './wgsl';
 
 /** Colour as sRGB red, green, blue, alpha in [0, 1]. */
 export type RGBA = [number, number, number, number];
@@ -413,11 +414,11 @@ export class Renderer {
     const layoutMesh = device.createPipelineLayout({ label: 'mesh', bindGroupLayouts: [frameLayout, this.meshLayout] });
     const layoutField = device.createPipelineLayout({ label: 'height field', bindGroupLayouts: [frameLayout, this.fieldLayout] });
 
-    const shapes = device.createShaderModule({ label: 'shapes.wgsl', code: shapesWgsl });
-    const ground = device.createShaderModule({ label: 'ground.wgsl', code: groundWgsl });
-    const mesh = device.createShaderModule({ label: 'mesh.wgsl', code: meshWgsl });
-    const lines = device.createShaderModule({ label: 'lines.wgsl', code: linesWgsl });
-    const field = device.createShaderModule({ label: 'heightfield.wgsl', code: heightfieldWgsl });
+    const shapes = device.createShaderModule({ label: 'shapes.wgsl', code: withIncludes(shapesWgsl) });
+    const ground = device.createShaderModule({ label: 'ground.wgsl', code: withIncludes(groundWgsl) });
+    const mesh = device.createShaderModule({ label: 'mesh.wgsl', code: withIncludes(meshWgsl) });
+    const lines = device.createShaderModule({ label: 'lines.wgsl', code: withIncludes(linesWgsl) });
+    const field = device.createShaderModule({ label: 'heightfield.wgsl', code: withIncludes(heightfieldWgsl) });
 
     const opaque: GPUColorTargetState[] = [{ format: this.format }];
     const blended: GPUColorTargetState[] = [
