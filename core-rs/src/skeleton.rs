@@ -337,6 +337,8 @@ impl Pose {
 
 /// Spherical linear interpolation on the shortest arc:
 /// q(u) = sin((1−u)θ)/sin θ · a + sin(uθ)/sin θ · b, with cos θ = |a·b|.
+/// Written with `libm` so that native and WASM builds give the same bits (std's `sin` and
+/// `acos` are the platform's libm natively and a Rust port of musl on wasm32).
 pub fn slerp(a: DQuat, b: DQuat, u: f64) -> DQuat {
     let mut d = a.dot(b);
     let b = if d < 0.0 {
@@ -348,9 +350,9 @@ pub fn slerp(a: DQuat, b: DQuat, u: f64) -> DQuat {
     if d > 1.0 - 1e-12 {
         return (a + (b - a) * u).normalize();
     }
-    let th = d.min(1.0).acos();
-    let s = th.sin();
-    (a * (((1.0 - u) * th).sin() / s) + b * ((u * th).sin() / s)).normalize()
+    let th = libm::acos(d.min(1.0));
+    let s = libm::sin(th);
+    (a * (libm::sin((1.0 - u) * th) / s) + b * (libm::sin(u * th) / s)).normalize()
 }
 
 /// World transforms of one frame.

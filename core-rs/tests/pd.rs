@@ -9,8 +9,9 @@ use pantin_core::bvh;
 use pantin_core::control::gains::{explicit_dt_limit, joint_gains, GroupScale, JointGroup};
 use pantin_core::control::pd::{clamp_norm, pd_force, pd_torque, rotation_error, Dof, PdGains};
 use pantin_core::control::reference::Reference;
-use pantin_core::control::rotation::{exp, log, slerp};
+use pantin_core::control::rotation::{angle, exp, log};
 use pantin_core::control::TrackingStats;
+use pantin_core::skeleton::slerp;
 use pantin_core::skeleton::Clip;
 
 fn close(a: DVec3, b: DVec3, tol: f64) -> bool {
@@ -190,14 +191,20 @@ fn log_and_exp_invert_each_other() {
         let g = DQuat::from_scaled_axis(r);
         assert!(q.dot(g).abs() > 1.0 - 1e-14);
     }
-    // slerp matches the skeleton's slerp
+    // the skeleton's slerp (libm) agrees with glam's (std math) and moves at constant speed
     let a = DQuat::from_rotation_x(0.3);
     let b = DQuat::from_euler(glam::EulerRot::ZYX, 2.0, 0.1, -0.4);
+    let whole = angle(b * a.conjugate());
     for u in [0.0, 0.25, 0.5, 0.9, 1.0] {
-        let d = slerp(a, b, u)
-            .dot(pantin_core::skeleton::slerp(a, b, u))
-            .abs();
+        let q = slerp(a, b, u);
+        let d = q.dot(a.slerp(b, u)).abs();
         assert!(d > 1.0 - 1e-14, "{u}: {d}");
+        let part = angle(q * a.conjugate());
+        assert!(
+            (part - u * whole).abs() < 1e-12,
+            "{u}: {part} vs {}",
+            u * whole
+        );
     }
 }
 

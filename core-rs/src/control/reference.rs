@@ -13,10 +13,10 @@
 use glam::{DQuat, DVec3};
 
 use super::controller::WorldTargets;
-use super::rotation::{angular_velocity, axis_rotation, slerp};
+use super::rotation::{angular_velocity, axis_rotation};
 use crate::bvh::Bvh;
 use crate::skeleton::units::{Units, UpAxis};
-use crate::skeleton::{Clip, Pose, Skeleton, WorldPose};
+use crate::skeleton::{slerp, Clip, Pose, Skeleton, WorldPose};
 
 /// The half-width of the finite difference, as a fraction of the frame time.
 pub const FD_FRACTION: f64 = 0.25;

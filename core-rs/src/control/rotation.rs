@@ -43,24 +43,6 @@ pub fn angle(q: DQuat) -> f64 {
     log(q).length()
 }
 
-/// Spherical linear interpolation on the shortest arc (the formula of
-/// [`crate::skeleton::slerp`], with `libm`'s functions).
-pub fn slerp(a: DQuat, b: DQuat, u: f64) -> DQuat {
-    let mut d = a.dot(b);
-    let b = if d < 0.0 {
-        d = -d;
-        -b
-    } else {
-        b
-    };
-    if d > 1.0 - 1e-12 {
-        return (a + (b - a) * u).normalize();
-    }
-    let th = libm::acos(d.min(1.0));
-    let s = libm::sin(th);
-    (a * (libm::sin((1.0 - u) * th) / s) + b * (libm::sin(u * th) / s)).normalize()
-}
-
 /// Angular velocity (rad/s) that turns `a` into `b` in `dt` seconds, in the frame where
 /// the rotations are applied on the left: `log(b·a⁻¹) / dt`.
 pub fn angular_velocity(a: DQuat, b: DQuat, dt: f64) -> DVec3 {
