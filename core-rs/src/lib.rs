@@ -1,5 +1,6 @@
 //! Pantin core: plain Rust simulation code shared by the WASM build and the native CLI.
 pub mod bvh;
+pub mod cli;
 pub mod cloth;
 pub mod collisions;
 pub mod control;

@@ -237,6 +237,22 @@ fn bad_usage_exits_with_code_2_and_a_message() {
             "--method",
         ),
         (&["sweep", "--backend", "tpu"], "--backend"),
+        // the subcommands share one option parser (core-rs/src/cli.rs)
+        (
+            &["mocap", "info", "x.bvh", "--frob", "1"],
+            "unknown option --frob for this mocap command",
+        ),
+        (&["mocap", "fk", "x.bvh", "--stride"], "needs a value"),
+        (
+            &["ragdoll", "describe", "--bvh", "a", "--bvh", "b"],
+            "given twice",
+        ),
+        (
+            &["pd", "track", "--gainz", "1"],
+            "unknown option --gainz for pd track",
+        ),
+        (&["water", "stray"], "unexpected argument"),
+        (&["water", "--n", "1", "--n", "2"], "given twice"),
     ];
     for (args, needle) in cases {
         let out = pantin(args);

@@ -9,9 +9,9 @@ use std::hint::black_box;
 use std::process::ExitCode;
 use std::time::Instant;
 
+use pantin_core::cli::{self as cli, run_error, usage, usage_error, CliResult, USAGE};
 use pantin_core::collisions::{CollisionLab, CollisionParams, LANES};
 use pantin_core::integrators::{IntegratorLab, Method, System, RUNAWAY_FACTOR};
-use pantin_core::skeleton::cli::MocapCliError;
 use serde_json::{json, Value};
 
 const HELP: &str = "\
@@ -52,31 +52,17 @@ USAGE:
 Options take a value as `--name VALUE` or `--name=VALUE`.
 ";
 
-/// A failure, with the exit code it maps to.
-enum CliError {
-    /// Bad usage: exit code 2.
-    Usage(String),
-    /// Run-time failure: exit code 1.
-    Run(String),
-}
-
-type CliResult<T> = Result<T, CliError>;
-
-fn usage<T>(msg: impl Into<String>) -> CliResult<T> {
-    Err(CliError::Usage(msg.into()))
-}
-
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(CliError::Usage(msg)) => {
+        Err((USAGE, msg)) => {
             eprintln!("pantin: error: {msg}\nRun `pantin help` for usage.");
-            ExitCode::from(2)
+            ExitCode::from(USAGE)
         }
-        Err(CliError::Run(msg)) => {
+        Err((code, msg)) => {
             eprintln!("pantin: error: {msg}");
-            ExitCode::from(1)
+            ExitCode::from(code)
         }
     }
 }
@@ -98,23 +84,11 @@ fn run(args: &[String]) -> CliResult<()> {
         "collisions" => cmd_collisions(rest),
         "bench" => cmd_bench(rest),
         "sweep" => cmd_sweep(rest),
-        "cloth" => pantin_core::cloth::cli::run(rest).map_err(|(c, m)| if c == 2 { CliError::Usage(m) } else { CliError::Run(m) }),
-        "water" => pantin_core::water::cli::run(rest).map_err(|e| match e {
-            pantin_core::water::cli::WaterCliError::Usage(m) => CliError::Usage(m),
-            pantin_core::water::cli::WaterCliError::Run(m) => CliError::Run(m),
-        }),
-        "pd" => pantin_core::control::cli::run(rest).map_err(|(c, m)| if c == 2 { CliError::Usage(m) } else { CliError::Run(m) }),
-        "ragdoll" => pantin_core::ragdoll::cli::run(rest).map_err(|(c, m)| {
-            if c == 2 {
-                CliError::Usage(m)
-            } else {
-                CliError::Run(m)
-            }
-        }),
-        "mocap" => pantin_core::skeleton::cli::run(rest).map_err(|e| match e {
-            MocapCliError::Usage(m) => CliError::Usage(m),
-            MocapCliError::Run(m) => CliError::Run(m),
-        }),
+        "cloth" => pantin_core::cloth::cli::run(rest),
+        "water" => pantin_core::water::cli::run(rest),
+        "pd" => pantin_core::control::cli::run(rest),
+        "ragdoll" => pantin_core::ragdoll::cli::run(rest),
+        "mocap" => pantin_core::skeleton::cli::run(rest),
         other => usage(format!(
             "unknown command '{other}' (expected integrators, collisions, bench, sweep, mocap or help)"
         )),
@@ -127,40 +101,10 @@ struct Opts {
 }
 
 impl Opts {
-    fn parse(args: &[String], allowed: &[&str]) -> CliResult<Opts> {
-        let mut values = BTreeMap::new();
-        let mut i = 0;
-        while i < args.len() {
-            let a = &args[i];
-            let Some(body) = a.strip_prefix("--") else {
-                return usage(format!("unexpected argument '{a}' (options start with --)"));
-            };
-            let (name, value) = match body.split_once('=') {
-                Some((n, v)) => (n.to_string(), v.to_string()),
-                None => {
-                    let Some(v) = args.get(i + 1) else {
-                        return usage(format!("option --{body} needs a value"));
-                    };
-                    i += 1;
-                    (body.to_string(), v.clone())
-                }
-            };
-            if !allowed.contains(&name.as_str()) {
-                return usage(format!(
-                    "unknown option --{name} (accepted: {})",
-                    allowed
-                        .iter()
-                        .map(|n| format!("--{n}"))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ));
-            }
-            if values.insert(name.clone(), value).is_some() {
-                return usage(format!("option --{name} given twice"));
-            }
-            i += 1;
-        }
-        Ok(Opts { values })
+    fn parse(args: &[String], allowed: &[&str], command: &str) -> CliResult<Opts> {
+        Ok(Opts {
+            values: cli::options(args, allowed, command)?.into_map(),
+        })
     }
 
     fn str_or<'a>(&'a self, name: &str, default: &'a str) -> &'a str {
@@ -195,14 +139,14 @@ impl Opts {
 /// Prints `value` as pretty JSON, or writes it to `out`.
 fn emit(value: &Value, out: Option<&str>) -> CliResult<()> {
     let text = serde_json::to_string_pretty(value)
-        .map_err(|e| CliError::Run(format!("cannot serialise JSON: {e}")))?;
+        .map_err(|e| run_error(format!("cannot serialise JSON: {e}")))?;
     match out {
         None => {
             println!("{text}");
             Ok(())
         }
         Some(path) => std::fs::write(path, text + "\n")
-            .map_err(|e| CliError::Run(format!("cannot write {path}: {e}"))),
+            .map_err(|e| run_error(format!("cannot write {path}: {e}"))),
     }
 }
 
@@ -246,7 +190,7 @@ fn system_from(o: &Opts) -> CliResult<(System, f64, f64)> {
 fn cmd_integrators(args: &[String]) -> CliResult<()> {
     let mut allowed = SYSTEM_OPTS.to_vec();
     allowed.extend(["dt", "steps", "out"]);
-    let o = Opts::parse(args, &allowed)?;
+    let o = Opts::parse(args, &allowed, "integrators")?;
     let (system, x0, v0) = system_from(&o)?;
     let dt = o.f64_or("dt", 0.01)?;
     let steps = o.u64_or("steps", 1000)?;
@@ -293,7 +237,7 @@ const COLLISION_OPTS: [&str; 12] = [
 fn cmd_collisions(args: &[String]) -> CliResult<()> {
     let mut allowed = COLLISION_OPTS.to_vec();
     allowed.extend(["steps", "out"]);
-    let o = Opts::parse(args, &allowed)?;
+    let o = Opts::parse(args, &allowed, "collisions")?;
     let defaults = CollisionParams::default().to_array();
     let mut values = [0.0; 12];
     for (i, name) in COLLISION_OPTS.iter().enumerate() {
@@ -336,7 +280,7 @@ fn cmd_bench(args: &[String]) -> CliResult<()> {
     let Some(name) = args.first() else {
         return usage("bench needs a target: integrators or collisions");
     };
-    let o = Opts::parse(&args[1..], &["steps", "seconds"])?;
+    let o = Opts::parse(&args[1..], &["steps", "seconds"], "bench")?;
     let seconds = o.f64_or("seconds", 2.0)?;
     if seconds <= 0.0 {
         return usage(format!("--seconds must be > 0, got {seconds}"));
@@ -419,12 +363,12 @@ fn cmd_sweep(args: &[String]) -> CliResult<()> {
     use pantin_core::sweep::{self, SweepParams};
     let mut allowed = SYSTEM_OPTS.to_vec();
     allowed.extend(["method", "n", "dt-max", "steps", "backend", "out"]);
-    let o = Opts::parse(args, &allowed)?;
+    let o = Opts::parse(args, &allowed, "sweep")?;
     let (system, x0, v0) = system_from(&o)?;
     let methods: Vec<Method> = match o.str_or("method", "all") {
         "all" => Method::ALL.to_vec(),
         name => vec![Method::from_name(name).ok_or_else(|| {
-            CliError::Usage(format!(
+            usage_error(format!(
                 "--method must be all or one of {}, got '{name}'",
                 Method::ALL.map(|m| m.name()).join(", ")
             ))
@@ -476,12 +420,12 @@ fn cmd_sweep(args: &[String]) -> CliResult<()> {
         let mut v = vec![v0 as f32; n_us];
         let t0 = Instant::now();
         let seconds = if backend == "gpu" {
-            let info = pantin_core::gpu::run_sweep(&p, &dt, &nsteps, &mut x, &mut v)
-                .map_err(CliError::Run)?;
+            let info =
+                pantin_core::gpu::run_sweep(&p, &dt, &nsteps, &mut x, &mut v).map_err(run_error)?;
             adapter = json!(info.adapter);
             info.seconds
         } else {
-            sweep::sweep_cpu(&p, &dt, &nsteps, &mut x, &mut v).map_err(CliError::Usage)?;
+            sweep::sweep_cpu(&p, &dt, &nsteps, &mut x, &mut v).map_err(usage_error)?;
             t0.elapsed().as_secs_f64()
         };
         let ratio: Vec<f64> = (0..n_us)

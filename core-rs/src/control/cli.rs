@@ -5,6 +5,7 @@ use serde_json::Value;
 use super::lab::PdLab;
 use super::params::{param_names, Mode, PdParams, Root};
 use crate::bvh;
+use crate::cli::{options_with_flags, usage, CliResult};
 
 /// Help text of the subcommand (included in `pantin help`).
 pub const HELP: &str = "\
@@ -21,12 +22,8 @@ pub const HELP: &str = "\
       Groups: hips knees ankles spine neck shoulders elbows wrists other.
 ";
 
-fn usage<T>(m: impl Into<String>) -> Result<T, (u8, String)> {
-    Err((2, m.into()))
-}
-
 /// Runs `pantin pd <args>`; errors are (exit code, message).
-pub fn run(args: &[String]) -> Result<(), (u8, String)> {
+pub fn run(args: &[String]) -> CliResult<()> {
     let Some(cmd) = args.first() else {
         return usage("pd needs a command: track");
     };
@@ -36,37 +33,8 @@ pub fn run(args: &[String]) -> Result<(), (u8, String)> {
     let allowed = [
         "bvh", "seconds", "steps", "root", "mode", "dt", "start", "params", "gains",
     ];
-    let mut opts: Vec<(String, String)> = Vec::new();
-    let rest = &args[1..];
-    let mut i = 0;
-    while i < rest.len() {
-        let Some(body) = rest[i].strip_prefix("--") else {
-            return usage(format!("unexpected argument '{}'", rest[i]));
-        };
-        let (k, v) = match body.split_once('=') {
-            Some((k, v)) => (k.to_string(), v.to_string()),
-            None if body == "gains" => (body.to_string(), "true".to_string()),
-            None => {
-                let Some(v) = rest.get(i + 1) else {
-                    return usage(format!("option --{body} needs a value"));
-                };
-                i += 1;
-                (body.to_string(), v.clone())
-            }
-        };
-        if !allowed.contains(&k.as_str()) {
-            return usage(format!(
-                "unknown option --{k} for pd track (accepted: --{})",
-                allowed.join(", --")
-            ));
-        }
-        if opts.iter().any(|(n, _)| *n == k) {
-            return usage(format!("option --{k} given twice"));
-        }
-        opts.push((k, v));
-        i += 1;
-    }
-    let get = |k: &str| opts.iter().find(|(n, _)| n == k).map(|(_, v)| v.as_str());
+    let opts = options_with_flags(&args[1..], &allowed, &["gains"], "pd track")?;
+    let get = |k: &str| opts.get(k);
     let num = |k: &str, d: f64| -> Result<f64, (u8, String)> {
         match get(k) {
             None => Ok(d),

@@ -9,6 +9,7 @@ use super::build::{build, BuildOptions, JointKind, Limits, RagdollDesc};
 use super::mocap::{grid_world, run_world, RunSpec};
 use super::world::{Formulation, WorldParams};
 use crate::bvh;
+use crate::cli::{options, usage, CliResult, Options};
 use crate::skeleton::Clip;
 
 /// Help text of the subcommand (included in `pantin help`).
@@ -33,53 +34,7 @@ pub const HELP: &str = "\
       (or one ragdoll dropped from H m). Prints the hash, joint drift, top speed, explosion.
 ";
 
-type R<T> = Result<T, (u8, String)>;
-
-fn usage<T>(m: impl Into<String>) -> R<T> {
-    Err((2, m.into()))
-}
-
-fn options(args: &[String], allowed: &[&str]) -> R<Vec<(String, String)>> {
-    let mut out: Vec<(String, String)> = Vec::new();
-    let mut i = 0;
-    while i < args.len() {
-        let Some(body) = args[i].strip_prefix("--") else {
-            return usage(format!("unexpected argument '{}'", args[i]));
-        };
-        let (k, v) = match body.split_once('=') {
-            Some((k, v)) => (k.to_string(), v.to_string()),
-            None => {
-                let Some(v) = args.get(i + 1) else {
-                    return usage(format!("option --{body} needs a value"));
-                };
-                i += 1;
-                (body.to_string(), v.clone())
-            }
-        };
-        if !allowed.contains(&k.as_str()) {
-            return usage(format!("unknown option --{k} for this ragdoll command"));
-        }
-        if out.iter().any(|(n, _)| *n == k) {
-            return usage(format!("option --{k} given twice"));
-        }
-        out.push((k, v));
-        i += 1;
-    }
-    Ok(out)
-}
-
-fn get<'a>(o: &'a [(String, String)], k: &str) -> Option<&'a str> {
-    o.iter().find(|(n, _)| n == k).map(|(_, v)| v.as_str())
-}
-
-fn num<T: std::str::FromStr>(o: &[(String, String)], k: &str, default: T) -> R<T> {
-    match get(o, k) {
-        None => Ok(default),
-        Some(v) => v
-            .parse()
-            .map_err(|_| (2, format!("--{k}: bad number '{v}'"))),
-    }
-}
+type R<T> = CliResult<T>;
 
 /// Reads and parses a BVH file into a clip.
 pub fn load_clip(path: &str) -> Result<Clip, String> {
@@ -143,16 +98,16 @@ pub fn describe_json(d: &RagdollDesc) -> Value {
     })
 }
 
-fn params_from(o: &[(String, String)]) -> R<WorldParams> {
+fn params_from(o: &Options) -> R<WorldParams> {
     let d = WorldParams::default();
     let p = WorldParams {
-        gravity: num(o, "gravity", d.gravity)?,
-        friction: num(o, "friction", d.friction)?,
-        restitution: num(o, "restitution", d.restitution)?,
-        iterations: num(o, "iterations", d.iterations)?,
-        dt: num(o, "dt", d.dt)?,
-        damping: num(o, "damping", d.damping)?,
-        formulation: match get(o, "formulation") {
+        gravity: o.num("gravity", d.gravity)?,
+        friction: o.num("friction", d.friction)?,
+        restitution: o.num("restitution", d.restitution)?,
+        iterations: o.num("iterations", d.iterations)?,
+        dt: o.num("dt", d.dt)?,
+        damping: o.num("damping", d.damping)?,
+        formulation: match o.get("formulation") {
             Some(f) => Formulation::parse(f).map_err(|e| (2, e))?,
             None => d.formulation,
         },
@@ -161,18 +116,18 @@ fn params_from(o: &[(String, String)]) -> R<WorldParams> {
     Ok(p)
 }
 
-fn need_bvh(o: &[(String, String)]) -> R<(String, Clip)> {
-    let Some(path) = get(o, "bvh") else {
+fn need_bvh(o: &Options) -> R<(String, Clip)> {
+    let Some(path) = o.get("bvh") else {
         return usage("this ragdoll command needs --bvh FILE");
     };
     let clip = load_clip(path).map_err(|e| (1, e))?;
     Ok((path.to_string(), clip))
 }
 
-fn build_opts(o: &[(String, String)]) -> R<BuildOptions> {
+fn build_opts(o: &Options) -> R<BuildOptions> {
     Ok(BuildOptions {
-        radius_scale: num(o, "radius-scale", 1.0)?,
-        frame: num(o, "frame", 0)?,
+        radius_scale: o.num("radius-scale", 1.0)?,
+        frame: o.num("frame", 0)?,
         ..BuildOptions::default()
     })
 }
@@ -185,7 +140,11 @@ pub fn run(args: &[String]) -> R<()> {
     let rest = &args[1..];
     match cmd.as_str() {
         "describe" => {
-            let o = options(rest, &["bvh", "frame", "radius-scale"])?;
+            let o = options(
+                rest,
+                &["bvh", "frame", "radius-scale"],
+                "this ragdoll command",
+            )?;
             let (path, clip) = need_bvh(&o)?;
             let d = build(&name_of(&path), &clip, &build_opts(&o)?).map_err(|e| (1, e))?;
             println!("{}", describe_json(&d));
@@ -203,9 +162,10 @@ pub fn run(args: &[String]) -> R<()> {
                     "dt",
                     "radius-scale",
                 ],
+                "this ragdoll command",
             )?;
-            let count: usize = num(&o, "count", 1)?;
-            let seconds: f64 = num(&o, "seconds", 2.0)?;
+            let count: usize = o.num("count", 1)?;
+            let seconds: f64 = o.num("seconds", 2.0)?;
             if !(1..=10_000).contains(&count) {
                 return usage("--count must be in [1, 10000]");
             }
@@ -251,16 +211,19 @@ pub fn run(args: &[String]) -> R<()> {
                     "limp-at",
                     "drop",
                 ],
+                "this ragdoll command",
             )?;
             let params = params_from(&o)?;
             let spec = RunSpec {
-                count: num(&o, "count", 1)?,
-                steps: num(&o, "steps", 120)?,
-                limp_at: get(&o, "limp-at")
+                count: o.num("count", 1)?,
+                steps: o.num("steps", 120)?,
+                limp_at: o
+                    .get("limp-at")
                     .map(|v| v.parse::<f64>())
                     .transpose()
                     .map_err(|_| (2, "--limp-at: bad number".to_string()))?,
-                drop: get(&o, "drop")
+                drop: o
+                    .get("drop")
                     .map(|v| v.parse::<f64>())
                     .transpose()
                     .map_err(|_| (2, "--drop: bad number".to_string()))?,

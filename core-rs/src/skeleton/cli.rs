@@ -9,6 +9,7 @@ use serde_json::{json, Value};
 use super::units::Units;
 use super::Clip;
 use crate::bvh;
+use crate::cli::{options, run_error, usage, usage_error, CliResult};
 
 /// Help text of the subcommand (included in `pantin help`).
 pub const HELP: &str = "\
@@ -28,74 +29,21 @@ pub const HELP: &str = "\
       prints JSON {\"name\", \"mb_per_s\", \"bytes\", \"parses\", \"seconds\"} (1 MB = 1e6 bytes).
 ";
 
-/// A failure of the subcommand: bad usage (exit code 2) or a run-time failure (exit code 1).
-#[derive(Debug)]
-pub enum MocapCliError {
-    Usage(String),
-    Run(String),
-}
-
-type R<T> = Result<T, MocapCliError>;
-
-fn usage<T>(m: impl Into<String>) -> R<T> {
-    Err(MocapCliError::Usage(m.into()))
-}
-
-/// `--name value` / `--name=value` options after the file name.
-fn options(args: &[String], allowed: &[&str]) -> R<Vec<(String, String)>> {
-    let mut out: Vec<(String, String)> = Vec::new();
-    let mut i = 0;
-    while i < args.len() {
-        let Some(body) = args[i].strip_prefix("--") else {
-            return usage(format!("unexpected argument '{}'", args[i]));
-        };
-        let (k, v) = match body.split_once('=') {
-            Some((k, v)) => (k.to_string(), v.to_string()),
-            None => {
-                let Some(v) = args.get(i + 1) else {
-                    return usage(format!("option --{body} needs a value"));
-                };
-                i += 1;
-                (body.to_string(), v.clone())
-            }
-        };
-        if !allowed.contains(&k.as_str()) {
-            return usage(format!("unknown option --{k} for this mocap command"));
-        }
-        if out.iter().any(|(n, _)| *n == k) {
-            return usage(format!("option --{k} given twice"));
-        }
-        out.push((k, v));
-        i += 1;
-    }
-    Ok(out)
-}
-
-fn get<'a>(o: &'a [(String, String)], k: &str) -> Option<&'a str> {
-    o.iter().find(|(n, _)| n == k).map(|(_, v)| v.as_str())
-}
-
-fn num<T: std::str::FromStr>(o: &[(String, String)], k: &str, default: T) -> R<T> {
-    match get(o, k) {
-        None => Ok(default),
-        Some(v) => v
-            .parse()
-            .map_err(|_| MocapCliError::Usage(format!("--{k}: bad number '{v}'"))),
-    }
-}
+type R<T> = CliResult<T>;
 
 fn load(path: &str) -> R<(String, bvh::Bvh)> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| MocapCliError::Run(format!("cannot read {path}: {e}")))?;
-    let b = bvh::parse(&text).map_err(|e| MocapCliError::Run(format!("{path}: {e}")))?;
+    let text =
+        std::fs::read_to_string(path).map_err(|e| run_error(format!("cannot read {path}: {e}")))?;
+    let b = bvh::parse(&text).map_err(|e| run_error(format!("{path}: {e}")))?;
     Ok((text, b))
 }
 
 fn emit(v: &Value, out: Option<&str>) -> R<()> {
     let s = v.to_string();
     match out {
-        Some(p) => std::fs::write(p, s + "\n")
-            .map_err(|e| MocapCliError::Run(format!("cannot write {p}: {e}"))),
+        Some(p) => {
+            std::fs::write(p, s + "\n").map_err(|e| run_error(format!("cannot write {p}: {e}")))
+        }
         None => {
             println!("{s}");
             Ok(())
@@ -114,7 +62,7 @@ pub fn run(args: &[String]) -> R<()> {
     let rest = &args[2..];
     match cmd.as_str() {
         "info" => {
-            options(rest, &[])?;
+            options(rest, &[], "this mocap command")?;
             let (_, b) = load(file)?;
             let clip = Clip::from_bvh(&b);
             let u = Units::detect(&clip);
@@ -136,8 +84,8 @@ pub fn run(args: &[String]) -> R<()> {
             )
         }
         "fk" => {
-            let o = options(rest, &["stride", "out"])?;
-            let stride: usize = num(&o, "stride", 1)?;
+            let o = options(rest, &["stride", "out"], "this mocap command")?;
+            let stride: usize = o.num("stride", 1)?;
             if stride == 0 {
                 return usage("--stride must be at least 1");
             }
@@ -159,24 +107,24 @@ pub fn run(args: &[String]) -> R<()> {
                     "end_sites": b.end_sites.len(),
                     "positions": pos,
                 }),
-                get(&o, "out"),
+                o.get("out"),
             )
         }
         "export" => {
-            let o = options(rest, &["start", "end", "out"])?;
+            let o = options(rest, &["start", "end", "out"], "this mocap command")?;
             let (_, b) = load(file)?;
-            let start: usize = num(&o, "start", 0)?;
-            let end: usize = num(&o, "end", b.frames)?;
-            let Some(out) = get(&o, "out") else {
+            let start: usize = o.num("start", 0)?;
+            let end: usize = o.num("end", b.frames)?;
+            let Some(out) = o.get("out") else {
                 return usage("mocap export needs --out FILE");
             };
-            let part = b.slice(start, end).map_err(MocapCliError::Usage)?;
+            let part = b.slice(start, end).map_err(usage_error)?;
             std::fs::write(out, part.to_text())
-                .map_err(|e| MocapCliError::Run(format!("cannot write {out}: {e}")))
+                .map_err(|e| run_error(format!("cannot write {out}: {e}")))
         }
         "bench" => {
-            let o = options(rest, &["seconds"])?;
-            let seconds: f64 = num(&o, "seconds", 2.0)?;
+            let o = options(rest, &["seconds"], "this mocap command")?;
+            let seconds: f64 = o.num("seconds", 2.0)?;
             if !(seconds.is_finite() && seconds > 0.0 && seconds <= 600.0) {
                 return usage("--seconds must be in (0, 600]");
             }
@@ -184,8 +132,7 @@ pub fn run(args: &[String]) -> R<()> {
             let t0 = Instant::now();
             let mut parses = 0u64;
             loop {
-                let b =
-                    bvh::parse(black_box(&text)).map_err(|e| MocapCliError::Run(e.to_string()))?;
+                let b = bvh::parse(black_box(&text)).map_err(|e| run_error(e.to_string()))?;
                 black_box(b);
                 parses += 1;
                 if t0.elapsed().as_secs_f64() >= seconds {

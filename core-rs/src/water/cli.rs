@@ -11,6 +11,7 @@ use super::npy;
 use super::runner::{stat, WaterGpu};
 use super::scenario::{scheme_code, shape_of, Fields, Scenario, FIELD_NAMES};
 use super::SCHEMES;
+use crate::cli::{options_with_flags, run_error, usage, usage_error, CliResult};
 use crate::gpu::GpuContext;
 
 /// Help text of the subcommand (printed by `pantin help`).
@@ -25,23 +26,7 @@ pub const HELP: &str = "\
       steps/s, Mcell-steps/s, bytes/cell/step and the fraction of copy bandwidth.
 ";
 
-/// A failure: `Usage` (exit 2) or `Run` (exit 1).
-pub enum WaterCliError {
-    /// Bad usage: exit code 2.
-    Usage(String),
-    /// Run-time failure: exit code 1.
-    Run(String),
-}
-
-type R<T> = Result<T, WaterCliError>;
-
-fn usage<T>(m: impl Into<String>) -> R<T> {
-    Err(WaterCliError::Usage(m.into()))
-}
-
-fn run_err(m: String) -> WaterCliError {
-    WaterCliError::Run(m)
-}
+type R<T> = CliResult<T>;
 
 fn parse_opts(args: &[String]) -> R<BTreeMap<String, String>> {
     const ALLOWED: [&str; 9] = [
@@ -55,26 +40,7 @@ fn parse_opts(args: &[String]) -> R<BTreeMap<String, String>> {
         "n",
         "seconds",
     ];
-    let mut m = BTreeMap::new();
-    let mut it = args.iter();
-    while let Some(a) = it.next() {
-        let Some(body) = a.strip_prefix("--") else {
-            return usage(format!("unexpected argument '{a}'"));
-        };
-        let (k, v) = match body.split_once('=') {
-            Some((k, v)) => (k.to_string(), v.to_string()),
-            None if body == "bench" => ("bench".to_string(), "true".to_string()),
-            None => match it.next() {
-                Some(v) => (body.to_string(), v.clone()),
-                None => return usage(format!("--{body} needs a value")),
-            },
-        };
-        if !ALLOWED.contains(&k.as_str()) {
-            return usage(format!("water: unknown option --{k}"));
-        }
-        m.insert(k, v);
-    }
-    Ok(m)
+    Ok(options_with_flags(args, &ALLOWED, &["bench"], "water")?.into_map())
 }
 
 fn num<T: std::str::FromStr>(o: &BTreeMap<String, String>, k: &str, d: T) -> R<T> {
@@ -89,16 +55,16 @@ fn num<T: std::str::FromStr>(o: &BTreeMap<String, String>, k: &str, d: T) -> R<T
 /// Entry point: `args` are the words after `pantin water`.
 pub fn run(args: &[String]) -> R<()> {
     let o = parse_opts(args)?;
-    let ctx = GpuContext::new().map_err(run_err)?;
+    let ctx = GpuContext::new().map_err(run_error)?;
     if o.contains_key("bench") {
         return bench(&ctx, &o);
     }
     let Some(path) = o.get("scenario") else {
         return usage("water: --scenario FILE is required (or --bench)");
     };
-    let mut s = Scenario::load(Path::new(path)).map_err(run_err)?;
+    let mut s = Scenario::load(Path::new(path)).map_err(run_error)?;
     if let Some(sc) = o.get("scheme") {
-        s.scheme = scheme_code(sc).map_err(WaterCliError::Usage)?;
+        s.scheme = scheme_code(sc).map_err(usage_error)?;
     }
     if let Some(a) = o.get("auto-dt") {
         s.auto_dt = match a.as_str() {
@@ -122,16 +88,16 @@ pub fn run(args: &[String]) -> R<()> {
         s.checkpoints = v;
     }
     let out = o.get("out").map(PathBuf::from);
-    let mut w = WaterGpu::new(&ctx, &s).map_err(run_err)?;
+    let mut w = WaterGpu::new(&ctx, &s).map_err(run_error)?;
     let mut cps = Vec::new();
     let mut seconds = 0.0;
     for &n in &s.checkpoints {
-        seconds += w.step(n.saturating_sub(w.steps)).map_err(run_err)?;
-        let f = w.read().map_err(run_err)?;
-        let st = w.stats().map_err(run_err)?;
+        seconds += w.step(n.saturating_sub(w.steps)).map_err(run_error)?;
+        let f = w.read().map_err(run_error)?;
+        let st = w.stats().map_err(run_error)?;
         let dir = format!("step_{n}");
         if let Some(out) = &out {
-            write_fields(&out.join(&dir), &f, s.nx, s.ny).map_err(run_err)?;
+            write_fields(&out.join(&dir), &f, s.nx, s.ny).map_err(run_error)?;
         }
         cps.push(json!({
             "step": n, "time": w.time, "volume": f.volume(s.dx as f64), "dir": dir,
@@ -150,10 +116,10 @@ pub fn run(args: &[String]) -> R<()> {
         "checkpoints": cps,
     });
     if let Some(out) = &out {
-        std::fs::create_dir_all(out).map_err(|e| run_err(format!("{}: {e}", out.display())))?;
+        std::fs::create_dir_all(out).map_err(|e| run_error(format!("{}: {e}", out.display())))?;
         let p = out.join("result.json");
         let text = serde_json::to_string_pretty(&summary).unwrap_or_default() + "\n";
-        std::fs::write(&p, text).map_err(|e| run_err(format!("{}: {e}", p.display())))?;
+        std::fs::write(&p, text).map_err(|e| run_error(format!("{}: {e}", p.display())))?;
     }
     println!(
         "{}",
@@ -192,27 +158,27 @@ fn bench(ctx: &GpuContext, o: &BTreeMap<String, String>) -> R<()> {
     if !(8..=4096).contains(&n) {
         return usage(format!("--n: {n} must be in 8..4096"));
     }
-    let scheme = scheme_code(o.get("scheme").map_or("course", String::as_str))
-        .map_err(WaterCliError::Usage)?;
+    let scheme =
+        scheme_code(o.get("scheme").map_or("course", String::as_str)).map_err(usage_error)?;
     let s = drop_in_pool(n, scheme);
-    let mut w = WaterGpu::new(ctx, &s).map_err(run_err)?;
-    w.step(4).map_err(run_err)?; // warm-up
+    let mut w = WaterGpu::new(ctx, &s).map_err(run_error)?;
+    w.step(4).map_err(run_error)?; // warm-up
     let mut batch = 1u64;
     let mut t = 0.0;
     while t < 0.2 * secs && batch < 1 << 16 {
         batch *= 2;
-        t = w.step(batch).map_err(run_err)?;
+        t = w.step(batch).map_err(run_error)?;
     }
     let (mut steps, mut total) = (0u64, 0.0);
     while total < secs {
-        total += w.step(batch).map_err(run_err)?;
+        total += w.step(batch).map_err(run_error)?;
         steps += batch;
     }
     let bytes = WaterGpu::bytes_per_cell_step(scheme, false);
     let cells = (n * n) as f64;
     let copy = ctx
         .copy_bandwidth((cells * bytes / 2.0) as u64, 5)
-        .map_err(run_err)?;
+        .map_err(run_error)?;
     let steps_per_s = steps as f64 / total;
     let value = json!({
         "runner": "native wgpu",
@@ -225,7 +191,7 @@ fn bench(ctx: &GpuContext, o: &BTreeMap<String, String>) -> R<()> {
         "bandwidth_bytes_per_s": steps_per_s * cells * bytes,
         "copy_bandwidth_bytes_per_s": copy,
         "fraction_of_copy": steps_per_s * cells * bytes / copy,
-        "finite": w.stats().map_err(run_err)?[stat::NON_FINITE] == 0.0,
+        "finite": w.stats().map_err(run_error)?[stat::NON_FINITE] == 0.0,
     });
     println!(
         "{}",
