@@ -2,21 +2,12 @@
 // Rust core (MocapClipJs, WASM); local files are parsed in a worker (parse.worker.ts) with
 // progress. This file plays the clip, draws it as capsules, and handles load / export.
 import type { DemoContext, DemoInstance, DemoState, ParamValue } from '../../app/types';
+import { library, libraryClip } from '../../app/motions';
 import { loadCore } from '../../app/wasm';
 import type { MocapClipJs } from '../../pkg/pantin_core.js';
 import type { WorkerReply } from './parse.worker';
 
 type Core = Awaited<ReturnType<typeof loadCore>>;
-
-interface LibraryEntry {
-  name: string;
-  title: string;
-  file: string;
-  frames: number;
-  fps: number;
-  source: string;
-  licence: string;
-}
 
 interface ClipInfo {
   name: string;
@@ -32,15 +23,6 @@ const AXES: [number, number, number, number][] = [
   [0.3, 1, 0.3, 1],
   [0.35, 0.55, 1, 1],
 ];
-
-let libraryIndex: Promise<LibraryEntry[]> | null = null;
-function library(): Promise<LibraryEntry[]> {
-  libraryIndex ??= fetch('motions/index.json').then(async (r) => {
-    if (!r.ok) throw new Error(`motion library missing (motions/index.json: HTTP ${r.status}); run \`node scripts/motion-library.mjs\``);
-    return ((await r.json()) as { clips: LibraryEntry[] }).clips;
-  });
-  return libraryIndex;
-}
 
 /** The URL of the wasm file, for the worker's own instance of the core. */
 /** Building a clip from a worker's parts: at most this long between two animation frames (ms), */
@@ -162,12 +144,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
 
   async function loadLibrary(name: string): Promise<boolean> {
     try {
-      const entries = await library();
-      const entry = entries.find((c) => c.name === name);
-      if (!entry) throw new Error(`no clip '${name}' in the library (${entries.map((c) => c.name).join(', ')})`);
-      const r = await fetch(`motions/${entry.file}`);
-      if (!r.ok) throw new Error(`motions/${entry.file}: HTTP ${r.status}`);
-      return loadText(await r.text(), { name: `${entry.title} (${entry.file})`, source: entry.source, licence: entry.licence });
+      const { entry, text } = await libraryClip(name);
+      return loadText(text, { name: `${entry.title} (${entry.file})`, source: entry.source, licence: entry.licence });
     } catch (e) {
       fail(name, e instanceof Error ? e.message : String(e));
       return false;

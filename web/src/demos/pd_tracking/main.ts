@@ -4,34 +4,18 @@
 // Everything is computed by PdTrackerJs (core-rs/src/control, WASM); this file forwards the
 // parameters, draws the ragdoll beside its mocap ghost and plots the errors and torques.
 import type { DemoContext, DemoInstance, DemoState, ParamValue } from '../../app/types';
+import { libraryClip, type LibraryEntry } from '../../app/motions';
 import { loadCore } from '../../app/wasm';
 import type { PdTrackerJs } from '../../pkg/pantin_core.js';
 import { GROUPS } from './meta';
 
 type Core = Awaited<ReturnType<typeof loadCore>>;
 
-interface LibraryEntry {
-  name: string;
-  title: string;
-  file: string;
-  source: string;
-  licence: string;
-}
-
 /** The mocap ghost walks this far (m) beside the ragdoll, along +z. */
 const GHOST_OFFSET = 1.0;
 const BODY: [number, number, number, number] = [0.93, 0.62, 0.3, 1];
 const GHOST: [number, number, number, number] = [0.55, 0.75, 0.95, 1];
 const COLORS = ['#ff9f43', '#5fb3ff', '#7bd389', '#e66', '#c9a0ff', '#f6d55c', '#3caea3', '#aaa'];
-
-let libraryIndex: Promise<LibraryEntry[]> | null = null;
-function library(): Promise<LibraryEntry[]> {
-  libraryIndex ??= fetch('motions/index.json').then(async (r) => {
-    if (!r.ok) throw new Error(`motion library missing (motions/index.json: HTTP ${r.status}); run \`node scripts/motion-library.mjs\``);
-    return ((await r.json()) as { clips: LibraryEntry[] }).clips;
-  });
-  return libraryIndex;
-}
 
 /** Core parameter values of the demo's keys (names of `pantin_core::control::params`). */
 function coreParams(P: Record<string, ParamValue>): Record<string, number> {
@@ -102,12 +86,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
 
   async function loadLibrary(name: string): Promise<boolean> {
     try {
-      const entries = await library();
-      const entry = entries.find((c) => c.name === name);
-      if (!entry) throw new Error(`no clip '${name}' in the library`);
-      const r = await fetch(`motions/${entry.file}`);
-      if (!r.ok) throw new Error(`motions/${entry.file}: HTTP ${r.status}`);
-      return build(await r.text(), entry);
+      const { entry, text } = await libraryClip(name);
+      return build(text, entry);
     } catch (e) {
       lastError = `${name}: ${e instanceof Error ? e.message : String(e)}`;
       ctx.notice(lastError);

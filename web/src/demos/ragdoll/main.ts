@@ -4,6 +4,7 @@
 // panel's choice is the one drawn. This file plays the mocap, hands over, throws balls and draws.
 import type { DemoContext, DemoInstance, DemoState, ParamValue } from '../../app/types';
 import { closestPointIndex, type Vec3 } from '../../gpu';
+import { libraryClip } from '../../app/motions';
 import { loadCore } from '../../app/wasm';
 import type { RagdollJs } from '../../pkg/pantin_core.js';
 
@@ -19,18 +20,8 @@ const BALL: RGBA = [0.9, 0.3, 0.3, 1];
 const BOX: RGBA = [0.55, 0.6, 0.65, 1];
 const BALL_RADIUS = 0.08;
 
-const texts = new Map<string, Promise<string>>();
-function clipText(name: string): Promise<string> {
-  let p = texts.get(name);
-  if (!p) {
-    p = fetch(`motions/${name}.bvh`).then(async (r) => {
-      if (!r.ok) throw new Error(`motions/${name}.bvh: HTTP ${r.status} (run \`node scripts/motion-library.mjs\`)`);
-      return r.text();
-    });
-    texts.set(name, p);
-  }
-  return p;
-}
+/** The BVH text of the library clip `name`. */
+const clipText = async (name: string) => (await libraryClip(name)).text;
 
 /** Rotates v by the unit quaternion q = (x, y, z, w). */
 function rot(q: ArrayLike<number>, v: Vec3): Vec3 {
