@@ -2,13 +2,14 @@
 // the default gains (hand of god), the page draws, WASM gives the native CLI's trajectory
 // (same hash), explicit PD past its dt limit is caught and explained, URL values are clamped.
 import { execFileSync } from 'node:child_process';
-import { existsSync, statSync } from 'node:fs';
+import { existsSync, readFileSync, statSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { test, expect, load, openPaused, noErrors } from './fixtures';
 
 const ROOT = fileURLToPath(new URL('..', import.meta.url));
 const WALK = join(ROOT, 'web', 'public', 'motions', 'walk.bvh');
+const RUN = join(ROOT, 'web', 'public', 'motions', 'run.bvh');
 /** The bound of core-rs/tests/pd_track.rs on the mean joint-angle error of the walk (degrees). */
 const BOUND_DEG = 5;
 
@@ -91,5 +92,41 @@ test('URL values are clamped and reported', async ({ page, watch }) => {
   expect(notices).toMatch(/dt/);
   expect(notices).toMatch(/kp_hips/);
   expect(notices).toMatch(/mode/);
+  noErrors(watch);
+});
+
+test('a local BVH from the file picker is tracked; a malformed one names its line and keeps the clip', async ({ page, watch }) => {
+  await load(page, './?demo=pd_tracking');
+  await openPaused(page, 'pd_tracking', {});
+  const input = page.locator('.pd-panel input[type=file]');
+  const run = readFileSync(RUN, 'utf8');
+  await input.setInputFiles({ name: 'my_run.bvh', mimeType: 'text/plain', buffer: Buffer.from(run) });
+  await expect.poll(() => page.evaluate(() => window.pantin.call('clip'))).toMatchObject({ name: 'my_run.bvh' });
+  expect(await page.evaluate(() => window.pantin.call('clipText'))).toBe(run);
+  await expect(page.locator('.pd-panel')).toContainText('my_run.bvh');
+  // the ragdoll now tracks that file: the same trajectory as the native CLI on it
+  const web = await page.evaluate(async () => {
+    window.pantin.step(120);
+    return { summary: (await window.pantin.call('summary')) as Summary, params: (await window.pantin.call('coreParams')) as Record<string, number> };
+  });
+  const native = pantinCli(['pd', 'track', '--bvh', RUN, '--steps', '120', '--params', JSON.stringify(web.params)]) as unknown as Summary;
+  expect(web.summary.steps).toBe(120);
+  expect(web.summary.exploded).toBeNull();
+  expect(web.summary.hash).toBe(native.hash);
+
+  // a bad number in the motion: the message names its line, the run clip stays
+  const lines = run.split('\n');
+  const first = lines.findIndex((l) => l.startsWith('Frame Time')) + 1; // 0-based index of frame 0's line
+  const values = lines[first + 3]!.trim().split(/\s+/);
+  values[2] = '1.5x';
+  lines[first + 3] = values.join(' ');
+  await input.setInputFiles({ name: 'bad.bvh', mimeType: 'text/plain', buffer: Buffer.from(lines.join('\n')) });
+  const line = `line ${first + 4},`;
+  await expect.poll(() => page.evaluate(() => window.pantin.call('error'))).toContain(line);
+  expect(await page.evaluate(() => window.pantin.call('error'))).toContain('bad.bvh');
+  await expect(page.locator('.pd-panel')).toContainText(line);
+  expect(await page.evaluate(() => window.pantin.call('clip'))).toMatchObject({ name: 'my_run.bvh' });
+  expect(await page.evaluate(() => window.pantin.call('clipText'))).toBe(run);
+  expect(await page.evaluate(() => window.pantin.step(10))).toBe(10);
   noErrors(watch);
 });

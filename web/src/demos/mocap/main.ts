@@ -2,6 +2,7 @@
 // Rust core (MocapClipJs, WASM); local files are parsed in a worker (parse.worker.ts) with
 // progress. This file plays the clip, draws it as capsules, and handles load / export.
 import type { DemoContext, DemoInstance, DemoState, ParamValue } from '../../app/types';
+import { bvhPicker, loadFailure } from '../../app/bvh-file';
 import { library, libraryClip } from '../../app/motions';
 import { loadCore } from '../../app/wasm';
 import type { MocapClipJs } from '../../pkg/pantin_core.js';
@@ -57,8 +58,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     <div data-k="status"></div>
     <div><input type="range" data-k="scrub" min="0" max="1" step="1" value="0" style="width:100%"></div>
     <div><span data-k="time"></span></div>
-    <div><label><span data-k="openLabel"></span> <input type="file" accept=".bvh,.BVH,text/plain" data-k="file"></label></div>
-    <div><progress data-k="progress" max="1" value="0" hidden></progress></div>
+    <div data-k="picker"></div>
     <div><span data-k="rangeLabel"></span> <input type="number" data-k="from" min="0" value="0" style="width:6em"> – <input type="number" data-k="to" min="1" value="1" style="width:6em">
       <button data-k="exportRange"></button> <button data-k="exportAll"></button></div>
     <div data-k="warnings" class="small warn"></div>`;
@@ -66,11 +66,12 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   const el = <T extends HTMLElement>(k: string) => box.querySelector(`[data-k="${k}"]`) as T;
   const fr = () => ctx.lang() === 'fr';
   const scrub = el<HTMLInputElement>('scrub');
-  const fileInput = el<HTMLInputElement>('file');
-  const progress = el<HTMLProgressElement>('progress');
+  const picker = bvhPicker(ctx.canvas, ctx.lang, (f, name) => void loadFile(f, name));
+  el('picker').replaceWith(picker.element);
+  const progress = picker.progress;
 
   function labels() {
-    el('openLabel').textContent = fr() ? 'Ouvrir un BVH (local, jamais envoyé) :' : 'Open a BVH (local, never uploaded):';
+    picker.labels();
     el('rangeLabel').textContent = fr() ? 'Images' : 'Frames';
     el('exportRange').textContent = fr() ? 'Exporter la sélection' : 'Export selection';
     el('exportAll').textContent = fr() ? 'Exporter le clip' : 'Export clip';
@@ -126,7 +127,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   }
 
   function fail(what: string, message: string) {
-    lastError = `${what}: ${message}${clip ? (fr() ? ' — le clip précédent est conservé' : ' — the previous clip is kept') : ''}`;
+    lastError = loadFailure(what, message, clip !== null, ctx.lang());
     loading = '';
     status();
     ctx.notice(lastError);
@@ -239,18 +240,6 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     });
   }
 
-  fileInput.addEventListener('change', () => {
-    const f = fileInput.files?.[0];
-    if (f) void loadFile(f, f.name);
-  });
-  const onDragOver = (e: DragEvent) => e.preventDefault();
-  const onDrop = (e: DragEvent) => {
-    e.preventDefault();
-    const f = e.dataTransfer?.files?.[0];
-    if (f) void loadFile(f, f.name);
-  };
-  ctx.canvas.addEventListener('dragover', onDragOver);
-  ctx.canvas.addEventListener('drop', onDrop);
   scrub.addEventListener('input', () => {
     if (!clip) return;
     t = Number(scrub.value) * clip.frame_time();
@@ -517,8 +506,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       library: async () => (await library()).map((c) => ({ name: c.name, frames: c.frames, fps: c.fps, licence: c.licence, source: c.source })),
     },
     dispose() {
-      ctx.canvas.removeEventListener('dragover', onDragOver);
-      ctx.canvas.removeEventListener('drop', onDrop);
+      picker.dispose();
       clip?.free();
       clip = null;
     },

@@ -2,6 +2,7 @@
 // fed to the core's streaming parser (its own WASM instance, loaded here), with progress
 // messages. The result goes back as the hierarchy text plus the motion values (transferred); the
 // page builds the clip from them in slices (MocapClipBuilderJs) so that it keeps drawing.
+import { streamText } from '../../app/bvh-file';
 import init, { BvhStreamJs } from '../../pkg/pantin_core.js';
 
 export type WorkerRequest = { file: Blob; wasmUrl: string };
@@ -21,21 +22,12 @@ scope.onmessage = async (e) => {
   try {
     await init({ module_or_path: wasmUrl });
     parser = new BvhStreamJs();
-    const reader = file.stream().pipeThrough(new TextDecoderStream()).getReader();
-    let bytes = 0;
-    let last = 0;
-    for (;;) {
-      const { done, value } = await reader.read();
-      if (done) break;
-      parser.push(value);
-      bytes += value.length;
-      const now = performance.now();
-      if (now - last > 50) {
-        last = now;
-        scope.postMessage({ kind: 'progress', bytes: Math.min(bytes, file.size), total: file.size });
-      }
-    }
-    scope.postMessage({ kind: 'progress', bytes: file.size, total: file.size });
+    const p = parser;
+    await streamText(
+      file,
+      (text) => p.push(text),
+      (bytes, total) => scope.postMessage({ kind: 'progress', bytes, total }),
+    );
     // the clip itself is built by the page, a slice of frames per animation frame
     const parts = parser.finish_parts();
     parser.free();

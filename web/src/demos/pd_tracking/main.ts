@@ -4,12 +4,23 @@
 // Everything is computed by PdTrackerJs (core-rs/src/control, WASM); this file forwards the
 // parameters, draws the ragdoll beside its mocap ghost and plots the errors and torques.
 import type { DemoContext, DemoInstance, DemoState, ParamValue } from '../../app/types';
-import { libraryClip, type LibraryEntry } from '../../app/motions';
+import { bvhPicker, loadFailure, readText } from '../../app/bvh-file';
+import { libraryClip } from '../../app/motions';
 import { loadCore } from '../../app/wasm';
 import type { PdTrackerJs } from '../../pkg/pantin_core.js';
 import { GROUPS } from './meta';
 
 type Core = Awaited<ReturnType<typeof loadCore>>;
+
+/** What the panel says of the clip being tracked. */
+interface ClipInfo {
+  name: string;
+  source: string;
+  licence: string;
+}
+
+/** Local files above this size are refused: the ragdoll is built from the text on the main thread (bytes). */
+const MAX_FILE_BYTES = 32e6;
 
 /** The mocap ghost walks this far (m) beside the ragdoll, along +z. */
 const GHOST_OFFSET = 1.0;
@@ -38,14 +49,19 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   const fr = () => ctx.lang() === 'fr';
   let tracker: PdTrackerJs | null = null;
   let clipText = '';
-  let about: LibraryEntry | null = null;
+  let about: ClipInfo | null = null;
   let lastError = '';
+  /** Counts local loads: a load that a newer one overtook drops its result. */
+  let loadSeq = 0;
 
   const box = document.createElement('div');
+  box.className = 'pd-panel';
   box.innerHTML = `<div><b data-k="name"></b></div><div data-k="source" class="small"></div><div data-k="status"></div>
-    <table data-k="errors"></table><details><summary data-k="gainsTitle"></summary><table data-k="gains" class="small"></table></details>`;
+    <div data-k="picker"></div><table data-k="errors"></table><details><summary data-k="gainsTitle"></summary><table data-k="gains" class="small"></table></details>`;
   ctx.info.appendChild(box);
   const el = (k: string) => box.querySelector(`[data-k="${k}"]`) as HTMLElement;
+  const picker = bvhPicker(ctx.canvas, ctx.lang, (f, name) => void loadFile(f, name));
+  el('picker').replaceWith(picker.element);
 
   const series = GROUPS.map((g, i) => ({ label: g, color: COLORS[i]! }));
   const errPlot = ctx.addPlot({ title: { en: 'Tracking error per joint group', fr: 'Erreur de suivi par groupe' }, xLabel: 't [s]', yLabel: '°', mode: 'time', window: 900, series });
@@ -58,8 +74,14 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     }
   }
 
+  function fail(what: string, message: string) {
+    lastError = loadFailure(what, message, tracker !== null, ctx.lang());
+    ctx.notice(lastError);
+    describe();
+  }
+
   /** Builds the ragdoll and its controller for the BVH text; the previous one stays on failure. */
-  function build(text: string, entry: LibraryEntry | null): boolean {
+  function build(text: string, info: ClipInfo | null, what: string): boolean {
     try {
       const next = new core.PdTrackerJs(text);
       applyParams(next);
@@ -67,7 +89,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       tracker?.free();
       tracker = next;
       clipText = text;
-      about = entry;
+      about = info;
       lastError = '';
       for (const w of next.warnings()) ctx.notice(w);
       errPlot.clear();
@@ -77,9 +99,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       fitCamera();
       return true;
     } catch (e) {
-      lastError = `${entry?.name ?? 'clip'}: ${e instanceof Error ? e.message : String(e)}`;
-      ctx.notice(lastError);
-      describe();
+      fail(what, e instanceof Error ? e.message : String(e));
       return false;
     }
   }
@@ -87,17 +107,39 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   async function loadLibrary(name: string): Promise<boolean> {
     try {
       const { entry, text } = await libraryClip(name);
-      return build(text, entry);
+      return build(text, { name: `${entry.title} (${entry.file})`, source: entry.source, licence: entry.licence }, entry.name);
     } catch (e) {
-      lastError = `${name}: ${e instanceof Error ? e.message : String(e)}`;
-      ctx.notice(lastError);
-      describe();
+      fail(name, e instanceof Error ? e.message : String(e));
       return false;
     }
   }
 
+  /** Reads a local file (never uploaded) with progress, then builds from it; true once built. */
+  async function loadFile(file: Blob, name: string): Promise<boolean> {
+    const seq = ++loadSeq;
+    const progress = picker.progress;
+    if (file.size > MAX_FILE_BYTES) {
+      fail(name, fr() ? `${(file.size / 1e6).toFixed(0)} Mo : au-delà de ${MAX_FILE_BYTES / 1e6} Mo, ouvrez-le au chapitre mocap` : `${(file.size / 1e6).toFixed(0)} MB: above ${MAX_FILE_BYTES / 1e6} MB, open it in the mocap chapter`);
+      return false;
+    }
+    progress.hidden = false;
+    progress.value = 0;
+    try {
+      const text = await readText(file, (bytes, total) => {
+        if (seq === loadSeq) progress.value = total > 0 ? bytes / total : 1;
+      });
+      if (seq !== loadSeq) return false; // a newer load started meanwhile: it wins
+      return build(text, { name, source: fr() ? 'fichier local' : 'local file', licence: fr() ? 'celle du fichier' : 'that of the file' }, name);
+    } catch (e) {
+      if (seq === loadSeq) fail(name, e instanceof Error ? e.message : String(e));
+      return false;
+    } finally {
+      if (seq === loadSeq) progress.hidden = true;
+    }
+  }
+
   function describe() {
-    el('name').textContent = about ? `${about.title} (${about.file})` : '';
+    el('name').textContent = about?.name ?? '';
     el('source').textContent = about ? `Source: ${about.source} — licence: ${about.licence}` : '';
     el('status').className = lastError ? 'bad' : '';
     el('status').textContent = lastError;
@@ -258,7 +300,9 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       /** Loads a library clip by name; resolves true when built. */
       load: (name: unknown) => loadLibrary(String(name)),
       /** Builds from BVH text; false (the previous ragdoll kept) on error. */
-      loadText: (text: unknown) => build(String(text), null),
+      loadText: (text: unknown) => build(String(text), null, 'clip'),
+      /** The clip being tracked: { name, source, licence } (null for text given to loadText). */
+      clip: () => about && { ...about },
       error: () => lastError,
       /** The same JSON as `pantin pd track` prints (errors per group, root heights, hash). */
       summary: () => (tracker ? JSON.parse(tracker.summary_json()) : null),
@@ -272,6 +316,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       exploded: () => tracker?.exploded() ?? '',
     },
     dispose() {
+      picker.dispose();
       tracker?.free();
       tracker = null;
     },
