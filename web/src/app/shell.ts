@@ -142,7 +142,6 @@ export class DemoPage {
       info,
       explode: (reason) => this.explode(reason),
       notice: (msg) => this.notice(tr(msg)),
-      invalidate: () => {},
     });
     this.notices.push(...initialNotices);
     if (initialNotices.length) this.notice(`${t('clamped')}: ${initialNotices.join('; ')}`);

@@ -94,8 +94,6 @@ export interface DemoContext {
   explode(reason: Text): void;
   /** A transient notice. */
   notice(msg: Text | string): void;
-  /** Ask the shell to render a frame even when paused. */
-  invalidate(): void;
 }
 
 export type StateValue = Float64Array | Float32Array | Uint32Array | number;

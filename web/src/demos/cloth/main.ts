@@ -223,7 +223,6 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     const t = rayPlane(o, ray.dir, grabbed.point, grabbed.normal);
     if (t === null || !Number.isFinite(t)) return;
     grabAt(grabbed.i, [o[0] + t * ray.dir[0], o[1] + t * ray.dir[1], o[2] + t * ray.dir[2]]);
-    ctx.invalidate();
   };
   const onUp = () => {
     if (!grabbed) return;
@@ -343,7 +342,6 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         const vv = v === undefined || typeof v === 'number' ? new Float32Array(x.length) : Float32Array.from(v);
         cloths[c].set_state(Float32Array.from(x), vv);
       }
-      ctx.invalidate();
     },
     actions: {
       /** Grabs vertex i of both cloths and drags it toward the local point (x, y, z) (m). */

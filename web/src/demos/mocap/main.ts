@@ -123,7 +123,6 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     fitCamera();
     describe();
     status();
-    ctx.invalidate();
   }
 
   function fail(what: string, message: string) {
@@ -244,7 +243,6 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     if (!clip) return;
     t = Number(scrub.value) * clip.frame_time();
     pose();
-    ctx.invalidate();
   });
 
   function download(text: string, name: string) {

@@ -294,7 +294,6 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       tracker.restart_at(s.t);
       errPlot.clear();
       tauPlot.clear();
-      ctx.invalidate();
     },
     actions: {
       /** Loads a library clip by name; resolves true when built. */

@@ -194,18 +194,11 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     ctx.renderer.camera.fit([0, hi / 2, 0], Math.max(1.2, hi * 1.3));
   }
 
-  el('limp').addEventListener('click', () => {
-    goLimp();
-    ctx.invalidate();
-  });
-  el('drop').addEventListener('click', () => {
-    drop();
-    ctx.invalidate();
-  });
+  el('limp').addEventListener('click', () => goLimp());
+  el('drop').addEventListener('click', () => drop());
   el('play').addEventListener('click', () => {
     resetScene();
     autoLimp = false;
-    ctx.invalidate();
   });
 
   // ---- click: throw a ball along the picking ray, select the joint of the body hit --------
@@ -222,14 +215,12 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       for (let b = 0; b < c.length / 6; b++) for (let k = 0; k < 3; k++) centres[3 * b + k] = (c[6 * b + k]! + c[6 * b + 3 + k]!) / 2;
       const b = closestPointIndex(ray.origin, ray.dir, centres, 0.15);
       if (b >= 0) selectBody(b);
-      ctx.invalidate();
       return;
     }
     const hit = r.pick(ray.origin[0], ray.origin[1], ray.origin[2], ray.dir[0], ray.dir[1], ray.dir[2]);
     lastPick = hit.length ? { kind: hit[0]!, body: hit[1]!, distance: hit[2]! } : { kind: 0, body: -1, distance: Infinity };
     if (lastPick.kind === 1) selectBody(lastPick.body);
     for (const x of rags) x.throw_ball(ray.origin[0], ray.origin[1], ray.origin[2], ray.dir[0], ray.dir[1], ray.dir[2], num('ball_speed'), BALL_RADIUS, num('ball_mass'));
-    ctx.invalidate();
   }
   function selectBody(b: number) {
     // the joint whose child is body b (the root has none: its first child joint)
@@ -353,7 +344,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         return;
       }
       if (['clip', 'radius_scale', 'stairs', 'obstacles', 'limp_at'].includes(key)) {
-        void rebuild().then(() => ctx.invalidate());
+        void rebuild();
         return;
       }
       if (['gravity', 'friction', 'restitution', 'iterations', 'damping'].includes(key)) applyParams();

@@ -212,7 +212,6 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     const amount = num('brush_amount') * (tool === 'lower' ? -1 : 1);
     sim.brush(tool === 'water' ? 0 : 1, p[0], p[1], num('brush_radius'), amount);
     void refreshSurface();
-    ctx.invalidate();
   }
   const onDown = (e: PointerEvent) => {
     if (e.button !== 0 || !e.ctrlKey) return;
