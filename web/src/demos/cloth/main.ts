@@ -1,6 +1,7 @@
 // Chapter 3: cloth. Two copies of the same grid run side by side under two solvers of the Rust
 // core (ClothJs, WASM): mass-spring with an integrator of chapter 1, PBD or XPBD. This file only
 // forwards parameters, draws the meshes and obstacles, handles grabbing and plots the metrics.
+import { pointerDrag } from '../../app/pointer';
 import type { DemoContext, DemoInstance, DemoState, ParamValue, Text } from '../../app/types';
 import { closestPointIndex, rayPlane, type DynamicMesh, type Vec3 } from '../../gpu';
 import { loadCore } from '../../app/wasm';
@@ -203,37 +204,33 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   function grabAt(i: number, local: Vec3) {
     for (const cl of cloths) cl.grab(i, local[0], local[1], local[2]);
   }
-  const onDown = (e: PointerEvent) => {
-    if (e.button !== 0 || e.shiftKey) return;
-    const hit = pick(e.clientX, e.clientY);
-    if (!hit) return;
-    cam.enabled = false;
-    const d = ctx.renderer.pickRay(e.clientX, e.clientY).dir;
-    const off = offsets[hit.c]! * Number(cloths[hit.c]!.param('size'));
-    grabbed = { i: hit.i, c: hit.c, point: [hit.point[0] - off, hit.point[1], hit.point[2]], normal: [-d[0], -d[1], -d[2]] };
-    grabAt(hit.i, grabbed.point);
-    canvas.setPointerCapture(e.pointerId);
-  };
-  const onMove = (e: PointerEvent) => {
-    if (!grabbed) return;
-    const ray = ctx.renderer.pickRay(e.clientX, e.clientY);
-    // the ray in the grabbed cloth's local frame, cut by the plane through the vertex facing the camera
-    const off = offsets[grabbed.c]! * Number(cloths[grabbed.c]!.param('size'));
-    const o: Vec3 = [ray.origin[0] - off, ray.origin[1], ray.origin[2]];
-    const t = rayPlane(o, ray.dir, grabbed.point, grabbed.normal);
-    if (t === null || !Number.isFinite(t)) return;
-    grabAt(grabbed.i, [o[0] + t * ray.dir[0], o[1] + t * ray.dir[1], o[2] + t * ray.dir[2]]);
-  };
-  const onUp = () => {
-    if (!grabbed) return;
-    grabbed = null;
-    for (const cl of cloths) cl.release();
-    cam.enabled = true;
-  };
-  canvas.addEventListener('pointerdown', onDown);
-  canvas.addEventListener('pointermove', onMove);
-  canvas.addEventListener('pointerup', onUp);
-  canvas.addEventListener('pointercancel', onUp);
+  const stopDrag = pointerDrag(canvas, cam, {
+    start(e) {
+      if (e.shiftKey) return false;
+      const hit = pick(e.clientX, e.clientY);
+      if (!hit) return false;
+      const d = ctx.renderer.pickRay(e.clientX, e.clientY).dir;
+      const off = offsets[hit.c]! * Number(cloths[hit.c]!.param('size'));
+      grabbed = { i: hit.i, c: hit.c, point: [hit.point[0] - off, hit.point[1], hit.point[2]], normal: [-d[0], -d[1], -d[2]] };
+      grabAt(hit.i, grabbed.point);
+      return true;
+    },
+    move(e) {
+      if (!grabbed) return;
+      const ray = ctx.renderer.pickRay(e.clientX, e.clientY);
+      // the ray in the grabbed cloth's local frame, cut by the plane through the vertex facing the camera
+      const off = offsets[grabbed.c]! * Number(cloths[grabbed.c]!.param('size'));
+      const o: Vec3 = [ray.origin[0] - off, ray.origin[1], ray.origin[2]];
+      const t = rayPlane(o, ray.dir, grabbed.point, grabbed.normal);
+      if (t === null || !Number.isFinite(t)) return;
+      grabAt(grabbed.i, [o[0] + t * ray.dir[0], o[1] + t * ray.dir[1], o[2] + t * ray.dir[2]]);
+    },
+    end() {
+      if (!grabbed) return;
+      grabbed = null;
+      for (const cl of cloths) cl.release();
+    },
+  });
 
   let frames = 0;
   const inst: DemoInstance = {
@@ -409,10 +406,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       },
     },
     dispose() {
-      canvas.removeEventListener('pointerdown', onDown);
-      canvas.removeEventListener('pointermove', onMove);
-      canvas.removeEventListener('pointerup', onUp);
-      canvas.removeEventListener('pointercancel', onUp);
+      stopDrag();
       cam.enabled = true;
       for (const m of meshes) m.destroy();
       for (const c of cloths) c.free();

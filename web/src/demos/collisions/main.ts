@@ -1,5 +1,6 @@
 // Chapter 2: collisions. The physics runs in the Rust core (CollisionLab, WASM); this file
 // draws the lanes, plots energy and height, and reports rebounds against r²·h.
+import { pointerDrag } from '../../app/pointer';
 import { rayPlane, raySphere } from '../../gpu';
 import type { DemoContext, DemoInstance, DemoState } from '../../app/types';
 import { loadCore } from '../../app/wasm';
@@ -143,44 +144,37 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     held = null;
   }
   const canvas = ctx.canvas;
-  const onDown = (e: PointerEvent) => {
-    if (e.button !== 0 || e.shiftKey) return;
-    const { origin, dir } = ctx.renderer.pickRay(e.clientX, e.clientY);
-    const s = lab.state();
-    let best = -1;
-    let bestT = Infinity;
-    for (let i = 0; i < 3; i++) {
-      const t = raySphere(origin, dir, [s[3 * i]!, s[3 * i + 1]! + RADIUS, s[3 * i + 2]!], 2.5 * RADIUS);
-      if (t !== null && t < bestT) {
-        bestT = t;
-        best = i;
+  const stopDrag = pointerDrag(canvas, ctx.renderer.camera, {
+    start(e) {
+      if (e.shiftKey) return false;
+      const { origin, dir } = ctx.renderer.pickRay(e.clientX, e.clientY);
+      const s = lab.state();
+      let best = -1;
+      let bestT = Infinity;
+      for (let i = 0; i < 3; i++) {
+        const t = raySphere(origin, dir, [s[3 * i]!, s[3 * i + 1]! + RADIUS, s[3 * i + 2]!], 2.5 * RADIUS);
+        if (t !== null && t < bestT) {
+          bestT = t;
+          best = i;
+        }
       }
-    }
-    if (best < 0) return;
-    ctx.renderer.camera.enabled = false;
-    canvas.setPointerCapture(e.pointerId);
-    grab(best, [s[3 * best]!, s[3 * best + 1]!, s[3 * best + 2]!]);
-  };
-  const onMove = (e: PointerEvent) => {
-    if (!held) return;
-    const { origin, dir } = ctx.renderer.pickRay(e.clientX, e.clientY);
-    // drag in the vertical plane of the lane (z = const), facing the camera
-    const t = rayPlane(origin, dir, [0, 0, held.p[2]], [0, 0, 1]);
-    if (t === null) return;
-    const y = Math.min(8, Math.max(0, origin[1] + t * dir[1] - RADIUS));
-    const x = Math.min(5, Math.max(-5, origin[0] + t * dir[0]));
-    held.p = [x, y, held.p[2]];
-    applyHold();
-  };
-  const onUp = () => {
-    if (!held) return;
-    release();
-    ctx.renderer.camera.enabled = true;
-  };
-  canvas.addEventListener('pointerdown', onDown);
-  canvas.addEventListener('pointermove', onMove);
-  canvas.addEventListener('pointerup', onUp);
-  canvas.addEventListener('pointercancel', onUp);
+      if (best < 0) return false;
+      grab(best, [s[3 * best]!, s[3 * best + 1]!, s[3 * best + 2]!]);
+      return true;
+    },
+    move(e) {
+      if (!held) return;
+      const { origin, dir } = ctx.renderer.pickRay(e.clientX, e.clientY);
+      // drag in the vertical plane of the lane (z = const), facing the camera
+      const t = rayPlane(origin, dir, [0, 0, held.p[2]], [0, 0, 1]);
+      if (t === null) return;
+      const y = Math.min(8, Math.max(0, origin[1] + t * dir[1] - RADIUS));
+      const x = Math.min(5, Math.max(-5, origin[0] + t * dir[0]));
+      held.p = [x, y, held.p[2]];
+      applyHold();
+    },
+    end: () => release(),
+  });
 
   record();
   readouts();
@@ -284,10 +278,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       },
     },
     dispose() {
-      canvas.removeEventListener('pointerdown', onDown);
-      canvas.removeEventListener('pointermove', onMove);
-      canvas.removeEventListener('pointerup', onUp);
-      canvas.removeEventListener('pointercancel', onUp);
+      stopDrag();
       lab.free();
     },
   };

@@ -2,6 +2,7 @@
 // the Rust core (RagdollJs, WASM). Two worlds run in lockstep, one per joint formulation
 // (impulse and multibody joints), so the plots compare their joint drift and step time; the
 // panel's choice is the one drawn. This file plays the mocap, hands over, throws balls and draws.
+import { pointerClick } from '../../app/pointer';
 import type { DemoContext, DemoInstance, DemoState, ParamValue } from '../../app/types';
 import { closestPointIndex, type Vec3 } from '../../gpu';
 import { libraryClip } from '../../app/motions';
@@ -203,7 +204,6 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
 
   // ---- click: throw a ball along the picking ray, select the joint of the body hit --------
   const canvas = ctx.canvas;
-  let down: { x: number; y: number } | null = null;
   function throwAt(clientX: number, clientY: number) {
     const ray = ctx.renderer.pickRay(clientX, clientY);
     const r = rags[shown()];
@@ -228,15 +228,11 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     selected = child.indexOf(b);
     if (selected < 0 && child.length > 0) selected = 0;
   }
-  const onDown = (e: PointerEvent) => {
-    if (e.button === 0 && !e.shiftKey) down = { x: e.clientX, y: e.clientY };
-  };
-  const onUp = (e: PointerEvent) => {
-    if (down && Math.hypot(e.clientX - down.x, e.clientY - down.y) < 5) throwAt(e.clientX, e.clientY);
-    down = null;
-  };
-  canvas.addEventListener('pointerdown', onDown);
-  canvas.addEventListener('pointerup', onUp);
+  const stopClick = pointerClick(
+    canvas,
+    (e) => !e.shiftKey,
+    (e) => throwAt(e.clientX, e.clientY),
+  );
 
   // ---- joint limits drawn as cones and arcs ----------------------------------------------
   function drawLimits(r: RagdollJs) {
@@ -468,8 +464,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       },
     },
     dispose() {
-      canvas.removeEventListener('pointerdown', onDown);
-      canvas.removeEventListener('pointerup', onUp);
+      stopClick();
       for (const r of rags) r.free();
       rags = [];
     },

@@ -1,5 +1,6 @@
 // Chapter 4: shallow water. The solver is WGSL compute (sim.ts → water.wgsl, stats.wgsl); the
 // state never leaves the GPU except for the statistics (read once per frame) and on request.
+import { pointerDrag } from '../../app/pointer';
 import type { DemoContext, DemoInstance, DemoState, ParamValue } from '../../app/types';
 import type { HeightField } from '../../gpu';
 import { PRESETS, SIDE, presetFields, type Preset } from './presets';
@@ -213,24 +214,19 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     sim.brush(tool === 'water' ? 0 : 1, p[0], p[1], num('brush_radius'), amount);
     void refreshSurface();
   }
-  const onDown = (e: PointerEvent) => {
-    if (e.button !== 0 || !e.ctrlKey) return;
-    brushing = true;
-    ctx.renderer.camera.enabled = false;
-    void refreshSurface().then(() => brushing && dab(e));
-  };
-  const onMove = (e: PointerEvent) => {
-    if (brushing) dab(e);
-  };
-  const onUp = () => {
-    if (!brushing) return;
-    brushing = false;
-    ctx.renderer.camera.enabled = true;
-  };
-  canvas.addEventListener('pointerdown', onDown);
-  canvas.addEventListener('pointermove', onMove);
-  canvas.addEventListener('pointerup', onUp);
-  canvas.addEventListener('pointercancel', onUp);
+  const stopDrag = pointerDrag(canvas, ctx.renderer.camera, {
+    start(e) {
+      if (!e.ctrlKey) return false;
+      brushing = true;
+      void refreshSurface().then(() => brushing && dab(e));
+      return true;
+    },
+    move: (e) => dab(e),
+    end() {
+      brushing = false;
+    },
+    capture: false,
+  });
 
   loadPreset();
 
@@ -386,10 +382,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       },
     },
     dispose() {
-      canvas.removeEventListener('pointerdown', onDown);
-      canvas.removeEventListener('pointermove', onMove);
-      canvas.removeEventListener('pointerup', onUp);
-      canvas.removeEventListener('pointercancel', onUp);
+      stopDrag();
       field?.destroy();
       sim.destroy();
     },
