@@ -4,34 +4,29 @@
 // Everything is computed by PdTrackerJs (core-rs/src/control, WASM); this file forwards the
 // parameters, draws the ragdoll beside its mocap ghost and plots the errors and torques.
 import type { DemoContext, DemoInstance, DemoState, ParamValue } from '../../app/types';
+import { bvhPicker, loadFailure, readText } from '../../app/bvh-file';
+import { libraryClip } from '../../app/motions';
 import { loadCore } from '../../app/wasm';
 import type { PdTrackerJs } from '../../pkg/pantin_core.js';
 import { GROUPS } from './meta';
 
 type Core = Awaited<ReturnType<typeof loadCore>>;
 
-interface LibraryEntry {
+/** What the panel says of the clip being tracked. */
+interface ClipInfo {
   name: string;
-  title: string;
-  file: string;
   source: string;
   licence: string;
 }
+
+/** Local files above this size are refused: the ragdoll is built from the text on the main thread (bytes). */
+const MAX_FILE_BYTES = 32e6;
 
 /** The mocap ghost walks this far (m) beside the ragdoll, along +z. */
 const GHOST_OFFSET = 1.0;
 const BODY: [number, number, number, number] = [0.93, 0.62, 0.3, 1];
 const GHOST: [number, number, number, number] = [0.55, 0.75, 0.95, 1];
 const COLORS = ['#ff9f43', '#5fb3ff', '#7bd389', '#e66', '#c9a0ff', '#f6d55c', '#3caea3', '#aaa'];
-
-let libraryIndex: Promise<LibraryEntry[]> | null = null;
-function library(): Promise<LibraryEntry[]> {
-  libraryIndex ??= fetch('motions/index.json').then(async (r) => {
-    if (!r.ok) throw new Error(`motion library missing (motions/index.json: HTTP ${r.status}); run \`node scripts/motion-library.mjs\``);
-    return ((await r.json()) as { clips: LibraryEntry[] }).clips;
-  });
-  return libraryIndex;
-}
 
 /** Core parameter values of the demo's keys (names of `pantin_core::control::params`). */
 function coreParams(P: Record<string, ParamValue>): Record<string, number> {
@@ -54,14 +49,19 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   const fr = () => ctx.lang() === 'fr';
   let tracker: PdTrackerJs | null = null;
   let clipText = '';
-  let about: LibraryEntry | null = null;
+  let about: ClipInfo | null = null;
   let lastError = '';
+  /** Counts local loads: a load that a newer one overtook drops its result. */
+  let loadSeq = 0;
 
   const box = document.createElement('div');
+  box.className = 'pd-panel';
   box.innerHTML = `<div><b data-k="name"></b></div><div data-k="source" class="small"></div><div data-k="status"></div>
-    <table data-k="errors"></table><details><summary data-k="gainsTitle"></summary><table data-k="gains" class="small"></table></details>`;
+    <div data-k="picker"></div><table data-k="errors"></table><details><summary data-k="gainsTitle"></summary><table data-k="gains" class="small"></table></details>`;
   ctx.info.appendChild(box);
   const el = (k: string) => box.querySelector(`[data-k="${k}"]`) as HTMLElement;
+  const picker = bvhPicker(ctx.canvas, ctx.lang, (f, name) => void loadFile(f, name));
+  el('picker').replaceWith(picker.element);
 
   const series = GROUPS.map((g, i) => ({ label: g, color: COLORS[i]! }));
   const errPlot = ctx.addPlot({ title: { en: 'Tracking error per joint group', fr: 'Erreur de suivi par groupe' }, xLabel: 't [s]', yLabel: '°', mode: 'time', window: 900, series });
@@ -74,8 +74,14 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     }
   }
 
+  function fail(what: string, message: string) {
+    lastError = loadFailure(what, message, tracker !== null, ctx.lang());
+    ctx.notice(lastError);
+    describe();
+  }
+
   /** Builds the ragdoll and its controller for the BVH text; the previous one stays on failure. */
-  function build(text: string, entry: LibraryEntry | null): boolean {
+  function build(text: string, info: ClipInfo | null, what: string): boolean {
     try {
       const next = new core.PdTrackerJs(text);
       applyParams(next);
@@ -83,7 +89,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       tracker?.free();
       tracker = next;
       clipText = text;
-      about = entry;
+      about = info;
       lastError = '';
       for (const w of next.warnings()) ctx.notice(w);
       errPlot.clear();
@@ -93,31 +99,47 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       fitCamera();
       return true;
     } catch (e) {
-      lastError = `${entry?.name ?? 'clip'}: ${e instanceof Error ? e.message : String(e)}`;
-      ctx.notice(lastError);
-      describe();
+      fail(what, e instanceof Error ? e.message : String(e));
       return false;
     }
   }
 
   async function loadLibrary(name: string): Promise<boolean> {
     try {
-      const entries = await library();
-      const entry = entries.find((c) => c.name === name);
-      if (!entry) throw new Error(`no clip '${name}' in the library`);
-      const r = await fetch(`motions/${entry.file}`);
-      if (!r.ok) throw new Error(`motions/${entry.file}: HTTP ${r.status}`);
-      return build(await r.text(), entry);
+      const { entry, text } = await libraryClip(name);
+      return build(text, { name: `${entry.title} (${entry.file})`, source: entry.source, licence: entry.licence }, entry.name);
     } catch (e) {
-      lastError = `${name}: ${e instanceof Error ? e.message : String(e)}`;
-      ctx.notice(lastError);
-      describe();
+      fail(name, e instanceof Error ? e.message : String(e));
       return false;
     }
   }
 
+  /** Reads a local file (never uploaded) with progress, then builds from it; true once built. */
+  async function loadFile(file: Blob, name: string): Promise<boolean> {
+    const seq = ++loadSeq;
+    const progress = picker.progress;
+    if (file.size > MAX_FILE_BYTES) {
+      fail(name, fr() ? `${(file.size / 1e6).toFixed(0)} Mo : au-delà de ${MAX_FILE_BYTES / 1e6} Mo, ouvrez-le au chapitre mocap` : `${(file.size / 1e6).toFixed(0)} MB: above ${MAX_FILE_BYTES / 1e6} MB, open it in the mocap chapter`);
+      return false;
+    }
+    progress.hidden = false;
+    progress.value = 0;
+    try {
+      const text = await readText(file, (bytes, total) => {
+        if (seq === loadSeq) progress.value = total > 0 ? bytes / total : 1;
+      });
+      if (seq !== loadSeq) return false; // a newer load started meanwhile: it wins
+      return build(text, { name, source: fr() ? 'fichier local' : 'local file', licence: fr() ? 'celle du fichier' : 'that of the file' }, name);
+    } catch (e) {
+      if (seq === loadSeq) fail(name, e instanceof Error ? e.message : String(e));
+      return false;
+    } finally {
+      if (seq === loadSeq) progress.hidden = true;
+    }
+  }
+
   function describe() {
-    el('name').textContent = about ? `${about.title} (${about.file})` : '';
+    el('name').textContent = about?.name ?? '';
     el('source').textContent = about ? `Source: ${about.source} — licence: ${about.licence}` : '';
     el('status').className = lastError ? 'bad' : '';
     el('status').textContent = lastError;
@@ -272,13 +294,14 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       tracker.restart_at(s.t);
       errPlot.clear();
       tauPlot.clear();
-      ctx.invalidate();
     },
     actions: {
       /** Loads a library clip by name; resolves true when built. */
       load: (name: unknown) => loadLibrary(String(name)),
       /** Builds from BVH text; false (the previous ragdoll kept) on error. */
-      loadText: (text: unknown) => build(String(text), null),
+      loadText: (text: unknown) => build(String(text), null, 'clip'),
+      /** The clip being tracked: { name, source, licence } (null for text given to loadText). */
+      clip: () => about && { ...about },
       error: () => lastError,
       /** The same JSON as `pantin pd track` prints (errors per group, root heights, hash). */
       summary: () => (tracker ? JSON.parse(tracker.summary_json()) : null),
@@ -292,6 +315,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       exploded: () => tracker?.exploded() ?? '',
     },
     dispose() {
+      picker.dispose();
       tracker?.free();
       tracker = null;
     },

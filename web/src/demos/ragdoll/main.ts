@@ -2,8 +2,10 @@
 // the Rust core (RagdollJs, WASM). Two worlds run in lockstep, one per joint formulation
 // (impulse and multibody joints), so the plots compare their joint drift and step time; the
 // panel's choice is the one drawn. This file plays the mocap, hands over, throws balls and draws.
+import { pointerClick } from '../../app/pointer';
 import type { DemoContext, DemoInstance, DemoState, ParamValue } from '../../app/types';
 import { closestPointIndex, type Vec3 } from '../../gpu';
+import { libraryClip } from '../../app/motions';
 import { loadCore } from '../../app/wasm';
 import type { RagdollJs } from '../../pkg/pantin_core.js';
 
@@ -19,18 +21,8 @@ const BALL: RGBA = [0.9, 0.3, 0.3, 1];
 const BOX: RGBA = [0.55, 0.6, 0.65, 1];
 const BALL_RADIUS = 0.08;
 
-const texts = new Map<string, Promise<string>>();
-function clipText(name: string): Promise<string> {
-  let p = texts.get(name);
-  if (!p) {
-    p = fetch(`motions/${name}.bvh`).then(async (r) => {
-      if (!r.ok) throw new Error(`motions/${name}.bvh: HTTP ${r.status} (run \`node scripts/motion-library.mjs\`)`);
-      return r.text();
-    });
-    texts.set(name, p);
-  }
-  return p;
-}
+/** The BVH text of the library clip `name`. */
+const clipText = async (name: string) => (await libraryClip(name)).text;
 
 /** Rotates v by the unit quaternion q = (x, y, z, w). */
 function rot(q: ArrayLike<number>, v: Vec3): Vec3 {
@@ -203,23 +195,15 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     ctx.renderer.camera.fit([0, hi / 2, 0], Math.max(1.2, hi * 1.3));
   }
 
-  el('limp').addEventListener('click', () => {
-    goLimp();
-    ctx.invalidate();
-  });
-  el('drop').addEventListener('click', () => {
-    drop();
-    ctx.invalidate();
-  });
+  el('limp').addEventListener('click', () => goLimp());
+  el('drop').addEventListener('click', () => drop());
   el('play').addEventListener('click', () => {
     resetScene();
     autoLimp = false;
-    ctx.invalidate();
   });
 
   // ---- click: throw a ball along the picking ray, select the joint of the body hit --------
   const canvas = ctx.canvas;
-  let down: { x: number; y: number } | null = null;
   function throwAt(clientX: number, clientY: number) {
     const ray = ctx.renderer.pickRay(clientX, clientY);
     const r = rags[shown()];
@@ -231,14 +215,12 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       for (let b = 0; b < c.length / 6; b++) for (let k = 0; k < 3; k++) centres[3 * b + k] = (c[6 * b + k]! + c[6 * b + 3 + k]!) / 2;
       const b = closestPointIndex(ray.origin, ray.dir, centres, 0.15);
       if (b >= 0) selectBody(b);
-      ctx.invalidate();
       return;
     }
     const hit = r.pick(ray.origin[0], ray.origin[1], ray.origin[2], ray.dir[0], ray.dir[1], ray.dir[2]);
     lastPick = hit.length ? { kind: hit[0]!, body: hit[1]!, distance: hit[2]! } : { kind: 0, body: -1, distance: Infinity };
     if (lastPick.kind === 1) selectBody(lastPick.body);
     for (const x of rags) x.throw_ball(ray.origin[0], ray.origin[1], ray.origin[2], ray.dir[0], ray.dir[1], ray.dir[2], num('ball_speed'), BALL_RADIUS, num('ball_mass'));
-    ctx.invalidate();
   }
   function selectBody(b: number) {
     // the joint whose child is body b (the root has none: its first child joint)
@@ -246,15 +228,11 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     selected = child.indexOf(b);
     if (selected < 0 && child.length > 0) selected = 0;
   }
-  const onDown = (e: PointerEvent) => {
-    if (e.button === 0 && !e.shiftKey) down = { x: e.clientX, y: e.clientY };
-  };
-  const onUp = (e: PointerEvent) => {
-    if (down && Math.hypot(e.clientX - down.x, e.clientY - down.y) < 5) throwAt(e.clientX, e.clientY);
-    down = null;
-  };
-  canvas.addEventListener('pointerdown', onDown);
-  canvas.addEventListener('pointerup', onUp);
+  const stopClick = pointerClick(
+    canvas,
+    (e) => !e.shiftKey,
+    (e) => throwAt(e.clientX, e.clientY),
+  );
 
   // ---- joint limits drawn as cones and arcs ----------------------------------------------
   function drawLimits(r: RagdollJs) {
@@ -362,7 +340,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         return;
       }
       if (['clip', 'radius_scale', 'stairs', 'obstacles', 'limp_at'].includes(key)) {
-        void rebuild().then(() => ctx.invalidate());
+        void rebuild();
         return;
       }
       if (['gravity', 'friction', 'restitution', 'iterations', 'damping'].includes(key)) applyParams();
@@ -486,8 +464,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       },
     },
     dispose() {
-      canvas.removeEventListener('pointerdown', onDown);
-      canvas.removeEventListener('pointerup', onUp);
+      stopClick();
       for (const r of rags) r.free();
       rags = [];
     },
