@@ -253,6 +253,12 @@ fn bad_usage_exits_with_code_2_and_a_message() {
         ),
         (&["water", "stray"], "unexpected argument"),
         (&["water", "--n", "1", "--n", "2"], "given twice"),
+        (
+            &["cloth", "bench", "--foo", "1"],
+            "unknown option --foo for cloth",
+        ),
+        (&["cloth", "bench", "--n", "8", "--n", "9"], "given twice"),
+        (&["cloth", "bench", "--n", "-3"], "finite number >= 0"),
     ];
     for (args, needle) in cases {
         let out = pantin(args);

@@ -16,6 +16,7 @@ use std::time::Instant;
 use serde_json::{json, Map, Value};
 
 use super::{spring_forces, Cloth, ClothParams, Solver, PARAM_NAMES};
+use crate::cli::{options, usage, CliError, Options};
 
 /// Usage text of `pantin cloth`.
 pub const HELP: &str = "\
@@ -31,48 +32,18 @@ pub const HELP: &str = "\
 ";
 
 /// A failure of `pantin cloth`: (exit code, message); 2 = bad usage, 1 = run-time failure.
-pub type CliFailure = (u8, String);
+pub type CliFailure = CliError;
 
-fn usage<T>(msg: impl Into<String>) -> Result<T, CliFailure> {
-    Err((2, msg.into()))
-}
-
-struct Opts(Map<String, Value>);
+/// The options of one cloth command (the shared parser, `crate::cli`), with the cloth's
+/// number rule.
+struct Opts(Options);
 
 impl Opts {
     fn parse(args: &[String], allowed: &[&str]) -> Result<Opts, CliFailure> {
-        let mut m = Map::new();
-        let mut i = 0;
-        while i < args.len() {
-            let Some(body) = args[i].strip_prefix("--") else {
-                return usage(format!(
-                    "unexpected argument '{}' (options start with --)",
-                    args[i]
-                ));
-            };
-            let (name, value) = match body.split_once('=') {
-                Some((n, v)) => (n.to_string(), v.to_string()),
-                None => {
-                    i += 1;
-                    let Some(v) = args.get(i) else {
-                        return usage(format!("option --{body} needs a value"));
-                    };
-                    (body.to_string(), v.clone())
-                }
-            };
-            if !allowed.contains(&name.as_str()) {
-                return usage(format!(
-                    "unknown option --{name} for cloth (allowed: --{})",
-                    allowed.join(", --")
-                ));
-            }
-            m.insert(name, Value::String(value));
-            i += 1;
-        }
-        Ok(Opts(m))
+        options(args, allowed, "cloth").map(Opts)
     }
     fn str(&self, name: &str) -> Option<&str> {
-        self.0.get(name).and_then(Value::as_str)
+        self.0.get(name)
     }
     fn num(&self, name: &str, default: f64) -> Result<f64, CliFailure> {
         match self.str(name) {
