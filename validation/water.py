@@ -30,8 +30,8 @@ SCHEMES = ("course", "conservative")
 FORMAT = "pantin.water/1"
 #: Dry threshold of the conservative scheme (``DRY`` in water.wgsl), m.
 DRY = np.float32(1e-4)
-#: Workgroup sizes: grid kernels 8 × 8, reductions 256.
-WG2 = 8
+#: Workgroup sizes: grid kernels 16 × 16, reductions 256.
+WG2 = 16
 WG = 256
 # MAXT of stats.wgsl / stats.cl: the most work items of stats_partial, one record of 5 each
 STATS_MAXT = 16384
@@ -406,11 +406,13 @@ class ClWater:
         self.nthreads = min(STATS_MAXT, -(-n // 64) * 64)  # threads() of stats.wgsl / stats.cl
         self.gsize = (-(-(s.nx + 1) // WG2) * WG2, -(-(s.ny + 1) // WG2) * WG2)
         k = self.prog
-        # a step: advect_<scheme>, height_<scheme>, velocity_<scheme> (see water.wgsl)
+        # a step (see water.wgsl): course advect_course, height_velocity_course (fused);
+        # conservative advect_conservative, height_conservative, velocity_conservative
         name = SCHEMES[s.scheme]
         self.k_advect = getattr(k, f"advect_{name}")
-        self.k_height = getattr(k, f"height_{name}")
-        self.k_velocity = getattr(k, f"velocity_{name}")
+        self.k_hv = k.height_velocity_course if s.scheme == 0 else None
+        self.k_height = k.height_conservative
+        self.k_velocity = k.velocity_conservative
         self.k_brush = k.brush
         self.k_init = k.init
         self.k_sp = self.sprog.stats_partial
@@ -432,6 +434,8 @@ class ClWater:
         if self.p["auto_dt"][0]:
             self.enqueue_stats()
         self._grid(self.k_advect, self.eta, self.v1, self.v2, self.eta2, self.v1b, self.v2b, self.stats)
+        if self.k_hv is not None:
+            return self._grid(self.k_hv, self.g, self.eta, self.v1, self.v2, self.eta2, self.v1b, self.v2b, self.stats)
         self._grid(self.k_height, self.eta, self.eta2, self.v1b, self.v2b, self.stats)
         return self._grid(self.k_velocity, self.g, self.eta, self.v1, self.v2, self.v1b, self.v2b, self.stats)
 

@@ -15,7 +15,7 @@ from . import cl as vcl
 from . import water as W
 
 #: Bytes per cell per step counted from the kernels (core-rs water::runner::bytes_per_cell_step).
-BYTES = {0: 24 + 16 + 24, 1: 24 + 16 + 24}
+BYTES = {0: 24 + 28, 1: 24 + 16 + 24}
 
 
 def drop_in_pool(n: int, scheme: int) -> W.Scenario:

@@ -7,7 +7,8 @@
 //   5 eta2   6 v1b   7 v2b   8 stats (read only here: stats[4] is the auto time step)
 // Layout: eta, g [j*nx + i]; v1 [j*(nx+1) + i] on x-faces; v2 [j*nx + i] on y-faces.
 // Launch the grid kernels on a 2-D range covering (nx+1) x (ny+1) work items. A step is
-// advect_<scheme>, height_<scheme>, velocity_<scheme> (the walls are set by velocity_*).
+// advect_<scheme>, height_<scheme>, velocity_<scheme> (the walls are set by velocity_*); for the course
+// scheme advect_course, height_velocity_course (the last two fused).
 // See the WGSL file for the slide line each kernel implements; the expressions are the same,
 // in the same order.
 
@@ -48,46 +49,82 @@ static float lerp1(float a, float b, float f) {
     return (1.0f - f) * a + f * b;
 }
 
-// Lower sample index and fraction of coordinate u on samples 0..m-1 (clamped).
-static float2 cell_of(float u, uint m) {
-    const float uc = clamp(u, 0.0f, (float)(m - 1u));
-    const float i0 = fmin(floor(uc), (float)(m - 2u));
+// The grid sizes as floats for cell_of: nx0 = nx, nx1 = nx - 1, nx2 = nx - 2, ny likewise
+// (dims() of the WGSL).
+typedef struct { float nx0, nx1, nx2, ny0, ny1, ny2; } Dims;
+
+static Dims dims(PP P) {
+    const float nx = (float)(int)P->nx, ny = (float)(int)P->ny;
+    const Dims d = {nx, nx - 1.0f, nx - 2.0f, ny, ny - 1.0f, ny - 2.0f};
+    return d;
+}
+
+// Lower sample index and fraction of coordinate u on samples 0..m-1 (clamped), hi = m - 1,
+// lo = m - 2.
+static float2 cell_of(float u, float hi, float lo) {
+    const float uc = clamp(u, 0.0f, hi);
+    const float i0 = fmin(floor(uc), lo);
     return (float2)(i0, uc - i0);
 }
 
-// Bilinear sample of array q with row width w and rows of height hgt at sample coords (u, v).
-static float sample_q(__global const float* q, uint w, uint hgt, float u, float v) {
-    const float2 cx = cell_of(u, w);
-    const float2 cy = cell_of(v, hgt);
-    const uint k = (uint)cy.x * w + (uint)cx.x;
+// Bilinear sample of array q with row width w at sample coords (u, v), clamped
+// (cell_of bounds hx, lx along x and hy, ly along y).
+static float sample_q(__global const float* q, uint w, float u, float v, float hx, float lx, float hy, float ly) {
+    const float2 cx = cell_of(u, hx, lx);
+    const float2 cy = cell_of(v, hy, ly);
+    const uint k = (uint)((int)cy.x * (int)w + (int)cx.x);
     const float bottom = lerp1(q[k], q[k + 1u], cx.y);
     const float top = lerp1(q[k + w], q[k + w + 1u], cx.y);
     return lerp1(bottom, top, cy.y);
 }
 
-static float sample_eta(PP P, __global const float* eta, float2 p) {
-    return sample_q(eta, P->nx, P->ny, p.x - 0.5f, p.y - 0.5f);
+static float sample_eta(PP P, __global const float* eta, float2 p, Dims d) {
+    return sample_q(eta, P->nx, p.x - 0.5f, p.y - 0.5f, d.nx1, d.nx2, d.ny1, d.ny2);
 }
-static float sample_v1(PP P, __global const float* v1, float2 p) {
-    return sample_q(v1, P->nx + 1u, P->ny, p.x, p.y - 0.5f);
+static float sample_v1(PP P, __global const float* v1, float2 p, Dims d) {
+    return sample_q(v1, P->nx + 1u, p.x, p.y - 0.5f, d.nx0, d.nx1, d.ny1, d.ny2);
 }
-static float sample_v2(PP P, __global const float* v2, float2 p) {
-    return sample_q(v2, P->nx, P->ny + 1u, p.x - 0.5f, p.y);
+static float sample_v2(PP P, __global const float* v2, float2 p, Dims d) {
+    return sample_q(v2, P->nx, p.x - 0.5f, p.y, d.nx1, d.nx2, d.ny0, d.ny1);
+}
+
+// The 8 face velocities around work item (i, j) that the advection reads at the face and cell
+// centres, indices clamped into the arrays (see Stencil in the WGSL):
+//   v1 at columns i, i1 = min(i+1, nx) on rows jl = max(j,1)-1, jr = min(j, ny-1);
+//   v2 at columns il = max(i,1)-1, ir = min(i, nx-1) on rows j, j1 = min(j+1, ny).
+typedef struct {
+    float a_l0, a_l1, a_r0, a_r1; // v1(i, jl), v1(i1, jl), v1(i, jr), v1(i1, jr)
+    float b_0l, b_0r, b_1l, b_1r; // v2(il, j), v2(ir, j), v2(il, j1), v2(ir, j1)
+} Stencil;
+
+static Stencil stencil(PP P, __global const float* v1, __global const float* v2, uint i, uint j) {
+    const uint nx = P->nx, ny = P->ny, w = nx + 1u;
+    const uint ic = min(i, nx), jc = min(j, ny);
+    const uint i1 = min(ic + 1u, nx), jl = max(jc, 1u) - 1u, jr = min(jc, ny - 1u);
+    const uint il = max(ic, 1u) - 1u, ir = min(ic, nx - 1u), j1 = min(jc + 1u, ny);
+    const Stencil q = {v1[jl * w + ic], v1[jl * w + i1], v1[jr * w + ic], v1[jr * w + i1],
+                       v2[jc * nx + il], v2[jc * nx + ir], v2[j1 * nx + il], v2[j1 * nx + ir]};
+    return q;
+}
+
+// Fraction of cell_of at the centre of face k of m cells: 0 at k = 0, 1 at k = m, 1/2 between.
+static float wall_frac(uint k, uint m) {
+    return k == 0u ? 0.0f : (k >= m ? 1.0f : 0.5f);
 }
 
 // Advected x velocity of x-face (i, j): v1 at p - s v(p), p the face centre (v1 there is the
 // face's own value, v2 the bilinear mean of its four neighbours).
-static float advect_v1(PP P, __global const float* v1, __global const float* v2, uint i, uint j, float s) {
-    const float2 p = (float2)((float)i, (float)j + 0.5f);
-    const float u = v1[j * (P->nx + 1u) + i];
-    return sample_v1(P, v1, (float2)(p.x - s * u, p.y - s * sample_v2(P, v2, p)));
+static float advect_v1(PP P, __global const float* v1, Stencil q, uint i, uint j, float s, Dims d) {
+    const float fx = wall_frac(i, P->nx);
+    const float vv = lerp1(lerp1(q.b_0l, q.b_0r, fx), lerp1(q.b_1l, q.b_1r, fx), 0.5f);
+    return sample_v1(P, v1, (float2)((float)(int)i - s * q.a_r0, (float)(int)j + 0.5f - s * vv), d);
 }
 
 // Advected y velocity of y-face (i, j), as advect_v1.
-static float advect_v2(PP P, __global const float* v1, __global const float* v2, uint i, uint j, float s) {
-    const float2 p = (float2)((float)i + 0.5f, (float)j);
-    const float u = v2[j * P->nx + i];
-    return sample_v2(P, v2, (float2)(p.x - s * sample_v1(P, v1, p), p.y - s * u));
+static float advect_v2(PP P, __global const float* v2, Stencil q, uint i, uint j, float s, Dims d) {
+    const float fy = wall_frac(j, P->ny);
+    const float uu = lerp1(lerp1(q.a_l0, q.a_l1, 0.5f), lerp1(q.a_r0, q.a_r1, 0.5f), fy);
+    return sample_v2(P, v2, (float2)((float)(int)i + 0.5f - s * uu, (float)(int)j - s * q.b_0r), d);
 }
 
 // init: still water up to P->level, eta = max(level - g, 0), v = 0.
@@ -106,14 +143,14 @@ __kernel void init(PP P, F g, F eta, F v1, F v2) {
 __kernel void advect_course(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
     const uint i = get_global_id(0), j = get_global_id(1);
     const float s = step_dt(P, stats) / P->dx;
-    if (i <= P->nx && j < P->ny) v1b[j * (P->nx + 1u) + i] = advect_v1(P, v1, v2, i, j, s);
-    if (i < P->nx && j <= P->ny) v2b[j * P->nx + i] = advect_v2(P, v1, v2, i, j, s);
+    const Stencil q = stencil(P, v1, v2, i, j);
+    const Dims d = dims(P);
+    if (i <= P->nx && j < P->ny) v1b[j * (P->nx + 1u) + i] = advect_v1(P, v1, q, i, j, s, d);
+    if (i < P->nx && j <= P->ny) v2b[j * P->nx + i] = advect_v2(P, v2, q, i, j, s, d);
     if (i < P->nx && j < P->ny) {
-        const uint f = j * (P->nx + 1u) + i;
-        const float u = lerp1(v1[f], v1[f + 1u], 0.5f);
-        const uint c = j * P->nx + i;
-        const float v = lerp1(v2[c], v2[c + P->nx], 0.5f);
-        eta2[c] = sample_eta(P, eta, (float2)((float)i + 0.5f - s * u, (float)j + 0.5f - s * v));
+        const float u = lerp1(q.a_r0, q.a_r1, 0.5f); // v1(i, j), v1(i+1, j)
+        const float v = lerp1(q.b_0r, q.b_1r, 0.5f); // v2(i, j), v2(i, j+1)
+        eta2[j * P->nx + i] = sample_eta(P, eta, (float2)((float)(int)i + 0.5f - s * u, (float)(int)j + 0.5f - s * v), d);
     }
 }
 
@@ -121,8 +158,10 @@ __kernel void advect_course(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __glo
 __kernel void advect_conservative(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
     const uint i = get_global_id(0), j = get_global_id(1);
     const float s = step_dt(P, stats) / P->dx;
-    if (i <= P->nx && j < P->ny) v1b[j * (P->nx + 1u) + i] = advect_v1(P, v1, v2, i, j, s);
-    if (i < P->nx && j <= P->ny) v2b[j * P->nx + i] = advect_v2(P, v1, v2, i, j, s);
+    const Stencil q = stencil(P, v1, v2, i, j);
+    const Dims d = dims(P);
+    if (i <= P->nx && j < P->ny) v1b[j * (P->nx + 1u) + i] = advect_v1(P, v1, q, i, j, s, d);
+    if (i < P->nx && j <= P->ny) v2b[j * P->nx + i] = advect_v2(P, v2, q, i, j, s, d);
     if (i < P->nx && j < P->ny) {
         const uint c = j * P->nx + i;
         eta2[c] = eta[c];
@@ -154,17 +193,6 @@ static float flux_y(PP P, __global const float* eta2, __global const float* v1b,
     return u * eta2[up * P->nx + i] * outflow_limit(P, v1b, v2b, i, up, s);
 }
 
-// height_course - slide "eta <- eta - eta div(v) dt".
-__kernel void height_course(PP P, F eta, F eta2, F v1b, F v2b, __global const float* stats) {
-    const uint i = get_global_id(0), j = get_global_id(1);
-    if (i >= P->nx || j >= P->ny) return;
-    const float dt = step_dt(P, stats);
-    const uint c = j * P->nx + i;
-    const uint w = P->nx + 1u;
-    const float div = ((v1b[j * w + i + 1u] - v1b[j * w + i]) + (v2b[(j + 1u) * P->nx + i] - v2b[j * P->nx + i])) / P->dx;
-    eta[c] = eta2[c] - eta2[c] * div * dt;
-}
-
 // height_conservative - upwinded fluxes, eta >= 0.
 __kernel void height_conservative(PP P, F eta, F eta2, F v1b, F v2b, __global const float* stats) {
     const uint i = get_global_id(0), j = get_global_id(1);
@@ -176,48 +204,64 @@ __kernel void height_conservative(PP P, F eta, F eta2, F v1b, F v2b, __global co
     eta[c] = fmax(eta2[c] - s * net, 0.0f);
 }
 
-// Face velocity between cells l and r: slide "v <- v - dt a (h_r - h_l)/dx", damping.
-static float face_velocity(PP P, __global const float* g, __global const float* eta, float vb, uint l, uint r, float dt) {
-    const float hl = eta[l] + g[l];
-    const float hr = eta[r] + g[r];
-    const float v = vb - dt * P->a * (hr - hl) / P->dx;
-    return v * fmax(0.0f, 1.0f - P->damping * dt);
+// New velocity on a face from the surfaces behind (hl) and ahead (hr), depths el, er of those
+// cells: slide "v <- v - dt a (h_r - h_l)/dx", damping factor keep; with wet_dry a dry higher
+// cell exerts no force and nothing flows (v = 0).
+static float face_velocity(PP P, float vb, float hl, float hr, float el, float er, float dt, float keep, bool wet_dry) {
+    const float v = (vb - dt * P->a * (hr - hl) / P->dx) * keep;
+    const float upper = hl > hr ? el : er;
+    return (wet_dry && upper <= DRY) ? 0.0f : v;
 }
 
-// face_velocity with the wet/dry rules: a dry higher cell exerts no force, nothing flows.
-static float face_velocity_wet_dry(PP P, __global const float* g, __global const float* eta, float vb, uint l, uint r, float dt) {
-    const uint upper = eta[l] + g[l] > eta[r] + g[r] ? l : r;
-    if (eta[upper] <= DRY) return 0.0f;
-    return face_velocity(P, g, eta, vb, l, r, dt);
-}
-
-// velocity_course - slide "v1 += -dt a dh/dx, v2 += -dt a dh/dy" on the interior faces;
-// slide "boundary": reflecting walls, v.n = 0.
-__kernel void velocity_course(PP P, F g, F eta, F v1, F v2, F v1b, F v2b, __global const float* stats) {
-    const uint i = get_global_id(0), j = get_global_id(1);
-    const float dt = step_dt(P, stats);
+// The faces of work item (i, j): x-face (i, j) and y-face (i, j) between cell (i, j) ahead
+// (surface h, depth e) and the cell behind, (i-1, j) (hx, ex) or (i, j-1) (hy, ey); 0 on the
+// walls (slide "boundary": reflecting walls, v.n = 0). Cells clamped into the grid as cells()
+// of the WGSL: ir = min(i, nx-1), jr = min(j, ny-1), ix = max(ir,1)-1, jy = max(jr,1)-1.
+static void store_faces(PP P, F v1, F v2, F v1b, F v2b, uint i, uint j, float h, float hx, float hy, float e, float ex, float ey, float dt, bool wet_dry) {
+    const float keep = fmax(0.0f, 1.0f - P->damping * dt);
     if (i <= P->nx && j < P->ny) {
         const uint f = j * (P->nx + 1u) + i;
-        v1[f] = (i > 0u && i < P->nx) ? face_velocity(P, g, eta, v1b[f], j * P->nx + i - 1u, j * P->nx + i, dt) : 0.0f;
+        v1[f] = (i > 0u && i < P->nx) ? face_velocity(P, v1b[f], hx, h, ex, e, dt, keep, wet_dry) : 0.0f;
     }
     if (i < P->nx && j <= P->ny) {
         const uint f = j * P->nx + i;
-        v2[f] = (j > 0u && j < P->ny) ? face_velocity(P, g, eta, v2b[f], (j - 1u) * P->nx + i, j * P->nx + i, dt) : 0.0f;
+        v2[f] = (j > 0u && j < P->ny) ? face_velocity(P, v2b[f], hy, h, ey, e, dt, keep, wet_dry) : 0.0f;
     }
 }
 
-// velocity_conservative - velocity_course with the wet/dry rules.
+// eta of cell c = (i, j) after the course height update - slide "eta <- eta - eta div(v) dt".
+static float height_course(PP P, F eta2, F v1b, F v2b, uint c, uint i, uint j, float dt) {
+    const uint w = P->nx + 1u;
+    const float div = ((v1b[j * w + i + 1u] - v1b[j * w + i]) + (v2b[(j + 1u) * P->nx + i] - v2b[j * P->nx + i])) / P->dx;
+    const float e = eta2[c];
+    return e - e * div * dt;
+}
+
+// height_velocity_course - the course height and velocity updates fused in one pass: the new
+// eta of the work item's cell (written) and of the two cells behind it, then slide
+// "v1 += -dt a dh/dx, v2 += -dt a dh/dy" on its faces and the reflecting walls.
+__kernel void height_velocity_course(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
+    const uint i = get_global_id(0), j = get_global_id(1);
+    const float dt = step_dt(P, stats);
+    const uint ir = min(i, P->nx - 1u), jr = min(j, P->ny - 1u);
+    const uint ix = max(ir, 1u) - 1u, jy = max(jr, 1u) - 1u;
+    const uint c = jr * P->nx + ir, cx = jr * P->nx + ix, cy = jy * P->nx + ir;
+    const float e = height_course(P, eta2, v1b, v2b, c, ir, jr, dt);
+    const float ex = height_course(P, eta2, v1b, v2b, cx, ix, jr, dt);
+    const float ey = height_course(P, eta2, v1b, v2b, cy, ir, jy, dt);
+    if (i < P->nx && j < P->ny) eta[c] = e;
+    store_faces(P, v1, v2, v1b, v2b, i, j, e + g[c], ex + g[cx], ey + g[cy], e, ex, ey, dt, false);
+}
+
+// velocity_conservative - slide "v1 += -dt a dh/dx, v2 += -dt a dh/dy" on the interior faces
+// with the wet/dry rules, and the reflecting walls.
 __kernel void velocity_conservative(PP P, F g, F eta, F v1, F v2, F v1b, F v2b, __global const float* stats) {
     const uint i = get_global_id(0), j = get_global_id(1);
-    const float dt = step_dt(P, stats);
-    if (i <= P->nx && j < P->ny) {
-        const uint f = j * (P->nx + 1u) + i;
-        v1[f] = (i > 0u && i < P->nx) ? face_velocity_wet_dry(P, g, eta, v1b[f], j * P->nx + i - 1u, j * P->nx + i, dt) : 0.0f;
-    }
-    if (i < P->nx && j <= P->ny) {
-        const uint f = j * P->nx + i;
-        v2[f] = (j > 0u && j < P->ny) ? face_velocity_wet_dry(P, g, eta, v2b[f], (j - 1u) * P->nx + i, j * P->nx + i, dt) : 0.0f;
-    }
+    const uint ir = min(i, P->nx - 1u), jr = min(j, P->ny - 1u);
+    const uint ix = max(ir, 1u) - 1u, jy = max(jr, 1u) - 1u;
+    const uint c = jr * P->nx + ir, cx = jr * P->nx + ix, cy = jy * P->nx + ir;
+    const float e = eta[c], ex = eta[cx], ey = eta[cy];
+    store_faces(P, v1, v2, v1b, v2b, i, j, e + g[c], ex + g[cx], ey + g[cy], e, ex, ey, step_dt(P, stats), true);
 }
 
 // brush: adds amount * max(0, 1 - d^2/r^2) to eta (mode 0, eta >= 0) or g (mode 1).

@@ -1,8 +1,8 @@
 // Shallow water, course scheme, drop in a pool, fixed dt: steps/s and Mcell-steps/s of WGSL in
 // Chromium, native wgpu, OpenCL on PoCL and vectorised numpy, side by side at 128²..1024², each
 // also as a fraction of a copy kernel's bandwidth on its own device (bytes/cell/step counted from
-// the kernels: 64 B for either scheme — advect 24, height 16, velocity with the walls 24 — see
-// core-rs water::runner::bytes_per_cell_step).
+// the kernels: 52 B for the course scheme — advect 24, fused height + velocity with the walls
+// 28 — see core-rs water::runner::bytes_per_cell_step).
 // Targets (issue 3): WGSL in the browser faster than numpy from 256² up; ≥ 50 % of copy
 // bandwidth at 1024² on a GPU (not measured here: no GPU was lent; SwiftShader and lavapipe are CPUs).
 import { spawnSync } from 'node:child_process';

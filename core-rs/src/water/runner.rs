@@ -67,24 +67,23 @@ impl Params {
 }
 
 /// Entry points of water.wgsl, in the order of [`WaterGpu`]'s kernels.
-const WATER_ENTRIES: [&str; 8] = [
+const WATER_ENTRIES: [&str; 7] = [
     "init",
     "advect_course",
-    "height_course",
-    "velocity_course",
+    "height_velocity_course",
     "advect_conservative",
     "height_conservative",
     "velocity_conservative",
     "brush",
 ];
-/// Index in [`WATER_ENTRIES`] of `init`, of the first pass of each scheme's step (its three
-/// passes follow), and of `brush`.
+/// Index in [`WATER_ENTRIES`] of `init`, of the passes of each scheme's step (course: advect,
+/// height + velocity fused; conservative: advect, height, velocity), and of `brush`.
 const INIT: usize = 0;
-const STEP: [usize; 2] = [1, 4];
-const BRUSH: usize = 7;
+const STEP: [&[usize]; 2] = [&[1, 2], &[3, 4, 5]];
+const BRUSH: usize = 6;
 /// Workgroup of the grid kernels (`WG_X`, `WG_Y` in water.wgsl).
-const WG_X: u32 = 8;
-const WG_Y: u32 = 8;
+const WG_X: u32 = 16;
+const WG_Y: u32 = 16;
 /// stats.wgsl: workgroup of stats_partial (`WG1`) and its most threads (`MAXT`), each writing
 /// one record of 5 values to `partial`; stats_final is one workgroup.
 const STATS_WG1: u32 = 64;
@@ -242,18 +241,21 @@ impl<'c> WaterGpu<'c> {
 
     /// Bytes read and written per cell per step by the step's passes, counted from the kernels
     /// (4 bytes per f32 access, each face or cell counted once per kernel that touches it;
-    /// neighbour reads assumed to hit the cache), the same for both schemes. Advect: reads
-    /// v1, v2, η (course: to advect it; conservative: to copy it), writes v1b, v2b, η2: 24 B.
-    /// Height: reads η2, v1b, v2b, writes η: 16 B. Velocity (with the walls): reads η, g, v1b,
-    /// v2b, writes v1, v2: 24 B. Auto dt adds the reductions: reads η, v1, v2: 12 B.
-    pub fn bytes_per_cell_step(_scheme: u32, auto_dt: bool) -> f64 {
-        24.0 + 16.0 + 24.0 + if auto_dt { 12.0 } else { 0.0 }
+    /// neighbour reads assumed to hit the cache). Advect: reads v1, v2, η (course: to advect
+    /// it; conservative: to copy it), writes v1b, v2b, η2: 24 B. Course, height and velocity
+    /// fused: reads η2, v1b, v2b, g, writes η, v1, v2: 28 B. Conservative, height: reads η2,
+    /// v1b, v2b, writes η: 16 B; velocity (with the walls): reads η, g, v1b, v2b, writes v1, v2:
+    /// 24 B. Auto dt adds the reductions: reads η, v1, v2: 12 B.
+    pub fn bytes_per_cell_step(scheme: u32, auto_dt: bool) -> f64 {
+        24.0 + if scheme == 0 { 28.0 } else { 16.0 + 24.0 } + if auto_dt { 12.0 } else { 0.0 }
     }
 
-    /// The three passes of a step of the current scheme.
-    fn step_passes(&self) -> [Bound<'_>; 3] {
-        let k = STEP[(self.params.scheme as usize).min(1)];
-        [self.grid(k), self.grid(k + 1), self.grid(k + 2)]
+    /// The passes of a step of the current scheme.
+    fn step_passes(&self) -> Vec<Bound<'_>> {
+        STEP[(self.params.scheme as usize).min(1)]
+            .iter()
+            .map(|&k| self.grid(k))
+            .collect()
     }
 
     /// Advances n steps; returns the GPU wall time (s).
@@ -261,9 +263,8 @@ impl<'c> WaterGpu<'c> {
         let mut seconds = 0.0;
         if self.params.auto_dt != 0 {
             for _ in 0..n {
-                let [a, b] = self.stats_passes();
-                let [c, d, e] = self.step_passes();
-                let passes = [a, b, c, d, e];
+                let mut passes: Vec<Bound<'_>> = self.stats_passes().into_iter().collect();
+                passes.extend(self.step_passes());
                 seconds += self.ctx.dispatch_bound(&passes, 1)?;
                 let st: Vec<f32> = self.ctx.read(&self.stats)?;
                 self.time += st[stat::DT] as f64;

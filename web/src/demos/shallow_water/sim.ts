@@ -65,22 +65,21 @@ export function maxGrid(limits: GPUSupportedLimits): { n: number; why: string } 
 const WATER_ENTRIES = [
   'init',
   'advect_course',
-  'height_course',
-  'velocity_course',
+  'height_velocity_course',
   'advect_conservative',
   'height_conservative',
   'velocity_conservative',
   'brush',
 ] as const;
 type WaterEntry = (typeof WATER_ENTRIES)[number];
-/** The three passes of a step of each scheme (water.wgsl), indexed by SimParams.scheme. */
+/** The passes of a step of each scheme (water.wgsl), indexed by SimParams.scheme. */
 const STEP_PASSES: readonly (readonly WaterEntry[])[] = [
-  ['advect_course', 'height_course', 'velocity_course'],
+  ['advect_course', 'height_velocity_course'],
   ['advect_conservative', 'height_conservative', 'velocity_conservative'],
 ];
 /** Workgroup of the grid kernels (WG_X × WG_Y in water.wgsl). */
-export const WG_X = 8;
-export const WG_Y = 8;
+export const WG_X = 16;
+export const WG_Y = 16;
 export class WaterSim {
   readonly nx: number;
   readonly ny: number;
@@ -159,8 +158,8 @@ export class WaterSim {
   }
 
   /** Bytes moved per cell per step, counted from the kernels (see core-rs water::runner). */
-  static bytesPerCellStep(_scheme: number, autoDt: boolean): number {
-    return 24 + 16 + 24 + (autoDt ? 12 : 0);
+  static bytesPerCellStep(scheme: number, autoDt: boolean): number {
+    return 24 + (scheme === 0 ? 28 : 16 + 24) + (autoDt ? 12 : 0);
   }
 
   setParams(p: Partial<SimParams>): void {

@@ -8,7 +8,7 @@
 //   h = η + g            the water surface (m)
 // eta2, v1b, v2b hold the advected fields between the passes of a step.
 //
-// One step is three passes (the host dispatches them in this order), one entry point per
+// One step is three passes (the host dispatches them in this order; two for "course", see below), one entry point per
 // scheme so that no kernel carries the other scheme's code (SwiftShader, a CPU, runs both sides
 // of a branch whenever it cannot prove the branch uniform):
 //   [stats_partial, stats_final]  auto dt only: dt = C·dx/(|v|max + √(a·hmax))  (stats.wgsl)
@@ -16,6 +16,8 @@
 //   height_*    η update from the advected fields                         → eta
 //   velocity_*  v update from the pressure gradient −a ∇h, and the reflecting walls
 //               (v1 = 0 on x = 0, L_x; v2 = 0 on y = 0, L_y)               → v1, v2
+// The course scheme fuses the last two into height_velocity_course (two passes per step); the
+// conservative one keeps three (its fluxes would cost three times over in a fused pass).
 // Scheme 0 "course" is the slides' pseudo-code (with its typos fixed); scheme 1
 // "conservative" updates η from upwinded face fluxes (volume conserved, η ≥ 0) and applies
 // the wet/dry rules on the faces.
@@ -57,10 +59,10 @@ struct Params {
 const S_DT: u32 = 4u;
 /// A cell with η at most this (m) is dry (conservative scheme).
 const DRY: f32 = 1e-4;
-// The grid kernels run in workgroups of 8 × 8 invocations (chosen by measurement on SwiftShader,
-// see docs/benchmarks.md "Shallow water"; written as literals: wgpu 30 does not find the entry
-// points of a module whose @workgroup_size names constants). The hosts (sim.ts WG_X/WG_Y,
-// runner.rs, water.py WG2) dispatch ⌈(nx+1)/8⌉ × ⌈(ny+1)/8⌉ workgroups.
+// The grid kernels run in workgroups of 16 × 16 invocations (chosen by measurement on
+// SwiftShader, see docs/benchmarks.md "Shallow water"; written as literals: wgpu 30 does not find
+// the entry points of a module whose @workgroup_size names constants). The hosts (sim.ts
+// WG_X/WG_Y, runner.rs, water.py WG2) dispatch ⌈(nx+1)/16⌉ × ⌈(ny+1)/16⌉ workgroups.
 
 /// The time step of this step (s).
 fn step_dt() -> f32 {
@@ -75,46 +77,63 @@ fn lerp1(a: f32, b: f32, f: f32) -> f32 {
     return (1.0 - f) * a + f * b;
 }
 
-/// Lower sample index and fraction of a coordinate u on samples 0..m−1 (clamped to the grid).
-fn cell_of(u: f32, m: u32) -> vec2<f32> {
-    let uc = clamp(u, 0.0, f32(m - 1u));
-    let i0 = min(floor(uc), f32(m - 2u));
+/// The grid sizes as floats for cell_of: nx0 = nx, nx1 = nx − 1, nx2 = nx − 2, ny likewise
+/// (converted once per invocation: SwiftShader evaluates every u32 → f32 conversion per lane).
+struct Dims { nx0: f32, nx1: f32, nx2: f32, ny0: f32, ny1: f32, ny2: f32 }
+
+fn dims() -> Dims {
+    let nx = f32(i32(P.nx));
+    let ny = f32(i32(P.ny));
+    return Dims(nx, nx - 1.0, nx - 2.0, ny, ny - 1.0, ny - 2.0);
+}
+
+/// Lower sample index and fraction of a coordinate u on samples 0..m−1 (clamped to the grid),
+/// with hi = m − 1 and lo = m − 2.
+fn cell_of(u: f32, hi: f32, lo: f32) -> vec2<f32> {
+    let uc = clamp(u, 0.0, hi);
+    let i0 = min(floor(uc), lo);
     return vec2<f32>(i0, uc - i0);
 }
 
+/// Index k = row · w + column of the lower corner of a bilinear sample (i32 conversions: the
+/// values are small and ≥ 0, and signed conversions are single instructions on a CPU).
+fn corner(cx: vec2<f32>, cy: vec2<f32>, w: u32) -> u32 {
+    return u32(i32(cy.x) * i32(w) + i32(cx.x));
+}
+
 /// η at grid position p (in cells, origin at the grid corner), bilinear, clamped.
-fn sample_eta(p: vec2<f32>) -> f32 {
-    let cx = cell_of(p.x - 0.5, P.nx);
-    let cy = cell_of(p.y - 0.5, P.ny);
-    let k = u32(cy.x) * P.nx + u32(cx.x);
+fn sample_eta(p: vec2<f32>, d: Dims) -> f32 {
+    let cx = cell_of(p.x - 0.5, d.nx1, d.nx2);
+    let cy = cell_of(p.y - 0.5, d.ny1, d.ny2);
+    let k = corner(cx, cy, P.nx);
     let bottom = lerp1(eta[k], eta[k + 1u], cx.y);
     let top = lerp1(eta[k + P.nx], eta[k + P.nx + 1u], cx.y);
     return lerp1(bottom, top, cy.y);
 }
 
 /// v1 at grid position p, bilinear on the x-faces, clamped.
-fn sample_v1(p: vec2<f32>) -> f32 {
+fn sample_v1(p: vec2<f32>, d: Dims) -> f32 {
     let w = P.nx + 1u;
-    let cx = cell_of(p.x, w);
-    let cy = cell_of(p.y - 0.5, P.ny);
-    let k = u32(cy.x) * w + u32(cx.x);
+    let cx = cell_of(p.x, d.nx0, d.nx1);
+    let cy = cell_of(p.y - 0.5, d.ny1, d.ny2);
+    let k = corner(cx, cy, w);
     let bottom = lerp1(v1[k], v1[k + 1u], cx.y);
     let top = lerp1(v1[k + w], v1[k + w + 1u], cx.y);
     return lerp1(bottom, top, cy.y);
 }
 
 /// v2 at grid position p, bilinear on the y-faces, clamped.
-fn sample_v2(p: vec2<f32>) -> f32 {
-    let cx = cell_of(p.x - 0.5, P.nx);
-    let cy = cell_of(p.y, P.ny + 1u);
-    let k = u32(cy.x) * P.nx + u32(cx.x);
+fn sample_v2(p: vec2<f32>, d: Dims) -> f32 {
+    let cx = cell_of(p.x - 0.5, d.nx1, d.nx2);
+    let cy = cell_of(p.y, d.ny0, d.ny1);
+    let k = corner(cx, cy, P.nx);
     let bottom = lerp1(v2[k], v2[k + 1u], cx.y);
     let top = lerp1(v2[k + P.nx], v2[k + P.nx + 1u], cx.y);
     return lerp1(bottom, top, cy.y);
 }
 
 /// init: still water up to the surface P.level, η = max(level − g, 0), v = 0.
-@compute @workgroup_size(8, 8)
+@compute @workgroup_size(16, 16)
 fn init(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
     let j = id.y;
@@ -130,57 +149,93 @@ fn init(@builtin(global_invocation_id) id: vec3<u32>) {
     }
 }
 
-/// Advected x velocity of x-face (i, j) — slide "advect(v1)": v1 at the point p − s·v(p), p the
-/// face centre, s = Δt/dx. At p itself v1 is the face's own value and v2 the bilinear mean of
-/// its four neighbours (what sample_v1 and sample_v2 return there, without the interpolation
-/// that has weights 0 and 1).
-fn advect_v1(i: u32, j: u32, s: f32) -> f32 {
-    let p = vec2<f32>(f32(i), f32(j) + 0.5);
-    let u = v1[j * (P.nx + 1u) + i];
-    return sample_v1(vec2<f32>(p.x - s * u, p.y - s * sample_v2(p)));
+/// The 8 face velocities around thread (i, j) that the advection pass reads at the face and
+/// cell centres, each loaded once, every index clamped into its array (threads on the walls or
+/// past the grid read values that they do not use, or that get weight 0):
+///   v1 at columns i and i1 = min(i + 1, nx) on rows jl = max(j, 1) − 1 and jr = min(j, ny − 1),
+///   v2 at columns il = max(i, 1) − 1 and ir = min(i, nx − 1) on rows j and j1 = min(j + 1, ny).
+/// Inside the grid these are the four neighbours of sample_v2 at an x-face centre (i, j + ½)
+/// and of sample_v1 at a y-face centre (i + ½, j). On a wall cell_of gives one of a pair weight 0;
+/// the pair then holds the other sample twice, which gives the same value.
+struct Stencil {
+    a_l0: f32, a_l1: f32, a_r0: f32, a_r1: f32, // v1(i, jl), v1(i1, jl), v1(i, jr), v1(i1, jr)
+    b_0l: f32, b_0r: f32, b_1l: f32, b_1r: f32, // v2(il, j), v2(ir, j), v2(il, j1), v2(ir, j1)
 }
 
-/// Advected y velocity of y-face (i, j) — slide "advect(v2)", as advect_v1.
-fn advect_v2(i: u32, j: u32, s: f32) -> f32 {
-    let p = vec2<f32>(f32(i) + 0.5, f32(j));
-    let u = v2[j * P.nx + i];
-    return sample_v2(vec2<f32>(p.x - s * sample_v1(p), p.y - s * u));
+fn stencil(i: u32, j: u32) -> Stencil {
+    let nx = P.nx;
+    let ny = P.ny;
+    let w = nx + 1u;
+    let ic = min(i, nx);
+    let jc = min(j, ny);
+    let i1 = min(ic + 1u, nx);
+    let jl = max(jc, 1u) - 1u;
+    let jr = min(jc, ny - 1u);
+    let il = max(ic, 1u) - 1u;
+    let ir = min(ic, nx - 1u);
+    let j1 = min(jc + 1u, ny);
+    return Stencil(v1[jl * w + ic], v1[jl * w + i1], v1[jr * w + ic], v1[jr * w + i1],
+                   v2[jc * nx + il], v2[jc * nx + ir], v2[j1 * nx + il], v2[j1 * nx + ir]);
+}
+
+/// Fraction that cell_of gives at the centre of face k of m cells (coordinate k − ½ on m
+/// samples): 0 at k = 0, 1 at k = m, ½ in between.
+fn wall_frac(k: u32, m: u32) -> f32 {
+    return select(select(0.5, 1.0, k >= m), 0.0, k == 0u);
+}
+
+/// Advected x velocity of x-face (i, j), i ≤ nx, j < ny — slide "advect(v1)": v1 at the point
+/// p − s·v(p), p the face centre, s = Δt/dx. At p itself v1 is the face's own value (q.a_r0) and
+/// v2 the bilinear mean of its four neighbours (what sample_v2 returns at p).
+fn advect_v1(q: Stencil, i: u32, j: u32, s: f32, d: Dims) -> f32 {
+    let fx = wall_frac(i, P.nx);
+    let vv = lerp1(lerp1(q.b_0l, q.b_0r, fx), lerp1(q.b_1l, q.b_1r, fx), 0.5);
+    return sample_v1(vec2<f32>(f32(i32(i)) - s * q.a_r0, f32(i32(j)) + 0.5 - s * vv), d);
+}
+
+/// Advected y velocity of y-face (i, j), i < nx, j ≤ ny — slide "advect(v2)", as advect_v1.
+fn advect_v2(q: Stencil, i: u32, j: u32, s: f32, d: Dims) -> f32 {
+    let fy = wall_frac(j, P.ny);
+    let uu = lerp1(lerp1(q.a_l0, q.a_l1, 0.5), lerp1(q.a_r0, q.a_r1, 0.5), fy);
+    return sample_v2(vec2<f32>(f32(i32(i)) + 0.5 - s * uu, f32(i32(j)) - s * q.b_0r), d);
 }
 
 /// advect_course — slide "advect(η), advect(v1), advect(v2)": q_b(x) = q(x − Δt·v(x)),
 /// bilinear, all three fields in one pass. At a cell centre v1 and v2 are the means of the two
 /// faces on either side.
-@compute @workgroup_size(8, 8)
+@compute @workgroup_size(16, 16)
 fn advect_course(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
     let j = id.y;
     let s = step_dt() / P.dx;
+    let q = stencil(i, j);
+    let d = dims();
     if (i <= P.nx && j < P.ny) {
-        v1b[j * (P.nx + 1u) + i] = advect_v1(i, j, s);
+        v1b[j * (P.nx + 1u) + i] = advect_v1(q, i, j, s, d);
     }
     if (i < P.nx && j <= P.ny) {
-        v2b[j * P.nx + i] = advect_v2(i, j, s);
+        v2b[j * P.nx + i] = advect_v2(q, i, j, s, d);
     }
     if (i < P.nx && j < P.ny) {
-        let f = j * (P.nx + 1u) + i;
-        let u = lerp1(v1[f], v1[f + 1u], 0.5);
-        let c = j * P.nx + i;
-        let v = lerp1(v2[c], v2[c + P.nx], 0.5);
-        eta2[c] = sample_eta(vec2<f32>(f32(i) + 0.5 - s * u, f32(j) + 0.5 - s * v));
+        let u = lerp1(q.a_r0, q.a_r1, 0.5); // v1(i, j), v1(i + 1, j)
+        let v = lerp1(q.b_0r, q.b_1r, 0.5); // v2(i, j), v2(i, j + 1)
+        eta2[j * P.nx + i] = sample_eta(vec2<f32>(f32(i32(i)) + 0.5 - s * u, f32(i32(j)) + 0.5 - s * v), d);
     }
 }
 
 /// advect_conservative — advects v only and copies η (its fluxes move the water).
-@compute @workgroup_size(8, 8)
+@compute @workgroup_size(16, 16)
 fn advect_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
     let j = id.y;
     let s = step_dt() / P.dx;
+    let q = stencil(i, j);
+    let d = dims();
     if (i <= P.nx && j < P.ny) {
-        v1b[j * (P.nx + 1u) + i] = advect_v1(i, j, s);
+        v1b[j * (P.nx + 1u) + i] = advect_v1(q, i, j, s, d);
     }
     if (i < P.nx && j <= P.ny) {
-        v2b[j * P.nx + i] = advect_v2(i, j, s);
+        v2b[j * P.nx + i] = advect_v2(q, i, j, s, d);
     }
     if (i < P.nx && j < P.ny) {
         let c = j * P.nx + i;
@@ -227,25 +282,9 @@ fn flux_y(i: u32, j: u32, s: f32) -> f32 {
     return u * eta2[up * P.nx + i] * outflow_limit(i, up, s);
 }
 
-/// height_course — slide "η ← η − η·div(v)·Δt" (the slide's typo fixed), with
-/// div(v) = (v1[i+1] − v1[i] + v2[j+1] − v2[j]) / dx.
-@compute @workgroup_size(8, 8)
-fn height_course(@builtin(global_invocation_id) id: vec3<u32>) {
-    let i = id.x;
-    let j = id.y;
-    if (i >= P.nx || j >= P.ny) {
-        return;
-    }
-    let dt = step_dt();
-    let c = j * P.nx + i;
-    let w = P.nx + 1u;
-    let div = ((v1b[j * w + i + 1u] - v1b[j * w + i]) + (v2b[(j + 1u) * P.nx + i] - v2b[j * P.nx + i])) / P.dx;
-    eta[c] = eta2[c] - eta2[c] * div * dt;
-}
-
 /// height_conservative — η ← max(η − Δt/dx·(F1[i+1] − F1[i] + F2[j+1] − F2[j]), 0) with
 /// upwinded fluxes.
-@compute @workgroup_size(8, 8)
+@compute @workgroup_size(16, 16)
 fn height_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
     let j = id.y;
@@ -258,81 +297,88 @@ fn height_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
     eta[c] = max(eta2[c] - s * net, 0.0);
 }
 
-/// New velocity on a face between cells l (behind) and r (ahead): slide
-/// "v ← v − Δt·a·(h_r − h_l)/dx", then damping.
-fn face_velocity(vb: f32, l: u32, r: u32, dt: f32) -> f32 {
-    let hl = eta[l] + g[l];
-    let hr = eta[r] + g[r];
-    let v = vb - dt * P.a * (hr - hl) / P.dx;
-    return v * max(0.0, 1.0 - P.damping * dt);
+/// New velocity on a face from the surfaces h = η + g behind it (hl) and ahead of it (hr), with
+/// the depths el, er of those two cells: slide "v ← v − Δt·a·(h_r − h_l)/dx", then the damping
+/// factor keep = max(0, 1 − damping·Δt). With wet_dry (conservative scheme), when the cell
+/// with the higher surface is dry it exerts no pressure force and nothing flows (v = 0); this
+/// also makes v = 0 between two dry cells.
+fn face_velocity(vb: f32, hl: f32, hr: f32, el: f32, er: f32, dt: f32, keep: f32, wet_dry: bool) -> f32 {
+    let v = (vb - dt * P.a * (hr - hl) / P.dx) * keep;
+    let upper = select(er, el, hl > hr);
+    return select(v, 0.0, wet_dry && upper <= DRY);
 }
 
-/// face_velocity with the wet/dry rules of the conservative scheme: when the cell with the
-/// higher surface is dry, it exerts no pressure force and nothing flows (v = 0); this also
-/// makes v = 0 between two dry cells.
-fn face_velocity_wet_dry(vb: f32, l: u32, r: u32, dt: f32) -> f32 {
-    var upper = r;
-    if (eta[l] + g[l] > eta[r] + g[r]) {
-        upper = l;
-    }
-    if (eta[upper] <= DRY) {
-        return 0.0;
-    }
-    return face_velocity(vb, l, r, dt);
+/// Cell (i, j) of the velocity pass and the cells behind it in x and y, (i − 1, j) and
+/// (i, j − 1), all clamped into the grid (a face on a wall does not use them).
+struct Cells { i: u32, j: u32, ix: u32, jy: u32, c: u32, cx: u32, cy: u32 }
+
+fn cells(i: u32, j: u32) -> Cells {
+    let ir = min(i, P.nx - 1u);
+    let jr = min(j, P.ny - 1u);
+    let ix = max(ir, 1u) - 1u;
+    let jy = max(jr, 1u) - 1u;
+    return Cells(ir, jr, ix, jy, jr * P.nx + ir, jr * P.nx + ix, jy * P.nx + ir);
 }
 
-/// velocity_course — slide "v1 += −Δt·a·∂h/∂x, v2 += −Δt·a·∂h/∂y" on the interior faces, from
-/// the new η; slide "boundary": reflecting walls, v·n = 0 on the faces of the box's sides.
-@compute @workgroup_size(8, 8)
-fn velocity_course(@builtin(global_invocation_id) id: vec3<u32>) {
-    let i = id.x;
-    let j = id.y;
-    let dt = step_dt();
+/// The faces of thread (i, j): x-face (i, j) and y-face (i, j), both between cell (i, j) ahead
+/// (surface h, depth e) and the cell behind, (i − 1, j) (hx, ex) or (i, j − 1) (hy, ey); 0 on the
+/// walls (slide "boundary": reflecting walls, v·n = 0 on the faces of the box's sides).
+fn store_faces(i: u32, j: u32, h: f32, hx: f32, hy: f32, e: f32, ex: f32, ey: f32, dt: f32, wet_dry: bool) {
+    let keep = max(0.0, 1.0 - P.damping * dt);
     if (i <= P.nx && j < P.ny) {
         let f = j * (P.nx + 1u) + i;
-        var v = 0.0;
-        if (i > 0u && i < P.nx) {
-            v = face_velocity(v1b[f], j * P.nx + i - 1u, j * P.nx + i, dt);
-        }
-        v1[f] = v;
+        v1[f] = select(0.0, face_velocity(v1b[f], hx, h, ex, e, dt, keep, wet_dry), i > 0u && i < P.nx);
     }
     if (i < P.nx && j <= P.ny) {
         let f = j * P.nx + i;
-        var v = 0.0;
-        if (j > 0u && j < P.ny) {
-            v = face_velocity(v2b[f], (j - 1u) * P.nx + i, j * P.nx + i, dt);
-        }
-        v2[f] = v;
+        v2[f] = select(0.0, face_velocity(v2b[f], hy, h, ey, e, dt, keep, wet_dry), j > 0u && j < P.ny);
     }
 }
 
-/// velocity_conservative — velocity_course with the wet/dry rules.
-@compute @workgroup_size(8, 8)
+/// η of cell c = (i, j) after the course height update — slide "η ← η − η·div(v)·Δt" (the
+/// slide's typo fixed), with div(v) = (v1[i+1] − v1[i] + v2[j+1] − v2[j]) / dx.
+fn height_course(c: u32, i: u32, j: u32, dt: f32) -> f32 {
+    let w = P.nx + 1u;
+    let div = ((v1b[j * w + i + 1u] - v1b[j * w + i]) + (v2b[(j + 1u) * P.nx + i] - v2b[j * P.nx + i])) / P.dx;
+    let e = eta2[c];
+    return e - e * div * dt;
+}
+
+/// height_velocity_course — the course scheme's height update and velocity update fused in one
+/// pass (a pass costs about 1 ms of fixed overhead on SwiftShader): each thread computes the new η
+/// of its cell (and writes it) and of the two cells behind it (from the same eta2, v1b, v2b, so
+/// the same values), then slide "v1 += −Δt·a·∂h/∂x, v2 += −Δt·a·∂h/∂y" on its faces, from the
+/// new η, and the reflecting walls.
+@compute @workgroup_size(16, 16)
+fn height_velocity_course(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    let j = id.y;
+    let dt = step_dt();
+    let q = cells(i, j);
+    let e = height_course(q.c, q.i, q.j, dt);
+    let ex = height_course(q.cx, q.ix, q.j, dt);
+    let ey = height_course(q.cy, q.i, q.jy, dt);
+    if (i < P.nx && j < P.ny) {
+        eta[q.c] = e;
+    }
+    store_faces(i, j, e + g[q.c], ex + g[q.cx], ey + g[q.cy], e, ex, ey, dt, false);
+}
+
+/// velocity_conservative — slide "v1 += −Δt·a·∂h/∂x, v2 += −Δt·a·∂h/∂y" on the interior faces,
+/// from the new η, with the wet/dry rules, and the reflecting walls. Each of the three cells' η
+/// and g is loaded once.
+@compute @workgroup_size(16, 16)
 fn velocity_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
-    let i = id.x;
-    let j = id.y;
-    let dt = step_dt();
-    if (i <= P.nx && j < P.ny) {
-        let f = j * (P.nx + 1u) + i;
-        var v = 0.0;
-        if (i > 0u && i < P.nx) {
-            v = face_velocity_wet_dry(v1b[f], j * P.nx + i - 1u, j * P.nx + i, dt);
-        }
-        v1[f] = v;
-    }
-    if (i < P.nx && j <= P.ny) {
-        let f = j * P.nx + i;
-        var v = 0.0;
-        if (j > 0u && j < P.ny) {
-            v = face_velocity_wet_dry(v2b[f], (j - 1u) * P.nx + i, j * P.nx + i, dt);
-        }
-        v2[f] = v;
-    }
+    let q = cells(id.x, id.y);
+    let e = eta[q.c];
+    let ex = eta[q.cx];
+    let ey = eta[q.cy];
+    store_faces(id.x, id.y, e + g[q.c], ex + g[q.cx], ey + g[q.cy], e, ex, ey, step_dt(), true);
 }
 
 /// brush: adds P.brush_amount · max(0, 1 − d²/r²) to η (mode 0, keeping η ≥ 0) or to g
 /// (mode 1), d the distance (m) from the cell centre to the brush centre.
-@compute @workgroup_size(8, 8)
+@compute @workgroup_size(16, 16)
 fn brush(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
     let j = id.y;
