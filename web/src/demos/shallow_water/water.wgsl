@@ -8,9 +8,9 @@
 //   h = η + g            the water surface (m)
 // eta2, v1b, v2b hold the advected fields between the passes of a step.
 //
-// One step is three passes (the host dispatches them in this order; two for "course", see below), one entry point per
-// scheme so that no kernel carries the other scheme's code (SwiftShader, a CPU, runs both sides
-// of a branch whenever it cannot prove the branch uniform):
+// One step is three passes (the host dispatches them in this order; two for "course", see
+// below), one entry point per scheme so that no kernel carries the other scheme's code
+// (SwiftShader, a CPU, runs both sides of a branch whenever it cannot prove the branch uniform):
 //   [stats_partial, stats_final]  auto dt only: dt = C·dx/(|v|max + √(a·hmax))  (stats.wgsl)
 //   advect_*    semi-Lagrangian advection of v1, v2 (and η for "course")  → eta2, v1b, v2b
 //   height_*    η update from the advected fields                         → eta
@@ -24,7 +24,9 @@
 //
 // kernels-cl/shallow_water/water.cl is the OpenCL twin (same names, same argument order);
 // validation/water.py holds the numpy reference. All evaluate the same f32 expressions in the
-// same order. Storage is scalar f32 arrays only (no vec3 in storage).
+// same order, except where a kernel reuses a value it has already loaded (Stencil, Cells, the
+// fused height update): there the result is the same value. Storage is scalar f32 arrays only
+// (no vec3 in storage).
 
 struct Params {
     nx: u32,           // cells along x
