@@ -8,7 +8,7 @@ use std::path::PathBuf;
 use glam::DVec3;
 use pantin_core::ragdoll::mocap::{placement, poses_at, state_at};
 use pantin_core::ragdoll::{
-    build, BuildOptions, Formulation, Limits, RagdollDesc, RagdollWorld, WorldParams, MAX_JOINTS,
+    build, BuildOptions, Formulation, RagdollDesc, RagdollWorld, WorldParams, MAX_JOINTS,
 };
 use pantin_core::skeleton::Clip;
 
@@ -70,19 +70,18 @@ fn params(f: Formulation) -> WorldParams {
     }
 }
 
-/// Limit tolerance (rad): rapier enforces limits with soft, velocity-level constraints, and a
-/// body can sit a few degrees past one while resting on the ground.
-const LIMIT_TOL: f64 = 0.25;
-
-fn coord_violation(l: &Limits, c: [f64; 3]) -> f64 {
-    let out = |x: f64, lo: f64, hi: f64| (lo - x).max(x - hi).max(0.0);
-    match *l {
-        Limits::Ball { swing, twist } => out(c[0], -swing[0], swing[0])
-            .max(out(c[2], -swing[1], swing[1]))
-            .max(out(c[1], twist[0], twist[1])),
-        Limits::Hinge([lo, hi]) => out(c[0], lo, hi),
-    }
-}
+/// Limit tolerance (rad) after 3 s, in the per-axis measure the limits are defined in
+/// ([`RagdollDesc::limit_violation`]), for both formulations.
+const LIMIT_TOL: f64 = 0.05;
+/// Share of the joints of a set (library or corpus) allowed past [`LIMIT_TOL`], impulse and
+/// multibody. Impulse joints keep rapier's per-axis limits, which push along the wrong axis at
+/// large combined swings: a hard landing can leave a foot folded under the shin (see
+/// `ragdoll/world.rs`). Measured: impulse 4 of the library's 180 joints and 14 of the
+/// corpus' 488; multibody (geometric limit rows) 0 and 1.
+const LIMIT_OUT_SHARE: [f64; 2] = [0.05, 0.01];
+/// No joint ends farther than this past a limit (rad), impulse and multibody; measured worst:
+/// impulse 0.92 (library) and 1.19 (corpus), multibody 0.001 and 0.20.
+const LIMIT_WORST: [f64; 2] = [1.25, 0.5];
 
 struct Settle {
     max_speed_end: f64,
@@ -125,13 +124,10 @@ fn settle(desc: &RagdollDesc, clip: &Clip, f: Formulation) -> Settle {
     let st = w.bodies(0);
     let rot: Vec<_> = st.iter().map(|b| b.rotation).collect();
     let q = desc.joint_rotations(&rot);
-    // impulse joints: rapier limits the per-axis angle 2·atan2(q_a, q_w) (what
-    // `limit_violation` measures); multibody joints: their joint coordinates
+    // the limits bound the per-axis angle 2·atan2(q_a, q_w) of the joint rotation (what
+    // `limit_violation` measures), for both formulations
     let viol: Vec<f64> = (0..desc.joints.len())
-        .map(|j| match w.multibody_coords(0, j) {
-            Some(c) => coord_violation(&desc.joints[j].limits, c),
-            None => desc.limit_violation(j, q[j]),
-        })
+        .map(|j| desc.limit_violation(j, q[j]))
         .collect();
     let limit_viol = viol.iter().copied().fold(0.0, f64::max);
     let limit_out = viol.iter().filter(|&&v| v > LIMIT_TOL).count();
@@ -152,7 +148,8 @@ fn settle(desc: &RagdollDesc, clip: &Clip, f: Formulation) -> Settle {
 
 fn check_all(files: &[PathBuf]) {
     let mut failures = Vec::new();
-    let (mut impulse_out, mut impulse_joints, mut impulse_worst) = (0usize, 0usize, 0.0f64);
+    // per formulation: joints past LIMIT_TOL, joints, worst violation
+    let mut limits = [(0usize, 0usize, 0.0f64); 2];
     for p in files {
         let clip = load(p);
         let name = p.file_name().unwrap().to_string_lossy().into_owned();
@@ -189,31 +186,21 @@ fn check_all(files: &[PathBuf]) {
                     s.highest_end, s.highest_start
                 ));
             }
-            match f {
-                // multibody: every joint inside its limits (engine coordinates)
-                Formulation::Multibody => {
-                    if s.limit_viol > LIMIT_TOL {
-                        why.push(format!("a joint {:.3} rad past its limit", s.limit_viol));
-                    }
-                }
-                // impulse: rapier 0.36 limits each joint-frame axis on its own, and at large
-                // combined swings (a foot folded under the shin) a limit can lose its hold:
-                // counted over the whole set below, and never beyond 1.25 rad
-                Formulation::Impulse => {
-                    impulse_out += s.limit_out;
-                    impulse_joints += s.joints;
-                    impulse_worst = impulse_worst.max(s.limit_viol);
-                    if s.limit_viol > 1.25 {
-                        why.push(format!("a joint {:.3} rad past its limit", s.limit_viol));
-                    }
-                }
+            let fi = (f == Formulation::Multibody) as usize;
+            let l = &mut limits[fi];
+            l.0 += s.limit_out;
+            l.1 += s.joints;
+            l.2 = l.2.max(s.limit_viol);
+            if s.limit_viol > LIMIT_WORST[fi] {
+                why.push(format!("a joint {:.3} rad past its limit", s.limit_viol));
             }
             // multibody joints cannot separate: rapier rebuilds the bodies from the joint
             // coordinates every step (a body in a new ground contact can be off for one
-            // step, then comes back: allowed in 5 % of the steps, max 5 cm); impulse joints
+            // step, then comes back: allowed in 5 % of the steps, max 8 cm — 5.2 cm on the 15 m rod since
+            // the ball-joint limits became impulse rows between the links); impulse joints
             // drift under load, by up to a few centimetres at the impact
             let bad_drift = match f {
-                Formulation::Multibody => s.drift_steps > 0.05 || s.drift_max > 0.05,
+                Formulation::Multibody => s.drift_steps > 0.05 || s.drift_max > 0.08,
                 Formulation::Impulse => s.drift_max > 0.1,
             };
             if bad_drift {
@@ -228,13 +215,16 @@ fn check_all(files: &[PathBuf]) {
             }
         }
     }
-    eprintln!(
-        "impulse joints past their limits by more than {LIMIT_TOL} rad after 3 s: {impulse_out} of {impulse_joints} (worst {impulse_worst:.3} rad)"
-    );
-    if impulse_out * 20 > impulse_joints {
-        failures.push(format!(
-            "impulse formulation: {impulse_out} of {impulse_joints} joints past their limits (more than 5 %)"
-        ));
+    for (fi, (f, (out, joints, worst))) in ["impulse", "multibody"].iter().zip(limits).enumerate() {
+        eprintln!(
+            "{f} joints past their limits by more than {LIMIT_TOL} rad after 3 s: {out} of {joints} (worst {worst:.3} rad)"
+        );
+        if out as f64 > LIMIT_OUT_SHARE[fi] * joints as f64 {
+            failures.push(format!(
+                "{f} formulation: {out} of {joints} joints more than {LIMIT_TOL} rad past their limits (more than {:.0} %)",
+                100.0 * LIMIT_OUT_SHARE[fi]
+            ));
+        }
     }
     assert!(
         failures.is_empty(),
@@ -351,9 +341,10 @@ fn joint_drift_multibody_zero_impulse_small() {
         med[0], max[0], med[1], max[1]
     );
     // multibody: rounding only (f32), except a body that meets the ground can be off for a
-    // step; impulse: millimetres, centimetres at impacts
+    // step (measured 6.5 cm once the ball-joint limits became impulse rows between the
+    // links, 5.0 cm before); impulse: millimetres, centimetres at impacts
     assert!(med[1] < 1e-5, "multibody median drift {}", med[1]);
-    assert!(max[1] < 0.05, "multibody drift {}", max[1]);
+    assert!(max[1] < 0.08, "multibody drift {}", max[1]);
     assert!(max[0] < 0.1, "impulse drift {}", max[0]);
     assert!(
         med[0] > 10.0 * med[1],
