@@ -1,6 +1,6 @@
 // Chapter ragdoll in the browser: the scene renders, going limp keeps pose and velocities, a
 // click throws a ball that hits the ragdoll, WASM gives the native CLI's hash for the same
-// scene, URL parameters out of range are clamped.
+// scene, URL parameters out of range are clamped, an explosion pauses, explains and resets.
 import { execFileSync } from 'node:child_process';
 import { existsSync, statSync } from 'node:fs';
 import { join } from 'node:path';
@@ -126,5 +126,50 @@ test('out-of-range URL parameters are clamped and reported', async ({ page, watc
   expect(p.formulation).toBe('impulse');
   await page.evaluate(() => window.pantin.step(120));
   expect(await page.evaluate(() => window.pantin.exploded())).toBeNull();
+  noErrors(watch);
+});
+
+test('a fast heavy ball on a bouncy multibody ragdoll with one iteration explodes: paused, explained, reset recovers', async ({ page, watch }) => {
+  // all within the sliders' ranges: multibody joints, restitution 1, 1 solver iteration, a 20 kg ball at 40 m/s
+  await load(page, './?demo=ragdoll');
+  await openPaused(page, 'ragdoll', { clip: 'walk', limp_at: 0, formulation: 'multibody', restitution: 1, iterations: 1, ball_speed: 40, ball_mass: 20 });
+  expect(await page.evaluate(() => window.pantin.notices())).toEqual([]);
+  await page.evaluate(() => window.pantin.step(1)); // limp at t = 0
+  const chest = (await page.evaluate(() => (window.pantin.call('info') as Promise<{ names: string[] }>).then((i) => i.names.indexOf('chest')))) as number;
+  const at = (await page.evaluate((b) => window.pantin.call('screenOf', b), chest)) as { x: number; y: number };
+  await page.mouse.click(at.x, at.y);
+  expect(((await page.evaluate(() => window.pantin.call('lastPick'))) as { kind: number }).kind).toBe(1);
+  expect(await page.evaluate(() => window.pantin.exploded())).toBeNull();
+  // playing: the animation loop meets the explosion and pauses itself
+  await page.evaluate(() => window.pantin.play());
+  await page.waitForFunction(() => window.pantin.exploded() !== null, undefined, { timeout: 20_000 });
+  expect(await page.evaluate(() => window.pantin.playing())).toBe(false);
+  const why = (await page.evaluate(() => window.pantin.exploded()))!;
+  expect(why).toMatch(/multibody/);
+  expect(why).toMatch(/not finite|runaway|m from the origin/);
+  for (const what of ['ball speed', 'ball mass', 'restitution', 'iterations', 'reset']) expect(why).toContain(what);
+  const banner = page.locator('#pantin-explosion');
+  await expect(banner).toBeVisible();
+  await expect(banner).toContainText('ball speed');
+  await expect(banner).toContainText('iterations');
+  await expect(page.locator('.ragdoll-panel [data-k="status"]')).toHaveClass(/bad/);
+  // stays paused: no steps, play is refused until a reset
+  expect(await page.evaluate(() => window.pantin.step(1))).toBe(0);
+  await page.evaluate(() => window.pantin.play());
+  expect(await page.evaluate(() => window.pantin.playing())).toBe(false);
+  // the banner's reset button: back to the mocap, hand-over at 0 s again, finite and steady
+  await banner.getByRole('button').click();
+  await expect(banner).toHaveCount(0);
+  expect(await page.evaluate(() => window.pantin.exploded())).toBeNull();
+  expect(await page.evaluate(() => window.pantin.state().limp)).toBe(0);
+  expect(await page.evaluate(() => window.pantin.step(180))).toBe(180);
+  expect(await page.evaluate(() => window.pantin.exploded())).toBeNull();
+  const st = await page.evaluate(() => window.pantin.state());
+  expect(st.limp).toBe(1);
+  expect(st.simTime as number).toBeGreaterThan(2.9);
+  expect((st.balls as Float32Array).length).toBe(0);
+  expect(Array.from(st.bodies as Float64Array).every(Number.isFinite)).toBe(true);
+  expect(st.maxSpeed as number).toBeLessThan(100);
+  await expect(page.locator('.ragdoll-panel [data-k="status"]')).not.toHaveClass(/bad/);
   noErrors(watch);
 });

@@ -291,8 +291,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     if (!exploded) return true;
     const f = FORMULATIONS[explodedIn]!;
     ctx.explode({
-      en: `The ${f} ragdoll: ${exploded}. Lower the ball speed or mass, raise the solver iterations, then reset.`,
-      fr: `La poupée ${f} : ${exploded}. Réduisez la vitesse ou la masse des balles, augmentez les itérations, puis remettez à zéro.`,
+      en: `The ${f} ragdoll: ${exploded}. Lower the ball speed, ball mass or restitution, raise the solver iterations, then reset.`,
+      fr: `La poupée ${f} : ${exploded}. Réduisez la vitesse ou la masse des balles ou la restitution, augmentez les itérations, puis remettez à zéro.`,
     });
     return false;
   }
