@@ -135,3 +135,41 @@ fn runs_are_deterministic_and_reset_restarts() {
     assert!(a.set_param("dt", 10.0).unwrap().is_some());
     assert_eq!(a.params.dt, 1.0 / 20.0);
 }
+
+/// rapier's motors track the walk with the hand of god, and better with the mocap's rates as
+/// velocity targets than damping toward rest; a low torque limit (the groups' τmax × 0.05) binds (the motors cannot
+/// follow, so the error rises).
+#[test]
+fn motors_track_with_velocity_targets_and_respect_the_torque_limit() {
+    let motors = |velocity_target: bool, tau: Option<f64>| {
+        let mut p = PdParams::default();
+        p.set("mode", 1.0).unwrap();
+        p.set("dt", 1.0 / 240.0).unwrap();
+        p.set("velocity_target", f64::from(u8::from(velocity_target)))
+            .unwrap();
+        if let Some(t) = tau {
+            for g in JointGroup::ALL {
+                p.set(&format!("tau_{}", g.name()), t).unwrap();
+            }
+        }
+        let lab = run(p, 2.0);
+        assert!(lab.exploded().is_none(), "{:?}", lab.exploded());
+        lab.stats().mean_all()
+    };
+    let with_rates = motors(true, None);
+    let toward_rest = motors(false, None);
+    let weak = motors(true, Some(0.05));
+    println!("motors: {with_rates:.3}° with rates, {toward_rest:.3}° toward rest, {weak:.3}° with τmax × 0.05");
+    assert!(
+        with_rates < BOUND_DEG,
+        "motors miss the bound: {with_rates}°"
+    );
+    assert!(
+        with_rates <= toward_rest,
+        "velocity targets made tracking worse: {with_rates}° vs {toward_rest}°"
+    );
+    assert!(
+        weak > 2.0 * with_rates,
+        "τmax × 0.05 did not bind: {weak}° vs {with_rates}°"
+    );
+}

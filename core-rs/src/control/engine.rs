@@ -9,6 +9,7 @@ use glam::{DQuat, DVec3};
 
 use super::controller::{BodyInfo, BodyState, Controller, JointInfo, WorldTargets};
 use super::gains::JointGroup;
+use super::pd::PdGains;
 use crate::bvh::Bvh;
 use crate::ragdoll::{
     self, BuildOptions, Formulation, JointKind, RagdollDesc, RagdollWorld, Segment, WorldParams,
@@ -139,25 +140,34 @@ impl Engine {
         self.world.apply_root_wrench(0, force, torque);
     }
 
-    /// rapier's motors on joint `k` toward the mocap's rotation (stiffness kp, damping kd,
-    /// per joint-frame axis; 0 and 0 switch it off). Returns the target angles.
+    /// rapier's motors on joint `k` toward the mocap's rotation and, with `velocity_target`,
+    /// its relative angular velocity (stiffness kp, damping kd, per joint-frame axis; 0 and 0
+    /// switch it off), each axis limited to the joint's τmax (τmax/√3 per axis for a ball
+    /// joint, so that the torque's norm stays within τmax as the explicit PD's does). Returns
+    /// the target angles and velocities.
     pub fn set_motor(
         &mut self,
         c: &Controller,
         k: usize,
         w: &WorldTargets,
-        kp: f64,
-        kd: f64,
-    ) -> [f64; 3] {
-        let target = motor_target(c, &self.desc, k, w);
-        self.world.set_joint_motor(0, k, target, kp, kd);
-        target
+        gains: &PdGains,
+        velocity_target: bool,
+    ) -> MotorTarget {
+        let t = motor_target(c, &self.desc, k, w, velocity_target);
+        let per_axis = match self.desc.joints[k].kind {
+            JointKind::Ball => gains.tau_max / 3f64.sqrt(),
+            JointKind::Hinge => gains.tau_max,
+        };
+        self.world
+            .set_joint_motor(0, k, t.angle, t.velocity, gains.kp, gains.kd, per_axis);
+        t
     }
 
     /// Switches every motor off.
     pub fn motors_off(&mut self) {
         for k in 0..self.desc.joints.len() {
-            self.world.set_joint_motor(0, k, [0.0; 3], 0.0, 0.0);
+            self.world
+                .set_joint_motor(0, k, [0.0; 3], [0.0; 3], 0.0, 0.0, f64::INFINITY);
         }
     }
 
@@ -196,16 +206,42 @@ impl Engine {
     }
 }
 
+/// Per-axis motor targets of joint `k` (joint frame of the parent, as rapier's motor axes).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MotorTarget {
+    /// Target angles (rad).
+    pub angle: [f64; 3],
+    /// Target relative angular velocities (rad/s); zero without a velocity target.
+    pub velocity: [f64; 3],
+}
+
 /// Per-axis motor targets of joint `k`: the mocap's joint rotation in the joint frame,
 /// `T = F_p⁻¹·B_p⁻¹·q_d·B_c·F_c` (w ≥ 0), measured as rapier measures a motor's angle,
-/// `2·asin(T_i)` per axis.
-pub fn motor_target(c: &Controller, desc: &RagdollDesc, k: usize, w: &WorldTargets) -> [f64; 3] {
+/// `2·asin(T_i)` per axis; and, with `velocity_target`, the mocap's relative angular velocity
+/// `F_p⁻¹·B_p⁻¹·(R_dp⁻¹·(ω_dc − ω_dp))` (the explicit PD's ω_d, turned into the same frame).
+pub fn motor_target(
+    c: &Controller,
+    desc: &RagdollDesc,
+    k: usize,
+    w: &WorldTargets,
+    velocity_target: bool,
+) -> MotorTarget {
     let j = &desc.joints[k];
     let (bp, bc) = (&c.bodies[j.parent], &c.bodies[j.child]);
-    let q_d = w.pose.rotation[bp.joint].conjugate() * w.pose.rotation[bc.joint];
-    let t = (j.frame_parent.conjugate() * bp.align.conjugate() * q_d * bc.align * j.frame_child)
-        .normalize();
+    let d_p = w.pose.rotation[bp.joint];
+    let q_d = d_p.conjugate() * w.pose.rotation[bc.joint];
+    let to_frame = j.frame_parent.conjugate() * bp.align.conjugate();
+    let t = (to_frame * q_d * bc.align * j.frame_child).normalize();
     let t = if t.w < 0.0 { -t } else { t };
     let a = |x: f64| 2.0 * libm::asin(x.clamp(-1.0, 1.0));
-    [a(t.x), a(t.y), a(t.z)]
+    let velocity = if velocity_target {
+        let omega_d = d_p.conjugate() * (w.angvel[bc.joint] - w.angvel[bp.joint]);
+        (to_frame * omega_d).to_array()
+    } else {
+        [0.0; 3]
+    };
+    MotorTarget {
+        angle: [a(t.x), a(t.y), a(t.z)],
+        velocity,
+    }
 }

@@ -17,7 +17,7 @@
 //! than [`RUNAWAY_SPIN`] stops the lab with a message (explicit PD past its dt limit).
 
 use super::controller::{BodyState, Controller};
-use super::engine::Engine;
+use super::engine::{Engine, MotorTarget};
 use super::gains::{explicit_dt_limit, JointGroup};
 use super::metrics::TrackingStats;
 use super::params::{Mode, PdParams, Root};
@@ -37,8 +37,8 @@ pub struct PdLab {
     pub params: PdParams,
     bvh: Bvh,
     motors_on: bool,
-    /// Motor targets of the last step (per joint, joint-frame angles).
-    targets: Vec<[f64; 3]>,
+    /// Motor targets of the last step (per joint, joint-frame angles and velocities).
+    targets: Vec<MotorTarget>,
     pub reference: Reference,
     pub controller: Controller,
     engine: Engine,
@@ -180,7 +180,9 @@ impl PdLab {
                 self.targets.clear();
                 for k in 0..self.controller.joints.len() {
                     let g = self.controller.joints[k].gains;
-                    let t = self.engine.set_motor(&self.controller, k, &w, g.kp, g.kd);
+                    let t = self
+                        .engine
+                        .set_motor(&self.controller, k, &w, &g, p.velocity_target);
                     self.targets.push(t);
                 }
                 self.motors_on = true;
@@ -199,20 +201,23 @@ impl PdLab {
         self.engine.states(&mut self.states);
         if p.mode == Mode::Motors {
             // the motors' spring and damper at the end of the step, as rapier measures the
-            // angles (2·asin of the joint-frame quaternion's components)
+            // angles (2·asin of the joint-frame quaternion's components), each axis clamped to
+            // the motor's torque limit as rapier clamps its impulse
             for (k, j) in self.controller.joints.iter().enumerate() {
                 let (q, w_rel) = self.engine.joint_state(k);
                 let q = if q.w < 0.0 { -q } else { q };
                 let t = self.targets[k];
-                let axes: &[usize] = if matches!(j.dof, Dof::Ball) {
-                    &[0, 1, 2]
+                let (axes, per_axis): (&[usize], f64) = if matches!(j.dof, Dof::Ball) {
+                    (&[0, 1, 2], j.gains.tau_max / 3f64.sqrt())
                 } else {
-                    &[0]
+                    (&[0], j.gains.tau_max)
                 };
                 let mut tau2 = 0.0;
                 for &i in axes {
                     let angle = 2.0 * libm::asin(q.to_array()[i].clamp(-1.0, 1.0));
-                    let ti = j.gains.kp * (t[i] - angle) - j.gains.kd * w_rel.to_array()[i];
+                    let ti = j.gains.kp * (t.angle[i] - angle)
+                        + j.gains.kd * (t.velocity[i] - w_rel.to_array()[i]);
+                    let ti = ti.max(-per_axis).min(per_axis);
                     tau2 += ti * ti;
                 }
                 let g = j.info.group.index();

@@ -845,16 +845,20 @@ impl RagdollWorld {
         }
     }
 
-    /// rapier's joint motor on joint `j` (implicit PD): target angles per joint-frame axis
-    /// (x, y, z; a hinge uses x only), stiffness and damping (per axis, N·m/rad, N·m·s/rad).
+    /// rapier's joint motor on joint `j` (implicit PD): per joint-frame axis (x, y, z; a hinge
+    /// uses x only) the target angle and target relative angular velocity, stiffness and
+    /// damping (N·m/rad, N·m·s/rad), and the largest torque per axis (N·m; infinite for none).
     /// Stiffness and damping 0 switch the motor off.
+    #[allow(clippy::too_many_arguments)]
     pub fn set_joint_motor(
         &mut self,
         r: usize,
         j: usize,
         target: [f64; 3],
+        target_vel: [f64; 3],
         stiffness: f64,
         damping: f64,
+        max_torque: f64,
     ) {
         let inst = &self.ragdolls[r];
         let kind = inst.desc.joints[j].kind;
@@ -866,10 +870,22 @@ impl RagdollWorld {
             ],
             JointKind::Hinge => &[(JointAxis::AngX, 0)],
         };
+        let max = if max_torque.is_finite() {
+            max_torque.max(0.0) as f32
+        } else {
+            f32::MAX
+        };
         let apply = |g: &mut GenericJoint| {
             for &(ax, i) in axes {
                 g.set_motor_model(ax, MotorModel::ForceBased);
-                g.set_motor_position(ax, target[i] as f32, stiffness as f32, damping as f32);
+                g.set_motor(
+                    ax,
+                    target[i] as f32,
+                    target_vel[i] as f32,
+                    stiffness as f32,
+                    damping as f32,
+                );
+                g.set_motor_max_force(ax, max);
             }
         };
         match inst.joints[j] {
