@@ -22,14 +22,9 @@ use super::pd::{pd_torque, rotation_error, Dof, PdGains};
 use super::rotation::log;
 use crate::skeleton::WorldPose;
 
-/// Position, rotation and velocities of one rigid body (world, SI units).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BodyState {
-    pub position: DVec3,
-    pub rotation: DQuat,
-    pub linvel: DVec3,
-    pub angvel: DVec3,
-}
+/// Position, rotation and velocities of one rigid body (world, SI units): the ragdoll
+/// world's own state type.
+pub use crate::ragdoll::BodyState;
 
 /// What the controller needs of a ragdoll body.
 #[derive(Clone, Debug, PartialEq)]

@@ -117,12 +117,7 @@ impl Engine {
     /// The bodies' states.
     pub fn states(&self, out: &mut Vec<BodyState>) {
         out.clear();
-        out.extend(self.world.bodies(0).into_iter().map(|b| BodyState {
-            position: b.position,
-            rotation: b.rotation,
-            linvel: b.linvel,
-            angvel: b.angvel,
-        }));
+        out.extend(self.world.bodies(0));
     }
 
     /// Removes the torques and forces of the previous step (rapier keeps them otherwise).
