@@ -88,13 +88,51 @@ pub fn to_flat(p: &Soa, flat: &mut [f32]) {
     }
 }
 
+/// The projection both rules share, for C = |p1 − p2| − l0:
+///
+/// s = (−k C − α̃ λ) / ((w1 + w2 + α̃) |p1 − p2|),  p1 += w1 s (p1 − p2),  p2 −= w2 s (p1 − p2),
+///
+/// with s = 0 when w1 + w2 + α̃ = 0 or the particles coincide (w, α̃, l ≥ 0). Returns
+/// (p1', p2', C, s, |p1 − p2|). PBD is α̃ = λ = 0 with its stiffness k; XPBD is k = 1. One
+/// division per link.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn distance_pair(
+    a: [f32; 3],
+    b: [f32; 3],
+    wa: f32,
+    wb: f32,
+    rest: f32,
+    k: f32,
+    at: f32,
+    lambda: f32,
+) -> ([f32; 3], [f32; 3], f32, f32, f32) {
+    // p1 − p2
+    let dx = a[0] - b[0];
+    let dy = a[1] - b[1];
+    let dz = a[2] - b[2];
+    let l = f32::sqrt(dx * dx + dy * dy + dz * dz);
+    let c = l - rest;
+    let den = (wa + wb + at) * l;
+    let s = (-k * c - at * lambda) / den;
+    let s = if den > 0.0 { s } else { 0.0 };
+    let (ka, kb) = (wa * s, wb * s);
+    (
+        [a[0] + ka * dx, a[1] + ka * dy, a[2] + ka * dz],
+        [b[0] - kb * dx, b[1] - kb * dy, b[2] - kb * dz],
+        c,
+        s,
+        l,
+    )
+}
+
 /// PBD projection of the distance constraint C(p1, p2) = |p1 − p2| − d with stiffness k
 /// (Müller 2007, §3.3, Eq. 10–11):
 ///
-/// Δp1 = −k w1/(w1 + w2) C (p1 − p2)/|p1 − p2|,  Δp2 = +k w2/(w1 + w2) C (p1 − p2)/|p1 − p2|.
+/// Δp1 = −k w1/(w1 + w2) C (p1 − p2)/|p1 − p2|,  Δp2 = +k w2/(w1 + w2) C (p1 − p2)/|p1 − p2|,
 ///
-/// Returns (p1 + Δp1, p2 + Δp2, C). Nothing moves (Δp = 0) when w1 + w2 = 0 or the
-/// particles coincide.
+/// i.e. [`distance_pair`] with α̃ = λ = 0. Returns (p1 + Δp1, p2 + Δp2, C). Nothing moves
+/// (Δp = 0) when w1 + w2 = 0 or the particles coincide.
 #[inline(always)]
 pub fn pbd_pair(
     a: [f32; 3],
@@ -104,22 +142,8 @@ pub fn pbd_pair(
     rest: f32,
     k: f32,
 ) -> ([f32; 3], [f32; 3], f32) {
-    // p1 − p2
-    let dx = a[0] - b[0];
-    let dy = a[1] - b[1];
-    let dz = a[2] - b[2];
-    let l = f32::sqrt(dx * dx + dy * dy + dz * dz);
-    let c = l - rest;
-    // s = k C / ((w1 + w2) |p1 − p2|); 0 when w1 + w2 = 0 or |p1 − p2| = 0 (w, l ≥ 0)
-    let den = (wa + wb) * l;
-    let s = k * c / den;
-    let s = if den > 0.0 { s } else { 0.0 };
-    let (ka, kb) = (wa * s, wb * s);
-    (
-        [a[0] - ka * dx, a[1] - ka * dy, a[2] - ka * dz],
-        [b[0] + kb * dx, b[1] + kb * dy, b[2] + kb * dz],
-        c,
-    )
+    let (a, b, c, _, _) = distance_pair(a, b, wa, wb, rest, k, 0.0, 0.0);
+    (a, b, c)
 }
 
 /// XPBD projection of the distance constraint C = |p1 − p2| − l0 with α̃ = α/h² (Macklin 2016,
@@ -128,9 +152,8 @@ pub fn pbd_pair(
 /// Δλ = (−C − α̃ λ) / (w1 + w2 + α̃),  p1 += w1 Δλ ∇C1,  p2 −= w2 Δλ ∇C1,  λ += Δλ,
 /// ∇C1 = (p1 − p2)/|p1 − p2|.
 ///
-/// Computed as s = Δλ/|p1 − p2| = (−C − α̃ λ) / ((w1 + w2 + α̃) |p1 − p2|), Δλ = s |p1 − p2|:
-/// one division per link. Returns (p1', p2', λ'). Nothing moves (Δλ = 0) when
-/// w1 + w2 + α̃ = 0 or the particles coincide.
+/// Computed by [`distance_pair`] with k = 1 as s = Δλ/|p1 − p2|, Δλ = s |p1 − p2|. Returns
+/// (p1', p2', λ'). Nothing moves (Δλ = 0) when w1 + w2 + α̃ = 0 or the particles coincide.
 #[inline(always)]
 pub fn xpbd_pair(
     a: [f32; 3],
@@ -141,23 +164,8 @@ pub fn xpbd_pair(
     rest: f32,
     at: f32,
 ) -> ([f32; 3], [f32; 3], f32) {
-    // p1 − p2
-    let dx = a[0] - b[0];
-    let dy = a[1] - b[1];
-    let dz = a[2] - b[2];
-    let l = f32::sqrt(dx * dx + dy * dy + dz * dz);
-    // C = |p1 − p2| − l0;  s = (−C − α̃ λ) / ((w1 + w2 + α̃) |p1 − p2|)  (w, α̃, l ≥ 0)
-    let c = l - rest;
-    let den = (wa + wb + at) * l;
-    let s = (-c - at * lambda) / den;
-    let s = if den > 0.0 { s } else { 0.0 };
-    // Δλ = s |p1 − p2|;  Δp1 = w1 Δλ (p1 − p2)/|p1 − p2| = w1 s (p1 − p2)
-    let (ka, kb) = (wa * s, wb * s);
-    (
-        [a[0] + ka * dx, a[1] + ka * dy, a[2] + ka * dz],
-        [b[0] - kb * dx, b[1] - kb * dy, b[2] - kb * dz],
-        lambda + s * l,
-    )
+    let (a, b, _, s, l) = distance_pair(a, b, wa, wb, rest, 1.0, at, lambda);
+    (a, b, lambda + s * l)
 }
 
 /// One projection rule of the fast sweep: PBD with stiffness k' or XPBD with α̃.
