@@ -11,12 +11,18 @@
 //!
 //! Ball-joint limits. The limit region is the per-axis box `lo_a ≤ θ_a ≤ hi_a` with
 //! `θ_a = 2·atan2(q_a, q_w)` in the joint frame ([`RagdollDesc::limit_violation`]).
-//! - Impulse formulation: rapier's own per-axis angular limits on the joint. They measure that
-//!   `θ_a` but push along the fixed joint-frame axis `a`, which is the gradient of `θ_a` only
-//!   near the identity: after a hard landing a foot folded under the shin can rest well past
-//!   its limit (a few per cent of the corpus' joints; `tests/ragdoll.rs` states the bounds).
-//!   The rows below were tried there too: fewer joints went far past during the impact, but
-//!   no fewer ended past, and the counts moved with any change of the solver's order.
+//! - Impulse formulation: rapier's own per-axis angular limits on the joint, plus the limit
+//!   rows below on a limit-only joint. rapier's limits measure that `θ_a` (every substep) but
+//!   push along the fixed joint-frame axis `a` and hold only the velocity along it, while
+//!   `θ̇_a` also takes the other axes' angular velocities (the coupling terms of the gradient
+//!   below): a joint held at one limit can slide past another, and after a hard landing a
+//!   foot folded under the shin rests far past its box. The rows push along the true
+//!   gradient and pull a joint deep past its box back; rapier's limits stay for the impact
+//!   (they are measured every substep, the rows once per step). Alone, the rows let more
+//!   joints through than rapier's limits do (34 of the 668 library and corpus joints ended
+//!   more than 0.05 rad past after 3 s, against 18); together, 12, and 3 to 17 (rapier's
+//!   limits alone: 13 to 32) for drops of 0.2–0.6 m, 6–12 iterations and friction 0.5
+//!   (`tests/ragdoll.rs` states the bounds).
 //! - Multibody formulation: rapier limits a multibody ball joint on its integrated angular
 //!   coordinates, which are not these angles at all, so its links carry no rapier limits;
 //!   instead each ball joint has a limit-only impulse joint between the two links whose frame
@@ -544,8 +550,10 @@ impl RagdollWorld {
             }
             let g = g.build();
             let (b1, b2) = (bodies[j.parent], bodies[j.child]);
-            limits.push(match (j.limits, self.params.formulation) {
-                (Limits::Ball { swing, twist }, Formulation::Multibody) => {
+            // both formulations: a limit-only joint for the geometric limit rows (impulse
+            // ball joints keep rapier's per-axis limits as well, see the module docs)
+            limits.push(match j.limits {
+                Limits::Ball { swing, twist } => {
                     let lj = GenericJointBuilder::new(JointAxesMask::empty())
                         .local_frame1(pose(j.anchor_parent, j.frame_parent))
                         .local_frame2(pose(j.anchor_child, j.frame_child))
