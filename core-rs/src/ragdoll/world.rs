@@ -19,10 +19,10 @@
 //!   foot folded under the shin rests far past its box. The rows push along the true
 //!   gradient and pull a joint deep past its box back; rapier's limits stay for the impact
 //!   (they are measured every substep, the rows once per step). Alone, the rows let more
-//!   joints through than rapier's limits do (34 of the 668 library and corpus joints ended
-//!   more than 0.05 rad past after 3 s, against 18); together, 12, and 3 to 17 (rapier's
-//!   limits alone: 13 to 32) for drops of 0.2–0.6 m, 6–12 iterations and friction 0.5
-//!   (`tests/ragdoll.rs` states the bounds).
+//!   joints through than rapier's limits do; together, fewer joints end more than 0.05 rad
+//!   past after 3 s than with rapier's limits alone (`tests/ragdoll.rs`: 12 against 18 of the
+//!   library's and corpus' 668 joints, and 40–85 % fewer in each of five perturbed scenes:
+//!   drops of 0.3 and 0.6 m, 6 and 12 iterations, friction 0.5).
 //! - Multibody formulation: rapier limits a multibody ball joint on its integrated angular
 //!   coordinates, which are not these angles at all, so its links carry no rapier limits;
 //!   instead each ball joint has a limit-only impulse joint between the two links whose frame
