@@ -6,6 +6,9 @@
 // describe` (validation/ragdoll_pybullet.py: multibody ↔ rapier's multibody joints, maximal ↔
 // rapier's impulse joints; what differs is listed there).
 // Each run simulates the same 2 s (120 steps: fall, impact, rest), so every runner does the same work.
+// Runs of 1 and 10 ragdolls are short (0.1–0.7 s), so one scheduler hiccup moves them by tens of
+// per cent: each runner repeats them REPEATS times, interleaved, and keeps its fastest run (the
+// same rule for every runner). 100 ragdolls run once (several seconds each).
 // Targets: WASM ≥ 0.5 × native speed; 100 ragdolls within 16 ms per step natively.
 import { spawnSync } from 'node:child_process';
 import { existsSync } from 'node:fs';
@@ -23,6 +26,9 @@ const FORMULATIONS = [
 const ITERATIONS = 4;
 const SIM_SECONDS = 2;
 const DT = 1 / 60;
+const REPEATS = 5;
+/** The run with the smallest ms_per_step. */
+const fastest = (runs) => runs.reduce((a, b) => (b.ms_per_step < a.ms_per_step ? b : a));
 
 export async function run(ctx) {
   const bvh = join(ctx.root, 'web', 'public', 'motions', 'walk.bvh');
@@ -47,11 +53,15 @@ export async function run(ctx) {
     for (const [formulation, bullet] of FORMULATIONS) {
       const cs = `${count} ragdoll${count > 1 ? 's' : ''}, ${formulation}, ${ITERATIONS} it.`;
       const args = ['--count', String(count), '--seconds', String(SIM_SECONDS), '--formulation', formulation, '--iterations', String(ITERATIONS), '--dt', String(DT)];
-      const native = ctx.native(['ragdoll', 'bench', '--bvh', bvh, ...args]);
-      const web = await ctx.page.evaluate((o) => window.pantin.call('bench', o), { count, seconds: SIM_SECONDS, formulation, iterations: ITERATIONS, dt: DT });
-      const pb = spawnSync(py, ['-m', 'validation', 'ragdoll-bench', '--bvh', bvh, '--pantin', cli, ...args.map((a) => (a === formulation ? bullet : a))], { cwd: ctx.root, encoding: 'utf8' });
-      if (pb.status !== 0) throw new Error(`pybullet ragdoll bench failed: ${pb.stderr}`);
-      const bulletRun = JSON.parse(pb.stdout.trim().split('\n').pop());
+      const runs = { native: [], web: [], bullet: [] };
+      for (let k = 0; k < (count <= 10 ? REPEATS : 1); k++) {
+        runs.native.push(ctx.native(['ragdoll', 'bench', '--bvh', bvh, ...args]));
+        runs.web.push(await ctx.page.evaluate((o) => window.pantin.call('bench', o), { count, seconds: SIM_SECONDS, formulation, iterations: ITERATIONS, dt: DT }));
+        const pb = spawnSync(py, ['-m', 'validation', 'ragdoll-bench', '--bvh', bvh, '--pantin', cli, ...args.map((a) => (a === formulation ? bullet : a))], { cwd: ctx.root, encoding: 'utf8' });
+        if (pb.status !== 0) throw new Error(`pybullet ragdoll bench failed: ${pb.stderr}`);
+        runs.bullet.push(JSON.parse(pb.stdout.trim().split('\n').pop()));
+      }
+      const [native, web, bulletRun] = [fastest(runs.native), fastest(runs.web), fastest(runs.bullet)];
       for (const [who, r] of [['WASM', web], ['pybullet', bulletRun]]) {
         // the same ragdolls, the same number of steps, or the comparison means nothing
         if (r.bodies !== native.bodies || r.count !== count || r.steps !== native.steps) {
