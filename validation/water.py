@@ -33,6 +33,9 @@ DRY = np.float32(1e-4)
 #: Workgroup sizes: grid kernels 16 × 16, reductions 256.
 WG2 = 16
 WG = 256
+#: Rows per work item of the strip kernels (``ROWS`` in water.wgsl / water.cl):
+#: height_velocity_course, height_conservative, velocity_conservative.
+ROWS = 4
 # MAXT of stats.wgsl / stats.cl: the most work items of stats_partial, one record of 5 each
 STATS_MAXT = 16384
 #: Names of the 8 values of the ``stats`` buffer (stats.wgsl).
@@ -405,6 +408,7 @@ class ClWater:
         n = max((s.nx + 1) * s.ny, s.nx * (s.ny + 1))
         self.nthreads = min(STATS_MAXT, -(-n // 64) * 64)  # threads() of stats.wgsl / stats.cl
         self.gsize = (-(-(s.nx + 1) // WG2) * WG2, -(-(s.ny + 1) // WG2) * WG2)
+        self.gsize_strip = (self.gsize[0], -(-(s.ny + 1) // (WG2 * ROWS)) * WG2)
         k = self.prog
         # a step (see water.wgsl): course advect_course, height_velocity_course (fused);
         # conservative advect_conservative, height_conservative, velocity_conservative
@@ -425,6 +429,10 @@ class ClWater:
     def _grid(self, kernel, *args):
         return kernel(self.dev.queue, self.gsize, (WG2, WG2), self.P, *args)
 
+    def _strip(self, kernel, *args):
+        """A strip kernel: ROWS rows per work item."""
+        return kernel(self.dev.queue, self.gsize_strip, (WG2, WG2), self.P, *args)
+
     def enqueue_stats(self):
         q = self.dev.queue
         self.k_sp(q, (self.nthreads,), (64,), self.P, self.eta, self.v1, self.v2, self.partial)
@@ -435,9 +443,9 @@ class ClWater:
             self.enqueue_stats()
         self._grid(self.k_advect, self.eta, self.v1, self.v2, self.eta2, self.v1b, self.v2b, self.stats)
         if self.k_hv is not None:
-            return self._grid(self.k_hv, self.g, self.eta, self.v1, self.v2, self.eta2, self.v1b, self.v2b, self.stats)
-        self._grid(self.k_height, self.eta, self.eta2, self.v1b, self.v2b, self.stats)
-        return self._grid(self.k_velocity, self.g, self.eta, self.v1, self.v2, self.v1b, self.v2b, self.stats)
+            return self._strip(self.k_hv, self.g, self.eta, self.v1, self.v2, self.eta2, self.v1b, self.v2b, self.stats)
+        self._strip(self.k_height, self.eta, self.eta2, self.v1b, self.v2b, self.stats)
+        return self._strip(self.k_velocity, self.g, self.eta, self.v1, self.v2, self.v1b, self.v2b, self.stats)
 
     def step(self, n: int) -> float:
         """Runs n steps; returns the wall time (s). Simulated time is tracked in self.time."""

@@ -6,7 +6,8 @@
 //   0 P (__constant Params*, the 64 bytes of the WGSL uniform)   1 g    2 eta   3 v1   4 v2
 //   5 eta2   6 v1b   7 v2b   8 stats (read only here: stats[4] is the auto time step)
 // Layout: eta, g [j*nx + i]; v1 [j*(nx+1) + i] on x-faces; v2 [j*nx + i] on y-faces.
-// Launch the grid kernels on a 2-D range covering (nx+1) x (ny+1) work items. A step is
+// Launch the grid kernels on a 2-D range covering (nx+1) x (ny+1) work items, the strip kernels
+// (see ROWS) on (nx+1) x ceil((ny+1)/ROWS). A step is
 // advect_<scheme>, height_<scheme>, velocity_<scheme> (the walls are set by velocity_*); for the course
 // scheme advect_course, height_velocity_course (the last two fused).
 // See the WGSL file for the slide line each kernel implements; the expressions are the same,
@@ -36,6 +37,10 @@ typedef struct {
 
 #define S_DT 4
 #define DRY 1e-4f
+// Rows per work item of the strip kernels (height_velocity_course, height_conservative,
+// velocity_conservative): work item (i, t) handles rows j = ROWS*t .. ROWS*t + ROWS - 1 (ROWS of
+// the WGSL; launch them on (nx+1) x ceil((ny+1)/ROWS) work items, the others on (nx+1) x (ny+1)).
+#define ROWS 4u
 
 typedef __constant const Params* PP;
 typedef __global float* F;
@@ -138,6 +143,13 @@ __kernel void init(PP P, F g, F eta, F v1, F v2) {
     if (i < P->nx && j <= P->ny) v2[j * P->nx + i] = 0.0f;
 }
 
+// Stores the advected velocities of x-face (i, j) (i <= nx, j < ny) and y-face (i, j) (i < nx,
+// j <= ny), both schemes' advection (store_advected_faces of the WGSL).
+static void store_advected_faces(PP P, F v1, F v2, F v1b, F v2b, Stencil q, uint i, uint j, float s, Dims d) {
+    if (i <= P->nx && j < P->ny) v1b[j * (P->nx + 1u) + i] = advect_v1(P, v1, q, i, j, s, d);
+    if (i < P->nx && j <= P->ny) v2b[j * P->nx + i] = advect_v2(P, v2, q, i, j, s, d);
+}
+
 // advect_course - slide "advect(eta), advect(v1), advect(v2)": q_b(x) = q(x - dt v(x)),
 // bilinear, all three fields in one pass.
 __kernel void advect_course(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
@@ -145,8 +157,7 @@ __kernel void advect_course(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __glo
     const float s = step_dt(P, stats) / P->dx;
     const Stencil q = stencil(P, v1, v2, i, j);
     const Dims d = dims(P);
-    if (i <= P->nx && j < P->ny) v1b[j * (P->nx + 1u) + i] = advect_v1(P, v1, q, i, j, s, d);
-    if (i < P->nx && j <= P->ny) v2b[j * P->nx + i] = advect_v2(P, v2, q, i, j, s, d);
+    store_advected_faces(P, v1, v2, v1b, v2b, q, i, j, s, d);
     if (i < P->nx && j < P->ny) {
         const float u = lerp1(q.a_r0, q.a_r1, 0.5f); // v1(i, j), v1(i+1, j)
         const float v = lerp1(q.b_0r, q.b_1r, 0.5f); // v2(i, j), v2(i, j+1)
@@ -158,10 +169,7 @@ __kernel void advect_course(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __glo
 __kernel void advect_conservative(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
     const uint i = get_global_id(0), j = get_global_id(1);
     const float s = step_dt(P, stats) / P->dx;
-    const Stencil q = stencil(P, v1, v2, i, j);
-    const Dims d = dims(P);
-    if (i <= P->nx && j < P->ny) v1b[j * (P->nx + 1u) + i] = advect_v1(P, v1, q, i, j, s, d);
-    if (i < P->nx && j <= P->ny) v2b[j * P->nx + i] = advect_v2(P, v2, q, i, j, s, d);
+    store_advected_faces(P, v1, v2, v1b, v2b, stencil(P, v1, v2, i, j), i, j, s, dims(P));
     if (i < P->nx && j < P->ny) {
         const uint c = j * P->nx + i;
         eta2[c] = eta[c];
@@ -193,15 +201,20 @@ static float flux_y(PP P, __global const float* eta2, __global const float* v1b,
     return u * eta2[up * P->nx + i] * outflow_limit(P, v1b, v2b, i, up, s);
 }
 
-// height_conservative - upwinded fluxes, eta >= 0.
+// height_conservative - upwinded fluxes, eta >= 0, up the work item's strip of rows (the flux
+// through the face between two rows computed once).
 __kernel void height_conservative(PP P, F eta, F eta2, F v1b, F v2b, __global const float* stats) {
-    const uint i = get_global_id(0), j = get_global_id(1);
-    if (i >= P->nx || j >= P->ny) return;
+    const uint i = get_global_id(0), j0 = get_global_id(1) * ROWS;
+    if (i >= P->nx) return;
     const float s = step_dt(P, stats) / P->dx;
-    const uint c = j * P->nx + i;
-    const float net = (flux_x(P, eta2, v1b, v2b, i + 1u, j, s) - flux_x(P, eta2, v1b, v2b, i, j, s))
-        + (flux_y(P, eta2, v1b, v2b, i, j + 1u, s) - flux_y(P, eta2, v1b, v2b, i, j, s));
-    eta[c] = fmax(eta2[c] - s * net, 0.0f);
+    float below = flux_y(P, eta2, v1b, v2b, i, j0, s);
+    for (uint j = j0; j < j0 + ROWS && j < P->ny; j++) {
+        const float above = flux_y(P, eta2, v1b, v2b, i, j + 1u, s);
+        const uint c = j * P->nx + i;
+        const float net = (flux_x(P, eta2, v1b, v2b, i + 1u, j, s) - flux_x(P, eta2, v1b, v2b, i, j, s)) + (above - below);
+        eta[c] = fmax(eta2[c] - s * net, 0.0f);
+        below = above;
+    }
 }
 
 // New velocity on a face from the surfaces behind (hl) and ahead (hr), depths el, er of those
@@ -213,55 +226,83 @@ static float face_velocity(PP P, float vb, float hl, float hr, float el, float e
     return (wet_dry && upper <= DRY) ? 0.0f : v;
 }
 
-// The faces of work item (i, j): x-face (i, j) and y-face (i, j) between cell (i, j) ahead
-// (surface h, depth e) and the cell behind, (i-1, j) (hx, ex) or (i, j-1) (hy, ey); 0 on the
-// walls (slide "boundary": reflecting walls, v.n = 0). Cells clamped into the grid as cells()
-// of the WGSL: ir = min(i, nx-1), jr = min(j, ny-1), ix = max(ir,1)-1, jy = max(jr,1)-1.
-static void store_faces(PP P, F v1, F v2, F v1b, F v2b, uint i, uint j, float h, float hx, float hy, float e, float ex, float ey, float dt, bool wet_dry) {
-    const float keep = fmax(0.0f, 1.0f - P->damping * dt);
-    if (i <= P->nx && j < P->ny) {
-        const uint f = j * (P->nx + 1u) + i;
-        v1[f] = (i > 0u && i < P->nx) ? face_velocity(P, v1b[f], hx, h, ex, e, dt, keep, wet_dry) : 0.0f;
-    }
-    if (i < P->nx && j <= P->ny) {
-        const uint f = j * P->nx + i;
-        v2[f] = (j > 0u && j < P->ny) ? face_velocity(P, v2b[f], hy, h, ey, e, dt, keep, wet_dry) : 0.0f;
-    }
+// The faces of work item (i, j): x-face (i, j) and y-face (i, j), advected velocities u and w,
+// between cell (i, j) ahead (surface h, depth e) and the cell behind, (i-1, j) (hx, ex) or
+// (i, j-1) (hy, ey); 0 on the walls (slide "boundary": reflecting walls, v.n = 0);
+// keep = max(0, 1 - damping dt).
+static void store_faces(PP P, F v1, F v2, uint i, uint j, float u, float w, float h, float hx, float hy, float e, float ex, float ey, float dt, float keep, bool wet_dry) {
+    if (i <= P->nx && j < P->ny)
+        v1[j * (P->nx + 1u) + i] = (i > 0u && i < P->nx) ? face_velocity(P, u, hx, h, ex, e, dt, keep, wet_dry) : 0.0f;
+    if (i < P->nx && j <= P->ny)
+        v2[j * P->nx + i] = (j > 0u && j < P->ny) ? face_velocity(P, w, hy, h, ey, e, dt, keep, wet_dry) : 0.0f;
 }
 
-// eta of cell c = (i, j) after the course height update - slide "eta <- eta - eta div(v) dt".
-static float height_course(PP P, F eta2, F v1b, F v2b, uint c, uint i, uint j, float dt) {
-    const uint w = P->nx + 1u;
-    const float div = ((v1b[j * w + i + 1u] - v1b[j * w + i]) + (v2b[(j + 1u) * P->nx + i] - v2b[j * P->nx + i])) / P->dx;
-    const float e = eta2[c];
-    return e - e * div * dt;
+// eta after the course height update of a cell with advected depth e2 and advected face
+// velocities l, r (left, right) and b, t (below, above) - slide "eta <- eta - eta div(v) dt",
+// div(v) = (r - l + t - b) / dx.
+static float course_eta(PP P, float e2, float l, float r, float b, float t, float dt) {
+    const float div = ((r - l) + (t - b)) / P->dx;
+    return e2 - e2 * div * dt;
 }
 
-// height_velocity_course - the course height and velocity updates fused in one pass: the new
-// eta of the work item's cell (written) and of the two cells behind it, then slide
-// "v1 += -dt a dh/dx, v2 += -dt a dh/dy" on its faces and the reflecting walls.
+// What a row of a strip hands to the next (Row of the WGSL): new eta e and surface h of cell
+// (ir, jr), advected v2 on the upper faces of cells (ir, jr) and (ix, jr).
+typedef struct { float e, h, t, tx; } Row;
+
+// Row j of height_velocity_course given the row below p (hv_course_row of the WGSL: the new eta
+// of cell (ir, jr), written, and of (ix, jr); then the thread's two faces and the walls).
+static Row hv_course_row(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, Row p, uint i, uint j, float dt, float keep) {
+    const uint nx = P->nx, w = nx + 1u;
+    const uint ir = min(i, nx - 1u), ix = max(ir, 1u) - 1u, jr = min(j, P->ny - 1u);
+    const uint c = jr * nx + ir, cx = jr * nx + ix;
+    const float u0 = v1b[jr * w + ix], u1 = v1b[jr * w + ir], u2 = v1b[jr * w + ir + 1u];
+    const float t = v2b[(jr + 1u) * nx + ir], tx = v2b[(jr + 1u) * nx + ix];
+    const float e = course_eta(P, eta2[c], u1, u2, p.t, t, dt);
+    const float ex = course_eta(P, eta2[cx], u0, u1, p.tx, tx, dt);
+    const float h = e + g[c];
+    if (i < nx && j < P->ny) eta[c] = e;
+    store_faces(P, v1, v2, i, j, u1, p.t, h, ex + g[cx], p.h, e, ex, p.e, dt, keep, false);
+    const Row r = {e, h, t, tx};
+    return r;
+}
+
+// height_velocity_course - the course height and velocity updates fused in one pass, up the
+// work item's strip of ROWS rows: per row the new eta of its cell (written) and of the cell
+// behind it in x, the cell below being the previous row's (the first row computes it), then
+// slide "v1 += -dt a dh/dx, v2 += -dt a dh/dy" on its faces and the reflecting walls.
 __kernel void height_velocity_course(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
-    const uint i = get_global_id(0), j = get_global_id(1);
+    const uint i = get_global_id(0), j = get_global_id(1) * ROWS;
     const float dt = step_dt(P, stats);
-    const uint ir = min(i, P->nx - 1u), jr = min(j, P->ny - 1u);
-    const uint ix = max(ir, 1u) - 1u, jy = max(jr, 1u) - 1u;
-    const uint c = jr * P->nx + ir, cx = jr * P->nx + ix, cy = jy * P->nx + ir;
-    const float e = height_course(P, eta2, v1b, v2b, c, ir, jr, dt);
-    const float ex = height_course(P, eta2, v1b, v2b, cx, ix, jr, dt);
-    const float ey = height_course(P, eta2, v1b, v2b, cy, ir, jy, dt);
-    if (i < P->nx && j < P->ny) eta[c] = e;
-    store_faces(P, v1, v2, v1b, v2b, i, j, e + g[c], ex + g[cx], ey + g[cy], e, ex, ey, dt, false);
+    const float keep = fmax(0.0f, 1.0f - P->damping * dt);
+    const uint nx = P->nx, w = nx + 1u;
+    const uint ir = min(i, nx - 1u), ix = max(ir, 1u) - 1u;
+    const uint jr = min(j, P->ny - 1u), jy = max(jr, 1u) - 1u;
+    const uint cy = jy * nx + ir;
+    const float ey = course_eta(P, eta2[cy], v1b[jy * w + ir], v1b[jy * w + ir + 1u], v2b[jy * nx + ir], v2b[(jy + 1u) * nx + ir], dt);
+    Row r = {ey, ey + g[cy], v2b[jr * nx + ir], v2b[jr * nx + ix]};
+    for (uint k = 0u; k < ROWS; k++) r = hv_course_row(P, g, eta, v1, v2, eta2, v1b, v2b, r, i, j + k, dt, keep);
 }
 
 // velocity_conservative - slide "v1 += -dt a dh/dx, v2 += -dt a dh/dy" on the interior faces
-// with the wet/dry rules, and the reflecting walls.
+// with the wet/dry rules, and the reflecting walls, up the work item's strip (eta and g of the
+// cell below are the previous row's).
 __kernel void velocity_conservative(PP P, F g, F eta, F v1, F v2, F v1b, F v2b, __global const float* stats) {
-    const uint i = get_global_id(0), j = get_global_id(1);
-    const uint ir = min(i, P->nx - 1u), jr = min(j, P->ny - 1u);
-    const uint ix = max(ir, 1u) - 1u, jy = max(jr, 1u) - 1u;
-    const uint c = jr * P->nx + ir, cx = jr * P->nx + ix, cy = jy * P->nx + ir;
-    const float e = eta[c], ex = eta[cx], ey = eta[cy];
-    store_faces(P, v1, v2, v1b, v2b, i, j, e + g[c], ex + g[cx], ey + g[cy], e, ex, ey, step_dt(P, stats), true);
+    const uint i = get_global_id(0), j0 = get_global_id(1) * ROWS;
+    const float dt = step_dt(P, stats);
+    const float keep = fmax(0.0f, 1.0f - P->damping * dt);
+    const uint nx = P->nx, ir = min(i, nx - 1u), ix = max(ir, 1u) - 1u, iu = min(i, nx);
+    const uint cy = (max(min(j0, P->ny - 1u), 1u) - 1u) * nx + ir;
+    float ey = eta[cy];
+    float hy = ey + g[cy];
+    for (uint j = j0; j < j0 + ROWS; j++) {
+        const uint jr = min(j, P->ny - 1u);
+        const uint c = jr * nx + ir, cx = jr * nx + ix;
+        const float e = eta[c], ex = eta[cx];
+        const float h = e + g[c];
+        store_faces(P, v1, v2, i, j, v1b[jr * (nx + 1u) + iu], v2b[jr * nx + ir], h, ex + g[cx], hy, e, ex, ey, dt, keep, true);
+        ey = e;
+        hy = h;
+    }
 }
 
 // brush: adds amount * max(0, 1 - d^2/r^2) to eta (mode 0, eta >= 0) or g (mode 1).

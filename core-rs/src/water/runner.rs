@@ -84,6 +84,10 @@ const BRUSH: usize = 6;
 /// Workgroup of the grid kernels (`WG_X`, `WG_Y` in water.wgsl).
 const WG_X: u32 = 16;
 const WG_Y: u32 = 16;
+/// `ROWS` of water.wgsl: the strip kernels (height_velocity_course, height_conservative,
+/// velocity_conservative: indices 2, 4, 5 of [`WATER_ENTRIES`]) handle ROWS rows per invocation.
+const ROWS: u32 = 4;
+const STRIP: [usize; 3] = [2, 4, 5];
 /// stats.wgsl: workgroup of stats_partial (`WG1`) and its most threads (`MAXT`), each writing
 /// one record of 5 values to `partial`; stats_final is one workgroup.
 const STATS_WG1: u32 = 64;
@@ -214,7 +218,11 @@ impl<'c> WaterGpu<'c> {
         Bound {
             kernel: &self.kernels[k],
             group: &self.group,
-            workgroups: [(p.nx + 1).div_ceil(WG_X), (p.ny + 1).div_ceil(WG_Y), 1],
+            workgroups: [
+                (p.nx + 1).div_ceil(WG_X),
+                (p.ny + 1).div_ceil(WG_Y * if STRIP.contains(&k) { ROWS } else { 1 }),
+                1,
+            ],
         }
     }
 

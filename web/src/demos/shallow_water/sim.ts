@@ -80,6 +80,9 @@ const STEP_PASSES: readonly (readonly WaterEntry[])[] = [
 /** Workgroup of the grid kernels (WG_X × WG_Y in water.wgsl). */
 export const WG_X = 16;
 export const WG_Y = 16;
+/** ROWS of water.wgsl: the strip kernels handle ROWS rows per invocation. */
+export const ROWS = 4;
+const STRIP_ENTRIES: ReadonlySet<WaterEntry> = new Set(['height_velocity_course', 'height_conservative', 'velocity_conservative']);
 export class WaterSim {
   readonly nx: number;
   readonly ny: number;
@@ -212,7 +215,8 @@ export class WaterSim {
   private gridGroups(pass: GPUComputePassEncoder, e: WaterEntry): void {
     pass.setPipeline(this.pipes[e]);
     pass.setBindGroup(0, this.group);
-    pass.dispatchWorkgroups(Math.ceil((this.nx + 1) / WG_X), Math.ceil((this.ny + 1) / WG_Y));
+    const rows = STRIP_ENTRIES.has(e) ? ROWS : 1;
+    pass.dispatchWorkgroups(Math.ceil((this.nx + 1) / WG_X), Math.ceil((this.ny + 1) / (WG_Y * rows)));
   }
 
   private statsPasses(pass: GPUComputePassEncoder): void {

@@ -24,8 +24,8 @@
 //
 // kernels-cl/shallow_water/water.cl is the OpenCL twin (same names, same argument order);
 // validation/water.py holds the numpy reference. All evaluate the same f32 expressions in the
-// same order, except where a kernel reuses a value it has already loaded (Stencil, Cells, the
-// fused height update): there the result is the same value. Storage is scalar f32 arrays only
+// same order, except where a kernel reuses a value it has already loaded or computed (Stencil,
+// the fused height update, the rows of a strip, see ROWS): there the result is the same value. Storage is scalar f32 arrays only
 // (no vec3 in storage).
 
 struct Params {
@@ -61,10 +61,17 @@ struct Params {
 const S_DT: u32 = 4u;
 /// A cell with η at most this (m) is dry (conservative scheme).
 const DRY: f32 = 1e-4;
+/// Rows per thread of the grid kernels: thread (i, t) handles the faces and cells (i, j) of the
+/// strip of rows j = ROWS·t … ROWS·t + ROWS − 1 (rows past ny do nothing). Neighbouring rows of
+/// a strip share loads (advection stencils, the course step's new η, the conservative fluxes
+/// through the faces between them), each loaded or computed once; on a CPU such as SwiftShader
+/// every storage load is a bounds-checked gather, and the loads set the speed.
+const ROWS: u32 = 4u;
 // The grid kernels run in workgroups of 16 × 16 invocations (chosen by measurement on
 // SwiftShader, see docs/benchmarks.md "Shallow water"; written as literals: wgpu 30 does not find
-// the entry points of a module whose @workgroup_size names constants). The hosts (sim.ts
-// WG_X/WG_Y, runner.rs, water.py WG2) dispatch ⌈(nx+1)/16⌉ × ⌈(ny+1)/16⌉ workgroups.
+// the entry points of a module whose @workgroup_size names constants), each invocation a strip of
+// ROWS = 4 rows. The hosts (sim.ts WG_X/WG_Y/ROWS, runner.rs, water.py WG2/ROWS) dispatch
+// ⌈(nx+1)/16⌉ × ⌈(ny+1)/64⌉ workgroups.
 
 /// The time step of this step (s).
 fn step_dt() -> f32 {
@@ -202,22 +209,21 @@ fn advect_v2(q: Stencil, i: u32, j: u32, s: f32, d: Dims) -> f32 {
     return sample_v2(vec2<f32>(f32(i32(i)) + 0.5 - s * uu, f32(i32(j)) - s * q.b_0r), d);
 }
 
-/// advect_course — slide "advect(η), advect(v1), advect(v2)": q_b(x) = q(x − Δt·v(x)),
-/// bilinear, all three fields in one pass. At a cell centre v1 and v2 are the means of the two
-/// faces on either side.
-@compute @workgroup_size(16, 16)
-fn advect_course(@builtin(global_invocation_id) id: vec3<u32>) {
-    let i = id.x;
-    let j = id.y;
-    let s = step_dt() / P.dx;
-    let q = stencil(i, j);
-    let d = dims();
+/// Stores the advected velocities of x-face (i, j) (i ≤ nx, j < ny) and y-face (i, j) (i < nx,
+/// j ≤ ny), both schemes' advection.
+fn store_advected_faces(q: Stencil, i: u32, j: u32, s: f32, d: Dims) {
     if (i <= P.nx && j < P.ny) {
         v1b[j * (P.nx + 1u) + i] = advect_v1(q, i, j, s, d);
     }
     if (i < P.nx && j <= P.ny) {
         v2b[j * P.nx + i] = advect_v2(q, i, j, s, d);
     }
+}
+
+/// Row j of advect_course: the two faces, and η of cell (i, j) at the cell centre p − s·v(p),
+/// where v1 and v2 are the means of the two faces on either side.
+fn advect_course_row(q: Stencil, i: u32, j: u32, s: f32, d: Dims) {
+    store_advected_faces(q, i, j, s, d);
     if (i < P.nx && j < P.ny) {
         let u = lerp1(q.a_r0, q.a_r1, 0.5); // v1(i, j), v1(i + 1, j)
         let v = lerp1(q.b_0r, q.b_1r, 0.5); // v2(i, j), v2(i, j + 1)
@@ -225,24 +231,34 @@ fn advect_course(@builtin(global_invocation_id) id: vec3<u32>) {
     }
 }
 
-/// advect_conservative — advects v only and copies η (its fluxes move the water).
+/// advect_course — slide "advect(η), advect(v1), advect(v2)": q_b(x) = q(x − Δt·v(x)),
+/// bilinear, all three fields in one pass; one row per thread (strips of rows sharing the
+/// stencil loads were slower on SwiftShader, see docs/benchmarks.md "Shallow water").
+@compute @workgroup_size(16, 16)
+fn advect_course(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    let j = id.y;
+    let s = step_dt() / P.dx;
+    advect_course_row(stencil(i, j), i, j, s, dims());
+}
+
+/// Row j of advect_conservative: the two faces, and η of cell (i, j) copied.
+fn advect_conservative_row(q: Stencil, i: u32, j: u32, s: f32, d: Dims) {
+    store_advected_faces(q, i, j, s, d);
+    if (i < P.nx && j < P.ny) {
+        let c = j * P.nx + i;
+        eta2[c] = eta[c];
+    }
+}
+
+/// advect_conservative — advects v only and copies η (its fluxes move the water); one row per
+/// thread as advect_course.
 @compute @workgroup_size(16, 16)
 fn advect_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
     let j = id.y;
     let s = step_dt() / P.dx;
-    let q = stencil(i, j);
-    let d = dims();
-    if (i <= P.nx && j < P.ny) {
-        v1b[j * (P.nx + 1u) + i] = advect_v1(q, i, j, s, d);
-    }
-    if (i < P.nx && j <= P.ny) {
-        v2b[j * P.nx + i] = advect_v2(q, i, j, s, d);
-    }
-    if (i < P.nx && j < P.ny) {
-        let c = j * P.nx + i;
-        eta2[c] = eta[c];
-    }
+    advect_conservative_row(stencil(i, j), i, j, s, dims());
 }
 
 /// Outflow limiter of cell (i, j) (conservative scheme): 1 / max(1, Δt/dx · Σ outgoing speeds),
@@ -285,18 +301,24 @@ fn flux_y(i: u32, j: u32, s: f32) -> f32 {
 }
 
 /// height_conservative — η ← max(η − Δt/dx·(F1[i+1] − F1[i] + F2[j+1] − F2[j]), 0) with
-/// upwinded fluxes.
+/// upwinded fluxes, up the thread's strip of rows: the flux through the face between two rows
+/// (F2[j+1] of row j, F2[j] of row j + 1) is computed once.
 @compute @workgroup_size(16, 16)
 fn height_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
-    let j = id.y;
-    if (i >= P.nx || j >= P.ny) {
+    let j0 = id.y * ROWS;
+    if (i >= P.nx) {
         return;
     }
     let s = step_dt() / P.dx;
-    let c = j * P.nx + i;
-    let net = (flux_x(i + 1u, j, s) - flux_x(i, j, s)) + (flux_y(i, j + 1u, s) - flux_y(i, j, s));
-    eta[c] = max(eta2[c] - s * net, 0.0);
+    var below = flux_y(i, j0, s);
+    for (var j = j0; j < j0 + ROWS && j < P.ny; j++) {
+        let above = flux_y(i, j + 1u, s);
+        let c = j * P.nx + i;
+        let net = (flux_x(i + 1u, j, s) - flux_x(i, j, s)) + (above - below);
+        eta[c] = max(eta2[c] - s * net, 0.0);
+        below = above;
+    }
 }
 
 /// New velocity on a face from the surfaces h = η + g behind it (hl) and ahead of it (hr), with
@@ -310,72 +332,117 @@ fn face_velocity(vb: f32, hl: f32, hr: f32, el: f32, er: f32, dt: f32, keep: f32
     return select(v, 0.0, wet_dry && upper <= DRY);
 }
 
-/// Cell (i, j) of the velocity pass and the cells behind it in x and y, (i − 1, j) and
-/// (i, j − 1), all clamped into the grid (a face on a wall does not use them).
-struct Cells { i: u32, j: u32, ix: u32, jy: u32, c: u32, cx: u32, cy: u32 }
-
-fn cells(i: u32, j: u32) -> Cells {
-    let ir = min(i, P.nx - 1u);
-    let jr = min(j, P.ny - 1u);
-    let ix = max(ir, 1u) - 1u;
-    let jy = max(jr, 1u) - 1u;
-    return Cells(ir, jr, ix, jy, jr * P.nx + ir, jr * P.nx + ix, jy * P.nx + ir);
-}
-
-/// The faces of thread (i, j): x-face (i, j) and y-face (i, j), both between cell (i, j) ahead
-/// (surface h, depth e) and the cell behind, (i − 1, j) (hx, ex) or (i, j − 1) (hy, ey); 0 on the
-/// walls (slide "boundary": reflecting walls, v·n = 0 on the faces of the box's sides).
-fn store_faces(i: u32, j: u32, h: f32, hx: f32, hy: f32, e: f32, ex: f32, ey: f32, dt: f32, wet_dry: bool) {
-    let keep = max(0.0, 1.0 - P.damping * dt);
+/// The faces of thread (i, j): x-face (i, j) and y-face (i, j), with advected velocities u and
+/// w, both between cell (i, j) ahead (surface h, depth e) and the cell behind, (i − 1, j) (hx,
+/// ex) or (i, j − 1) (hy, ey); 0 on the walls (slide "boundary": reflecting walls, v·n = 0 on
+/// the faces of the box's sides). keep = max(0, 1 − damping·Δt).
+fn store_faces(i: u32, j: u32, u: f32, w: f32, h: f32, hx: f32, hy: f32, e: f32, ex: f32, ey: f32, dt: f32, keep: f32, wet_dry: bool) {
     if (i <= P.nx && j < P.ny) {
-        let f = j * (P.nx + 1u) + i;
-        v1[f] = select(0.0, face_velocity(v1b[f], hx, h, ex, e, dt, keep, wet_dry), i > 0u && i < P.nx);
+        v1[j * (P.nx + 1u) + i] = select(0.0, face_velocity(u, hx, h, ex, e, dt, keep, wet_dry), i > 0u && i < P.nx);
     }
     if (i < P.nx && j <= P.ny) {
-        let f = j * P.nx + i;
-        v2[f] = select(0.0, face_velocity(v2b[f], hy, h, ey, e, dt, keep, wet_dry), j > 0u && j < P.ny);
+        v2[j * P.nx + i] = select(0.0, face_velocity(w, hy, h, ey, e, dt, keep, wet_dry), j > 0u && j < P.ny);
     }
 }
 
-/// η of cell c = (i, j) after the course height update — slide "η ← η − η·div(v)·Δt" (the
-/// slide's typo fixed), with div(v) = (v1[i+1] − v1[i] + v2[j+1] − v2[j]) / dx.
-fn height_course(c: u32, i: u32, j: u32, dt: f32) -> f32 {
-    let w = P.nx + 1u;
-    let div = ((v1b[j * w + i + 1u] - v1b[j * w + i]) + (v2b[(j + 1u) * P.nx + i] - v2b[j * P.nx + i])) / P.dx;
-    let e = eta2[c];
-    return e - e * div * dt;
+/// η after the course height update of a cell with advected depth e2 and advected face
+/// velocities l, r (x-faces on its left and right) and b, t (y-faces below and above) — slide
+/// "η ← η − η·div(v)·Δt" (the slide's typo fixed), div(v) = (r − l + t − b) / dx.
+fn course_eta(e2: f32, l: f32, r: f32, b: f32, t: f32, dt: f32) -> f32 {
+    let div = ((r - l) + (t - b)) / P.dx;
+    return e2 - e2 * div * dt;
+}
+
+/// What a row of a strip hands to the next one (same column): the new η (e) and surface (h)
+/// of cell (ir, jr), and the advected v2 on the upper faces of cells (ir, jr) and (ix, jr) (t,
+/// tx), which are the lower faces of the next row's cells.
+struct Row { e: f32, h: f32, t: f32, tx: f32 }
+
+/// Row j of height_velocity_course, given the row below p: the new η of cell (ir, jr) (written)
+/// and of the cell behind it in x, (ix, jr), with ir = min(i, nx − 1), ix = max(ir, 1) − 1,
+/// jr = min(j, ny − 1); then the velocities of the thread's two faces from the new η, and the
+/// walls. 9 loads: v1b on the three x-faces of the two cells, v2b on their upper faces, η2 and g
+/// of both (the faces and cells of the row below come from p). Where the clamped indices do
+/// not give the right neighbours (i = 0: the x-face is a wall and ex is not used; i = nx and
+/// j = ny: only walls are written) the values computed are not used.
+fn hv_course_row(p: Row, i: u32, j: u32, dt: f32, keep: f32) -> Row {
+    let nx = P.nx;
+    let w = nx + 1u;
+    let ir = min(i, nx - 1u);
+    let ix = max(ir, 1u) - 1u;
+    let jr = min(j, P.ny - 1u);
+    let c = jr * nx + ir;
+    let cx = jr * nx + ix;
+    let u0 = v1b[jr * w + ix];
+    let u1 = v1b[jr * w + ir];
+    let u2 = v1b[jr * w + ir + 1u];
+    let t = v2b[(jr + 1u) * nx + ir];
+    let tx = v2b[(jr + 1u) * nx + ix];
+    let e = course_eta(eta2[c], u1, u2, p.t, t, dt);
+    let ex = course_eta(eta2[cx], u0, u1, p.tx, tx, dt);
+    let h = e + g[c];
+    if (i < nx && j < P.ny) {
+        eta[c] = e;
+    }
+    store_faces(i, j, u1, p.t, h, ex + g[cx], p.h, e, ex, p.e, dt, keep, false);
+    return Row(e, h, t, tx);
 }
 
 /// height_velocity_course — the course scheme's height update and velocity update fused in one
-/// pass (a pass costs about 1 ms of fixed overhead on SwiftShader): each thread computes the new η
-/// of its cell (and writes it) and of the two cells behind it (from the same eta2, v1b, v2b, so
-/// the same values), then slide "v1 += −Δt·a·∂h/∂x, v2 += −Δt·a·∂h/∂y" on its faces, from the
-/// new η, and the reflecting walls.
+/// pass (a pass costs about 1 ms of fixed overhead on SwiftShader), up the thread's strip of
+/// ROWS = 4 rows: each row computes the new η of its cell (and writes it) and of the cell behind
+/// it in x (from the same eta2, v1b, v2b, so the same values), the cell below being the previous
+/// row's, then slide "v1 += −Δt·a·∂h/∂x, v2 += −Δt·a·∂h/∂y" on its faces, from the new η, and
+/// the reflecting walls. The first row computes the cell below it, (ir, max(jr, 1) − 1), too.
 @compute @workgroup_size(16, 16)
 fn height_velocity_course(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
-    let j = id.y;
+    let j = id.y * ROWS;
     let dt = step_dt();
-    let q = cells(i, j);
-    let e = height_course(q.c, q.i, q.j, dt);
-    let ex = height_course(q.cx, q.ix, q.j, dt);
-    let ey = height_course(q.cy, q.i, q.jy, dt);
-    if (i < P.nx && j < P.ny) {
-        eta[q.c] = e;
-    }
-    store_faces(i, j, e + g[q.c], ex + g[q.cx], ey + g[q.cy], e, ex, ey, dt, false);
+    let keep = max(0.0, 1.0 - P.damping * dt);
+    let nx = P.nx;
+    let w = nx + 1u;
+    let ir = min(i, nx - 1u);
+    let ix = max(ir, 1u) - 1u;
+    let jr = min(j, P.ny - 1u);
+    let jy = max(jr, 1u) - 1u;
+    let cy = jy * nx + ir;
+    let ey = course_eta(eta2[cy], v1b[jy * w + ir], v1b[jy * w + ir + 1u], v2b[jy * nx + ir], v2b[(jy + 1u) * nx + ir], dt);
+    var r = Row(ey, ey + g[cy], v2b[jr * nx + ir], v2b[jr * nx + ix]);
+    r = hv_course_row(r, i, j, dt, keep);
+    r = hv_course_row(r, i, j + 1u, dt, keep);
+    r = hv_course_row(r, i, j + 2u, dt, keep);
+    r = hv_course_row(r, i, j + 3u, dt, keep);
 }
 
 /// velocity_conservative — slide "v1 += −Δt·a·∂h/∂x, v2 += −Δt·a·∂h/∂y" on the interior faces,
-/// from the new η, with the wet/dry rules, and the reflecting walls. Each of the three cells' η
-/// and g is loaded once.
+/// from the new η, with the wet/dry rules, and the reflecting walls, up the thread's strip: per
+/// row η and g of cell (ir, jr) and of the cell behind it in x, (ix, jr), are loaded once (same
+/// clamping as hv_course_row), those of the cell below are the previous row's.
 @compute @workgroup_size(16, 16)
 fn velocity_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
-    let q = cells(id.x, id.y);
-    let e = eta[q.c];
-    let ex = eta[q.cx];
-    let ey = eta[q.cy];
-    store_faces(id.x, id.y, e + g[q.c], ex + g[q.cx], ey + g[q.cy], e, ex, ey, step_dt(), true);
+    let i = id.x;
+    let j0 = id.y * ROWS;
+    let dt = step_dt();
+    let keep = max(0.0, 1.0 - P.damping * dt);
+    let nx = P.nx;
+    let ir = min(i, nx - 1u);
+    let ix = max(ir, 1u) - 1u;
+    let iu = min(i, nx);
+    let cy = (max(min(j0, P.ny - 1u), 1u) - 1u) * nx + ir;
+    var ey = eta[cy];
+    var hy = ey + g[cy];
+    for (var j = j0; j < j0 + ROWS; j++) {
+        let jr = min(j, P.ny - 1u);
+        let c = jr * nx + ir;
+        let cx = jr * nx + ix;
+        let e = eta[c];
+        let ex = eta[cx];
+        let h = e + g[c];
+        store_faces(i, j, v1b[jr * (nx + 1u) + iu], v2b[jr * nx + ir], h, ex + g[cx], hy, e, ex, ey, dt, keep, true);
+        ey = e;
+        hy = h;
+    }
 }
 
 /// brush: adds P.brush_amount · max(0, 1 − d²/r²) to η (mode 0, keeping η ≥ 0) or to g
