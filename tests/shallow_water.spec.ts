@@ -129,6 +129,27 @@ test('a grid too large for the adapter falls back with a message; bad fields are
   noErrors(watch);
 });
 
+test('open sides: a dropdown and a URL param select them (a bad value is reported); the drop’s waves take water out of an open box', async ({ page, watch }) => {
+  await load(page, './?demo=shallow_water&boundary=sponge');
+  expect((await page.evaluate(() => window.pantin.params())).boundary).toBe('walls');
+  expect((await page.evaluate(() => window.pantin.notices())).join(' ')).toMatch(/boundary=sponge is not one of walls, open/);
+  await expect(page.locator('[data-param="boundary"] select option')).toHaveCount(2);
+  const drift: Record<string, number> = {};
+  for (const boundary of ['walls', 'open']) {
+    await openPaused(page, 'shallow_water', { preset: 'drop', grid: 64, scheme: 'conservative', auto_dt: false, dt: 0.01, boundary });
+    const a = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
+    await page.evaluate(() => window.pantin.step(300));
+    const b = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
+    drift[boundary] = volume(b, 1) / volume(a, 1) - 1;
+  }
+  // walls: the conservative scheme keeps the volume; open: the waves that left took water with them
+  expect(Math.abs(drift.walls!)).toBeLessThan(1e-5);
+  expect(drift.open!).toBeLessThan(-1e-4);
+  const bad = await page.evaluate(() => window.pantin.call('loadScenario', { nx: 4, ny: 4, dx: 1, dt: 0.1, boundary: 'sponge', fields: { eta: new Array(16).fill(1) } }).then(() => '', (e) => String(e)));
+  expect(bad).toMatch(/boundary = sponge is not walls or open/);
+  noErrors(watch);
+});
+
 test('NaN in the fields pauses the demo, explains and offers a reset', async ({ page, watch }) => {
   await load(page, './?demo=shallow_water');
   await openPaused(page, 'shallow_water', { grid: 64, auto_dt: false, dt: 0.5 });
@@ -145,7 +166,7 @@ test('NaN in the fields pauses the demo, explains and offers a reset', async ({ 
 
 // Tolerances: those of core-rs/tests/water_oracle.rs (scaled by max η and √(a·max η)).
 const tolAt = (n: number) => (n <= 1 ? 1e-6 : n <= 10 ? 1e-5 : 1e-4);
-for (const name of ['drop_bump', 'dam_break', 'flood_island']) {
+for (const name of ['drop_bump', 'dam_break', 'flood_island', 'wave_open']) {
   test(`browser WGSL matches the OpenCL oracle: ${name}, both schemes, 1/10/200 steps`, async ({ page, watch }) => {
     const s = scenario(name);
     await load(page, './?demo=shallow_water');

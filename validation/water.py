@@ -26,6 +26,8 @@ from . import cl as vcl
 
 #: Scheme codes (``Params.scheme``), indexed by code.
 SCHEMES = ("course", "conservative")
+#: Boundary codes (``Params.boundary``): reflecting walls (default) or open (absorbing).
+BOUNDARIES = ("walls", "open")
 #: Format tag of a scenario file.
 FORMAT = "pantin.water/1"
 #: Dry threshold of the conservative scheme (``DRY`` in water.wgsl), m.
@@ -55,7 +57,7 @@ PARAMS_DTYPE = np.dtype(
         ("cfl", "<f4"),
         ("level", "<f4"),
         ("brush_mode", "<u4"),
-        ("_pad", "<u4"),
+        ("boundary", "<u4"),
         ("brush_x", "<f4"),
         ("brush_y", "<f4"),
         ("brush_r", "<f4"),
@@ -78,6 +80,7 @@ class Scenario:
     dx: float
     dt: float
     scheme: int = 0
+    boundary: int = 0
     gravity: float = 9.81
     damping: float = 0.0
     auto_dt: bool = False
@@ -94,6 +97,7 @@ class Scenario:
         """The 64 bytes of the uniform as a one-element structured array."""
         p = np.zeros(1, PARAMS_DTYPE)
         p["nx"], p["ny"], p["scheme"], p["auto_dt"] = self.nx, self.ny, self.scheme, int(self.auto_dt)
+        p["boundary"] = self.boundary
         p["dx"], p["dt"], p["a"], p["damping"], p["cfl"] = self.dx, self.dt, self.gravity, self.damping, self.cfl
         for k, v in over.items():
             p[k] = v
@@ -195,6 +199,9 @@ def parse_scenario(d: dict, base: Path, name: str = "scenario") -> Scenario:
     auto = d.get("auto_dt", False)
     if not isinstance(auto, bool):
         raise ScenarioError(f"auto_dt: {auto!r} must be true or false")
+    boundary = d.get("boundary", "walls")
+    if boundary not in BOUNDARIES:
+        raise ScenarioError(f"boundary: {boundary!r} must be \"walls\" or \"open\"")
     files = d.get("fields")
     if not isinstance(files, dict):
         raise ScenarioError("fields: missing or not an object of name → .npy file")
@@ -216,6 +223,7 @@ def parse_scenario(d: dict, base: Path, name: str = "scenario") -> Scenario:
         dx=dx,
         dt=dt,
         scheme=scheme_code(d.get("scheme", "course")),
+        boundary=BOUNDARIES.index(boundary),
         gravity=_number(d, "gravity", 9.81, positive=True),
         damping=_number(d, "damping", 0.0, lo=0.0),
         auto_dt=auto,
@@ -243,6 +251,7 @@ def save_scenario(path: str | Path, s: Scenario) -> None:
         "dx": s.dx,
         "dt": s.dt,
         "scheme": SCHEMES[s.scheme],
+        "boundary": BOUNDARIES[s.boundary],
         "gravity": s.gravity,
         "damping": s.damping,
         "auto_dt": s.auto_dt,
@@ -301,6 +310,7 @@ def step_numpy(p: np.ndarray, g, eta, v1, v2):
     """One step (advect, height, velocity with the walls) in float32; returns new (eta, v1, v2, dt)."""
     nx, ny = int(p["nx"][0]), int(p["ny"][0])
     scheme = int(p["scheme"][0])
+    open_sides = int(p["boundary"][0]) == 1
     dx, a, damping = F(p["dx"][0]), F(p["a"][0]), F(p["damping"][0])
     dt = F(stats_numpy(p, eta, v1, v2)[4]) if p["auto_dt"][0] else F(p["dt"][0])
     s = dt / dx
@@ -340,6 +350,11 @@ def step_numpy(p: np.ndarray, g, eta, v1, v2):
         upy = np.where(w > 0, np.arange(0, ny - 1)[:, None], np.arange(1, ny)[:, None])
         cols = np.arange(nx)[None, :]
         fy[1:ny, :] = w * eta2[upy, cols] * beta[upy, cols]
+        if open_sides:
+            # the upwind cell of a side's face is the cell inside (the one outside equals it)
+            for f, k, c in ((fx, (slice(None), 0), (slice(None), 0)), (fx, (slice(None), nx), (slice(None), nx - 1)),
+                            (fy, (0, slice(None)), (0, slice(None))), (fy, (ny, slice(None)), (ny - 1, slice(None)))):
+                f[k] = (v1b if f is fx else v2b)[k] * eta2[c] * beta[c]
         net = (fx[:, 1:] - fx[:, :-1]) + (fy[1:, :] - fy[:-1, :])
         eta_new = np.maximum(eta2 - s * net, F(0))
     # velocity — slide "v ← v − Δt·a·(h_r − h_l)/dx", damping, wet/dry rules
@@ -359,9 +374,23 @@ def step_numpy(p: np.ndarray, g, eta, v1, v2):
         upper = np.where(hl > hr, eta_new[:-1, :], eta_new[1:, :])
         vy = np.where(upper <= DRY, F(0), vy)
     v2n[1:ny, :] = vy
-    # boundary — reflecting walls (set by velocity_* in the kernels)
+    # boundary (set by velocity_* in the kernels) — reflecting walls, or open sides: Sommerfeld
+    # radiation v_b ← (v_b − r·(v_b − v_in))·keep, r = min(1, √(a·d)·Δt/dx), d the depth of the
+    # cell inside (course: η2, conservative: the new η, dry ⇒ 0), v_in the next face inwards
     v1n[:, 0] = v1n[:, nx] = 0
     v2n[0, :] = v2n[ny, :] = 0
+    if open_sides:
+        depth = eta2 if scheme == 0 else eta_new
+
+        def open_face(vb, vin, d):
+            r = np.minimum(F(1), np.sqrt(a * np.maximum(d, F(0))) * dt / dx)
+            v = (vb - r * (vb - vin)) * keep
+            return np.where(d <= DRY, F(0), v) if scheme == 1 else v
+
+        v1n[:, 0] = open_face(v1b[:, 0], v1b[:, 1], depth[:, 0])
+        v1n[:, nx] = open_face(v1b[:, nx], v1b[:, nx - 1], depth[:, nx - 1])
+        v2n[0, :] = open_face(v2b[0, :], v2b[1, :], depth[0, :])
+        v2n[ny, :] = open_face(v2b[ny, :], v2b[ny - 1, :], depth[ny - 1, :])
     return eta_new.astype(F), v1n.astype(F), v2n.astype(F), dt
 
 

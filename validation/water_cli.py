@@ -4,6 +4,7 @@ the layout of ``pantin water`` (DIR/step_<n>/{eta,g,v1,v2}.npy and DIR/result.js
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 from . import cl as vcl
@@ -14,6 +15,8 @@ def main_water(args) -> int:
     s = W.load_scenario(args.scenario)
     if args.scheme:
         s = s.with_scheme(args.scheme)
+    if getattr(args, "boundary", None):
+        s = replace(s, boundary=W.BOUNDARIES.index(args.boundary))
     cps = s.checkpoints
     if args.steps is not None:
         if args.steps < 0:
@@ -32,6 +35,7 @@ def main_water(args) -> int:
         "dt": s.dt,
         "auto_dt": s.auto_dt,
         "scheme": W.SCHEMES[s.scheme],
+        "boundary": W.BOUNDARIES[s.boundary],
         "initial_volume": float(s.eta.astype("float64").sum() * s.dx**2),
     }
     if args.numpy:

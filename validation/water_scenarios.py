@@ -53,6 +53,17 @@ def scenarios() -> dict[str, W.Scenario]:
     g = 0.4 * np.abs(y - 1.6) / 1.6 + 0.5 * np.exp(-((x - 2.2) ** 2 + (y - 1.6) ** 2) / 0.08)
     eta = np.where(x < 0.8, np.maximum(0.6 - g, 0), 0.0)
     out["flood_island"] = W.Scenario(nx=nx, ny=ny, dx=dx, dt=0.008, eta=eta.astype(np.float32), g=g.astype(np.float32))
+    # waves from a drop leave through open sides; a shore rises out of the water in one corner
+    # (dry cells on two sides) and the water starts moving
+    nx, ny, dx = 36, 21, 0.1
+    x, y = _grid(nx, ny, dx)
+    g = 0.9 * np.clip((x - 2.4) / 1.2 + (y - 1.2) / 0.9, 0, None) ** 2
+    eta = np.maximum(0.8 + 0.15 * np.exp(-((x - 1.2) ** 2 + (y - 1.0) ** 2) / 0.08) - g, 0)
+    rng = np.random.default_rng(5)
+    v1 = 0.05 * rng.standard_normal((ny, nx + 1))
+    v2 = 0.05 * rng.standard_normal((ny + 1, nx))
+    out["wave_open"] = W.Scenario(nx=nx, ny=ny, dx=dx, dt=0.01, boundary=1, eta=eta.astype(np.float32), g=g.astype(np.float32),
+                                  v1=v1.astype(np.float32), v2=v2.astype(np.float32))
     for s in out.values():
         s.steps = CHECKPOINTS[-1]
         s.checkpoints = CHECKPOINTS

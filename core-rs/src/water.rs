@@ -21,3 +21,5 @@ pub const STATS_WGSL: &str = include_str!("../../web/src/demos/shallow_water/sta
 
 /// Scheme names, indexed by `Params::scheme`.
 pub const SCHEMES: [&str; 2] = ["course", "conservative"];
+/// Boundary names of the scenario format, indexed by `Params::boundary`.
+pub const BOUNDARIES: [&str; 2] = ["walls", "open"];

@@ -1,5 +1,6 @@
 //! Native wgpu (the browser's WGSL through wgpu) against the OpenCL oracle, on the committed
-//! scenarios of validation/scenarios/ for both schemes, after 1, 10 and 200 steps.
+//! scenarios of validation/scenarios/ (wave_open with open sides) for both schemes, after 1, 10
+//! and 200 steps.
 //!
 //! The oracle's results are the golden files validation/scenarios/golden/<name>/<scheme>/
 //! written by `python -m validation.water_scenarios` (pytest checks that the oracle still
@@ -12,8 +13,9 @@
 //!   max |η_gpu − η_cl| ≤ TOL · max η_cl   and   max |v_gpu − v_cl| ≤ TOL · √(a · max η_cl),
 //! the wave speed being the natural scale of v, with TOL = 1e-6 after 1 step, 1e-5 after 10 and
 //! 1e-4 after 200. Measured on lavapipe (llvmpipe, Mesa 22.3): at most 1.2e-7 (relative) after
-//! 1 step; after 200 steps ≤ 2e-6 relative everywhere except the course scheme on
-//! flood_island (4e-5): without wet/dry rules the course scheme accelerates water down the
+//! 1 step (wave_open, the open-boundary scenario: 4.6e-7, the √ of the radiation condition);
+//! after 200 steps ≤ 2e-6 relative everywhere except the course scheme on flood_island (4e-5)
+//! and wave_open (8e-6): without wet/dry rules the course scheme accelerates water down the
 //! dry slopes, where rounding differences grow fastest.
 
 use std::path::{Path, PathBuf};
@@ -41,7 +43,7 @@ fn native_wgpu_matches_the_opencl_oracle_on_every_committed_scenario() {
     let ctx = GpuContext::new().unwrap_or_else(|e| panic!("this test needs a wgpu adapter: {e}"));
     let mut failures = Vec::new();
     let mut checked = 0;
-    for name in ["drop_bump", "dam_break", "flood_island"] {
+    for name in ["drop_bump", "dam_break", "flood_island", "wave_open"] {
         let base = Scenario::load(&scenarios_dir().join(format!("{name}.json")))
             .unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(base.checkpoints, vec![1, 10, 200]);
@@ -82,6 +84,6 @@ fn native_wgpu_matches_the_opencl_oracle_on_every_committed_scenario() {
             }
         }
     }
-    assert_eq!(checked, 3 * 2 * 3 * 3);
+    assert_eq!(checked, 4 * 2 * 3 * 3);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

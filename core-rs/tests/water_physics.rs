@@ -1,6 +1,6 @@
 //! Shallow water against analytic results, run natively through the browser's WGSL (wgpu):
 //! standing-wave period, lake at rest, volume conservation and positivity, auto-dt dam break,
-//! and bad input (malformed scenarios name the wrong field).
+//! a wave leaving an open box (and reflecting off walls), and bad input (malformed scenarios name the wrong field).
 
 use std::path::Path;
 
@@ -174,6 +174,71 @@ fn conservative_scheme_conserves_volume_and_keeps_depth_non_negative() {
     }
 }
 
+/// A hump of height A = 0.02 m on still water of depth 1 m in the middle of a 8 m × 0.2 m
+/// channel splits into two waves of height A/2 that reach the ends at t_hit = (L/2)/√(aH). At
+/// 1.5·t_hit the largest |η − H| is the reflected waves' (walls: ≈ A/2) or what the open ends
+/// sent back; at 3·t_hit the excess volume of the hump is still in the box (walls) or gone (open).
+/// Returns (largest |η − H| at 1.5·t_hit, excess volume at 3·t_hit / initial excess volume).
+fn wave_leaving_the_box(ctx: &GpuContext, scheme: u32, boundary: u32) -> (f64, f64) {
+    let (nx, ny, dx, amp) = (160, 4, 0.05_f32, 0.02_f32);
+    let l = nx as f32 * dx;
+    let c = 9.81_f32.sqrt();
+    let dt = 0.25 * dx / c;
+    let mut f = Fields::zeros(nx, ny);
+    for (k, e) in f.eta.iter_mut().enumerate() {
+        let (x, _) = centre(k, nx, dx);
+        *e = 1.0 + amp * (-(x - l / 2.0).powi(2) / 0.1).exp();
+    }
+    let excess =
+        |f: &Fields| f.eta.iter().map(|&e| e as f64 - 1.0).sum::<f64>() * (dx as f64).powi(2);
+    let e0 = excess(&f);
+    let mut s = scenario(nx, ny, dx, dt, scheme, f);
+    s.boundary = boundary;
+    let mut w = WaterGpu::new(ctx, &s).unwrap();
+    let t_hit = (l / 2.0) / c;
+    let n_half = (1.5 * t_hit / dt).round() as u64;
+    w.step(n_half).unwrap();
+    let f = w.read().unwrap();
+    let reflected = f
+        .eta
+        .iter()
+        .map(|&e| (e as f64 - 1.0).abs())
+        .fold(0.0, f64::max);
+    w.step(2 * n_half - n_half).unwrap();
+    let left = excess(&w.read().unwrap()) / e0;
+    (reflected, left)
+}
+
+#[test]
+fn a_wave_leaves_an_open_box_and_reflects_off_walls() {
+    let ctx = context();
+    for (scheme, name) in [(0, "course"), (1, "conservative")] {
+        let (walls, walls_left) = wave_leaving_the_box(&ctx, scheme, 0);
+        let (open, open_left) = wave_leaving_the_box(&ctx, scheme, 1);
+        eprintln!(
+            "{name}: |η − H| max after the ends, walls {walls:.2e}, open {open:.2e} ({:.1} %); \
+             excess volume left at 3 t_hit: walls {walls_left:.3}, open {open_left:.3}",
+            100.0 * open / walls
+        );
+        // walls reflect about all of each half wave (A/2 = 0.01); the open ends under 5 % of it
+        assert!(walls > 0.008, "{name}: walls reflected only {walls}");
+        assert!(
+            open < 0.05 * walls,
+            "{name}: open ends reflected {open} (walls {walls})"
+        );
+        // the hump's volume stays with walls (course: to 3 %, conservative: exactly), and leaves
+        // through the open ends (under 5 % left)
+        assert!(
+            (walls_left - 1.0).abs() < 0.03,
+            "{name}: walls lost volume ({walls_left})"
+        );
+        assert!(
+            open_left.abs() < 0.05,
+            "{name}: {open_left} of the excess volume is still in the open box"
+        );
+    }
+}
+
 #[test]
 fn auto_dt_dam_break_stays_finite_and_bounded_for_5000_steps() {
     let ctx = context();
@@ -302,6 +367,12 @@ fn malformed_scenarios_name_the_wrong_field() {
                 r#"{{{base}, "nx": 32, "scheme": "magic", "fields": {{"eta": "drop_bump_eta.npy"}}}}"#
             ),
             "scheme:",
+        ),
+        (
+            format!(
+                r#"{{{base}, "nx": 32, "boundary": "sponge", "fields": {{"eta": "drop_bump_eta.npy"}}}}"#
+            ),
+            "boundary: \"sponge\"",
         ),
         (
             format!(r#"{{{base}, "nx": 32, "dt": -1, "fields": {{"eta": "drop_bump_eta.npy"}}}}"#),

@@ -18,7 +18,7 @@ typedef struct {
     float cfl;
     float level;
     uint brush_mode;
-    uint _pad;
+    uint boundary;     // 0 walls, 1 open (water.cl)
     float brush_x;
     float brush_y;
     float brush_r;

@@ -28,7 +28,7 @@ typedef struct {
     float cfl;         // Courant number C of the auto dt
     float level;       // water surface (m) that init fills to
     uint brush_mode;   // 0 water (eta), 1 terrain (g)
-    uint _pad;
+    uint boundary;     // 0 "walls" (reflecting), 1 "open" (absorbing: see open_face)
     float brush_x;     // brush centre x (m)
     float brush_y;     // brush centre y (m)
     float brush_r;     // brush radius (m)
@@ -185,19 +185,20 @@ static float outflow_limit(PP P, __global const float* v1b, __global const float
     return o > 1.0f ? 1.0f / o : 1.0f;
 }
 
-// Upwinded flux through x-face (i, j), 0 on the walls.
+// Upwinded flux through x-face (i, j): 0 on the walls; on an open side the upwind cell of a
+// boundary face is the cell inside (the cell outside taken equal to it).
 static float flux_x(PP P, __global const float* eta2, __global const float* v1b, __global const float* v2b, uint i, uint j, float s) {
-    if (i == 0u || i >= P->nx) return 0.0f;
+    if ((i == 0u || i >= P->nx) && P->boundary == 0u) return 0.0f;
     const float u = v1b[j * (P->nx + 1u) + i];
-    const uint up = u > 0.0f ? i - 1u : i;
+    const uint up = (u > 0.0f && i > 0u) ? i - 1u : min(i, P->nx - 1u);
     return u * eta2[j * P->nx + up] * outflow_limit(P, v1b, v2b, up, j, s);
 }
 
-// Upwinded flux through y-face (i, j), 0 on the walls.
+// Upwinded flux through y-face (i, j), as flux_x.
 static float flux_y(PP P, __global const float* eta2, __global const float* v1b, __global const float* v2b, uint i, uint j, float s) {
-    if (j == 0u || j >= P->ny) return 0.0f;
+    if ((j == 0u || j >= P->ny) && P->boundary == 0u) return 0.0f;
     const float u = v2b[j * P->nx + i];
-    const uint up = u > 0.0f ? j - 1u : j;
+    const uint up = (u > 0.0f && j > 0u) ? j - 1u : min(j, P->ny - 1u);
     return u * eta2[up * P->nx + i] * outflow_limit(P, v1b, v2b, i, up, s);
 }
 
@@ -226,15 +227,26 @@ static float face_velocity(PP P, float vb, float hl, float hr, float el, float e
     return (wet_dry && upper <= DRY) ? 0.0f : v;
 }
 
+// Open boundary (P->boundary = 1): Sommerfeld radiation condition dv/dt + c dv/dn = 0 for the
+// normal velocity on a boundary face, c = sqrt(a d) over the depth d of the cell inside, upwind:
+// v_b <- (v_b - r (v_b - v_in)) keep, r = min(1, sqrt(a d) dt / dx), v_in on the next face
+// inwards; with wet_dry a dry cell inside lets nothing through (open_face of the WGSL).
+static float open_face(PP P, float vb, float vin, float d, float dt, float keep, bool wet_dry) {
+    const float r = fmin(1.0f, sqrt(P->a * fmax(d, 0.0f)) * dt / P->dx);
+    const float v = (vb - r * (vb - vin)) * keep;
+    return (wet_dry && d <= DRY) ? 0.0f : v;
+}
+
 // The faces of work item (i, j): x-face (i, j) and y-face (i, j), advected velocities u and w,
 // between cell (i, j) ahead (surface h, depth e) and the cell behind, (i-1, j) (hx, ex) or
-// (i, j-1) (hy, ey); 0 on the walls (slide "boundary": reflecting walls, v.n = 0);
-// keep = max(0, 1 - damping dt).
-static void store_faces(PP P, F v1, F v2, uint i, uint j, float u, float w, float h, float hx, float hy, float e, float ex, float ey, float dt, float keep, bool wet_dry) {
+// (i, j-1) (hy, ey); on the sides (slide "boundary") 0 with reflecting walls (v.n = 0), or ou,
+// ow (open_face) with P->boundary = 1; keep = max(0, 1 - damping dt).
+static void store_faces(PP P, F v1, F v2, uint i, uint j, float u, float w, float ou, float ow, float h, float hx, float hy, float e, float ex, float ey, float dt, float keep, bool wet_dry) {
+    const bool open = P->boundary == 1u;
     if (i <= P->nx && j < P->ny)
-        v1[j * (P->nx + 1u) + i] = (i > 0u && i < P->nx) ? face_velocity(P, u, hx, h, ex, e, dt, keep, wet_dry) : 0.0f;
+        v1[j * (P->nx + 1u) + i] = (i > 0u && i < P->nx) ? face_velocity(P, u, hx, h, ex, e, dt, keep, wet_dry) : (open ? ou : 0.0f);
     if (i < P->nx && j <= P->ny)
-        v2[j * P->nx + i] = (j > 0u && j < P->ny) ? face_velocity(P, w, hy, h, ey, e, dt, keep, wet_dry) : 0.0f;
+        v2[j * P->nx + i] = (j > 0u && j < P->ny) ? face_velocity(P, w, hy, h, ey, e, dt, keep, wet_dry) : (open ? ow : 0.0f);
 }
 
 // eta after the course height update of a cell with advected depth e2 and advected face
@@ -246,8 +258,9 @@ static float course_eta(PP P, float e2, float l, float r, float b, float t, floa
 }
 
 // What a row of a strip hands to the next (Row of the WGSL): new eta e and surface h of cell
-// (ir, jr), advected v2 on the upper faces of cells (ir, jr) and (ix, jr).
-typedef struct { float e, h, t, tx; } Row;
+// (ir, jr), advected v2 on the upper faces of cells (ir, jr) and (ix, jr), and on the lower face
+// of (ir, jr) (lo).
+typedef struct { float e, h, t, tx, lo; } Row;
 
 // Row j of height_velocity_course given the row below p (hv_course_row of the WGSL: the new eta
 // of cell (ir, jr), written, and of (ix, jr); then the thread's two faces and the walls).
@@ -257,12 +270,16 @@ static Row hv_course_row(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, Row
     const uint c = jr * nx + ir, cx = jr * nx + ix;
     const float u0 = v1b[jr * w + ix], u1 = v1b[jr * w + ir], u2 = v1b[jr * w + ir + 1u];
     const float t = v2b[(jr + 1u) * nx + ir], tx = v2b[(jr + 1u) * nx + ix];
-    const float e = course_eta(P, eta2[c], u1, u2, p.t, t, dt);
+    const float e2 = eta2[c];
+    const float e = course_eta(P, e2, u1, u2, p.t, t, dt);
     const float ex = course_eta(P, eta2[cx], u0, u1, p.tx, tx, dt);
     const float h = e + g[c];
     if (i < nx && j < P->ny) eta[c] = e;
-    store_faces(P, v1, v2, i, j, u1, p.t, h, ex + g[cx], p.h, e, ex, p.e, dt, keep, false);
-    const Row r = {e, h, t, tx};
+    // open sides: own face and the face inside it; depth eta2 of cell (ir, jr)
+    const float ou = open_face(P, i >= nx ? u2 : u1, i >= nx ? u1 : u2, e2, dt, keep, false);
+    const float ow = open_face(P, j >= P->ny ? t : p.t, j >= P->ny ? p.lo : t, e2, dt, keep, false);
+    store_faces(P, v1, v2, i, j, u1, p.t, ou, ow, h, ex + g[cx], p.h, e, ex, p.e, dt, keep, false);
+    const Row r = {e, h, t, tx, p.t};
     return r;
 }
 
@@ -279,7 +296,8 @@ __kernel void height_velocity_course(PP P, F g, F eta, F v1, F v2, F eta2, F v1b
     const uint jr = min(j, P->ny - 1u), jy = max(jr, 1u) - 1u;
     const uint cy = jy * nx + ir;
     const float ey = course_eta(P, eta2[cy], v1b[jy * w + ir], v1b[jy * w + ir + 1u], v2b[jy * nx + ir], v2b[(jy + 1u) * nx + ir], dt);
-    Row r = {ey, ey + g[cy], v2b[jr * nx + ir], v2b[jr * nx + ix]};
+    const float b = v2b[jr * nx + ir];
+    Row r = {ey, ey + g[cy], b, v2b[jr * nx + ix], b};
     for (uint k = 0u; k < ROWS; k++) r = hv_course_row(P, g, eta, v1, v2, eta2, v1b, v2b, r, i, j + k, dt, keep);
 }
 
@@ -296,10 +314,13 @@ __kernel void velocity_conservative(PP P, F g, F eta, F v1, F v2, F v1b, F v2b, 
     float hy = ey + g[cy];
     for (uint j = j0; j < j0 + ROWS; j++) {
         const uint jr = min(j, P->ny - 1u);
-        const uint c = jr * nx + ir, cx = jr * nx + ix;
+        const uint c = jr * nx + ir, cx = jr * nx + ix, jc = min(j, P->ny);
         const float e = eta[c], ex = eta[cx];
         const float h = e + g[c];
-        store_faces(P, v1, v2, i, j, v1b[jr * (nx + 1u) + iu], v2b[jr * nx + ir], h, ex + g[cx], hy, e, ex, ey, dt, keep, true);
+        const float u = v1b[jr * (nx + 1u) + iu], w = v2b[jc * nx + ir];
+        const float ou = open_face(P, u, v1b[jr * (nx + 1u) + (iu == 0u ? 1u : max(iu, 1u) - 1u)], e, dt, keep, true);
+        const float ow = open_face(P, w, v2b[(jc == 0u ? 1u : max(jc, 1u) - 1u) * nx + ir], e, dt, keep, true);
+        store_faces(P, v1, v2, i, j, u, w, ou, ow, h, ex + g[cx], hy, e, ex, ey, dt, keep, true);
         ey = e;
         hy = h;
     }

@@ -100,6 +100,7 @@ def test_malformed_scenarios_name_the_field(tmp_path):
         ({**base, "fields": {"eta": "neg.npy"}}, "fields.eta: negative"),
         ({**base, "dx": "a", "fields": {"eta": "eta.npy"}}, "dx:"),
         ({**base, "scheme": "x", "fields": {"eta": "eta.npy"}}, "scheme:"),
+        ({**base, "boundary": "sponge", "fields": {"eta": "eta.npy"}}, "boundary: 'sponge'"),
         ({**base, "fields": {"eta": "nope.npy"}}, "fields.eta: cannot read"),
         ({**base, "format": "other", "fields": {}}, "format:"),
         ({k: v for k, v in base.items() if k != "ny"} | {"fields": {"eta": "eta.npy"}}, "ny: missing"),

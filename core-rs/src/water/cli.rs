@@ -10,17 +10,18 @@ use serde_json::json;
 use super::npy;
 use super::runner::{stat, WaterGpu};
 use super::scenario::{scheme_code, shape_of, Fields, Scenario, FIELD_NAMES};
-use super::SCHEMES;
+use super::{BOUNDARIES, SCHEMES};
 use crate::cli::{options_with_flags, run_error, usage, usage_error, CliResult};
 use crate::gpu::GpuContext;
 
 /// Help text of the subcommand (printed by `pantin help`).
 pub const HELP: &str = "\
   pantin water --scenario FILE [--steps N] [--checkpoints A,B,..] [--scheme course|conservative]
-               [--auto-dt true|false] [--out DIR]
+               [--boundary walls|open] [--auto-dt true|false] [--out DIR]
       Runs a scenario (README \"Scenario files\") through web/src/demos/shallow_water/*.wgsl on
       the wgpu adapter; writes DIR/step_<n>/{eta,g,v1,v2}.npy at each checkpoint and
-      DIR/result.json; prints the summary JSON. Defaults: the file's steps, checkpoints, scheme.
+      DIR/result.json; prints the summary JSON. Defaults: the file's steps, checkpoints, scheme,
+      boundary.
   pantin water --bench [--n N] [--scheme S] [--seconds T]
       Times N×N (default 256) drop-in-a-pool steps and a copy kernel on the same adapter; prints
       steps/s, Mcell-steps/s, bytes/cell/step and the fraction of copy bandwidth.
@@ -29,11 +30,12 @@ pub const HELP: &str = "\
 type R<T> = CliResult<T>;
 
 fn parse_opts(args: &[String]) -> R<BTreeMap<String, String>> {
-    const ALLOWED: [&str; 9] = [
+    const ALLOWED: [&str; 10] = [
         "scenario",
         "steps",
         "checkpoints",
         "scheme",
+        "boundary",
         "auto-dt",
         "out",
         "bench",
@@ -65,6 +67,13 @@ pub fn run(args: &[String]) -> R<()> {
     let mut s = Scenario::load(Path::new(path)).map_err(run_error)?;
     if let Some(sc) = o.get("scheme") {
         s.scheme = scheme_code(sc).map_err(usage_error)?;
+    }
+    if let Some(b) = o.get("boundary") {
+        s.boundary = match b.as_str() {
+            "walls" => 0,
+            "open" => 1,
+            _ => return usage(format!("--boundary: '{b}' must be walls or open")),
+        };
     }
     if let Some(a) = o.get("auto-dt") {
         s.auto_dt = match a.as_str() {
@@ -111,6 +120,7 @@ pub fn run(args: &[String]) -> R<()> {
         "scenario": path,
         "nx": s.nx, "ny": s.ny, "dx": s.dx, "dt": s.dt, "auto_dt": s.auto_dt,
         "scheme": SCHEMES[s.scheme as usize],
+        "boundary": BOUNDARIES[s.boundary as usize],
         "initial_volume": s.fields.volume(s.dx as f64),
         "gpu_seconds": seconds,
         "checkpoints": cps,

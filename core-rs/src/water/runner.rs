@@ -36,8 +36,8 @@ pub struct Params {
     pub level: f32,
     /// 0 water, 1 terrain.
     pub brush_mode: u32,
-    /// Padding.
-    pub _pad: u32,
+    /// 0 walls (reflecting), 1 open (absorbing): see `open_face` in water.wgsl.
+    pub boundary: u32,
     /// Brush centre x (m).
     pub brush_x: f32,
     /// Brush centre y (m).
@@ -61,6 +61,7 @@ impl Params {
             a: s.gravity,
             damping: s.damping,
             cfl: s.cfl,
+            boundary: s.boundary,
             ..Default::default()
         }
     }

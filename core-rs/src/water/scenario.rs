@@ -119,6 +119,8 @@ pub struct Scenario {
     pub dt: f32,
     /// 0 course, 1 conservative.
     pub scheme: u32,
+    /// The box's sides: 0 "walls" (reflecting, the default), 1 "open" (absorbing).
+    pub boundary: u32,
     /// Gravity a (m/s²).
     pub gravity: f32,
     /// Velocity damping (1/s).
@@ -192,6 +194,7 @@ impl Scenario {
             dx,
             dt,
             scheme,
+            boundary: 0,
             gravity: 9.81,
             damping: 0.0,
             auto_dt: false,
@@ -262,6 +265,12 @@ impl Scenario {
                 ))
             }
         };
+        let boundary = match d.get("boundary") {
+            None => 0,
+            Some(Value::String(s)) if s == "walls" => 0,
+            Some(Value::String(s)) if s == "open" => 1,
+            Some(v) => return Err(format!("boundary: {v} must be \"walls\" or \"open\"")),
+        };
         let files = d
             .get("fields")
             .and_then(Value::as_object)
@@ -295,6 +304,7 @@ impl Scenario {
             dx: positive(d, "dx", None)? as f32,
             dt: positive(d, "dt", None)? as f32,
             scheme,
+            boundary,
             gravity: positive(d, "gravity", Some(9.81))? as f32,
             damping: {
                 let k = number(d, "damping", Some(0.0))?;

@@ -18,6 +18,8 @@ export interface ScenarioInput {
   gravity?: number;
   damping?: number;
   scheme?: string | number;
+  /** 'walls' (default) or 'open' */
+  boundary?: string;
   auto_dt?: boolean;
   cfl?: number;
   fields: Partial<Record<FieldName, ArrayLike<number>>>;
@@ -31,6 +33,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
 
   const simParams = (): SimParams => ({
     scheme: P.scheme === 'course' ? 0 : 1,
+    boundary: P.boundary === 'open' ? 1 : 0,
     autoDt: Boolean(P.auto_dt),
     dt: num('dt'),
     a: num('gravity'),
@@ -257,7 +260,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       loadPreset();
     },
     paramChanged(key: string, _v: ParamValue) {
-      if (['scheme', 'auto_dt', 'dt', 'cfl', 'gravity', 'damping'].includes(key)) sim.setParams(simParams());
+      if (['scheme', 'boundary', 'auto_dt', 'dt', 'cfl', 'gravity', 'damping'].includes(key)) sim.setParams(simParams());
       else if (key === 'grid' || key === 'preset') loadPreset();
       readouts();
     },
@@ -321,9 +324,12 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         for (const k of ['dx', 'dt'] as const) if (!(Number(s[k]) > 0)) throw new Error(`loadScenario: ${k} = ${String(s[k])} must be > 0`);
         const scheme = s.scheme === 'course' || s.scheme === 0 ? 0 : s.scheme === 'conservative' || s.scheme === 1 || s.scheme === undefined ? 1 : -1;
         if (scheme < 0) throw new Error(`loadScenario: scheme = ${String(s.scheme)} is not course or conservative`);
+        const boundary = s.boundary === undefined || s.boundary === 'walls' ? 0 : s.boundary === 'open' ? 1 : -1;
+        if (boundary < 0) throw new Error(`loadScenario: boundary = ${String(s.boundary)} is not walls or open`);
         if (!s.fields.eta) throw new Error('loadScenario: fields.eta is missing (the depth field is required)');
         const params: SimParams = {
           scheme,
+          boundary,
           autoDt: Boolean(s.auto_dt),
           dt: Number(s.dt),
           a: s.gravity ?? 9.81,

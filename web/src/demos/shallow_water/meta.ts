@@ -57,6 +57,19 @@ export const meta: DemoMeta = {
       ],
       group: SIM,
     },
+    {
+      key: 'boundary',
+      label: group('sides', 'bords'),
+      unit: '',
+      kind: 'enum',
+      default: 'walls',
+      options: [
+        { value: 'walls', label: group('walls (reflecting)', 'murs (réfléchissants)') },
+        { value: 'open', label: group('open (waves leave)', 'ouverts (les vagues sortent)') },
+      ],
+      help: group('open: Sommerfeld radiation condition on the side faces', 'ouverts : condition de radiation de Sommerfeld sur les faces du bord'),
+      group: SIM,
+    },
     { key: 'auto_dt', label: group('auto dt', 'dt auto'), unit: '', kind: 'bool', default: true, group: SIM, help: group('dt = C·dx/(|v|max + √(a·hmax)), at most dt', 'dt = C·dx/(|v|max + √(a·hmax)), au plus dt') },
     { key: 'dt', label: group('dt (max with auto)', 'dt (max en auto)'), unit: 's', kind: 'float', min: 0.0001, max: 0.1, log: true, default: 0.02, group: SIM },
     { key: 'cfl', label: group('Courant number C', 'nombre de Courant C'), unit: '', kind: 'float', min: 0.05, max: 1.5, step: 0.01, default: 0.4, group: SIM },
@@ -81,12 +94,12 @@ export const meta: DemoMeta = {
   explanation: {
     en: `<p>Saint-Venant equations (slides 35–40): depth $\\eta$, ground $g$, surface $h = \\eta + g$, velocity $\\mathbf v = (v_1, v_2)$:
 $$\\partial_t \\eta + \\nabla\\cdot(\\eta\\mathbf v) = 0, \\qquad \\partial_t \\mathbf v + (\\mathbf v\\cdot\\nabla)\\mathbf v = -a\\nabla h.$$</p>
-<p>Staggered (MAC) grid: $\\eta, g$ at cell centres, $v_1$ on x-faces, $v_2$ on y-faces. One step of the <b>course</b> scheme (slides 44–47): advect $\\eta, v_1, v_2$ semi-Lagrangianly (backtrace $x - \\Delta t\\,\\mathbf v(x)$, bilinear interpolation); height $\\eta \\leftarrow \\eta - \\eta\\,\\nabla\\cdot\\mathbf v\\,\\Delta t$ (the slide's typo fixed); velocity $\\mathbf v \\leftarrow \\mathbf v - \\Delta t\\, a\\,\\nabla h$; reflecting walls $\\mathbf v\\cdot\\mathbf n = 0$.</p>
+<p>Staggered (MAC) grid: $\\eta, g$ at cell centres, $v_1$ on x-faces, $v_2$ on y-faces. One step of the <b>course</b> scheme (slides 44–47): advect $\\eta, v_1, v_2$ semi-Lagrangianly (backtrace $x - \\Delta t\\,\\mathbf v(x)$, bilinear interpolation); height $\\eta \\leftarrow \\eta - \\eta\\,\\nabla\\cdot\\mathbf v\\,\\Delta t$ (the slide's typo fixed); velocity $\\mathbf v \\leftarrow \\mathbf v - \\Delta t\\, a\\,\\nabla h$; reflecting walls $\\mathbf v\\cdot\\mathbf n = 0$, or <b>open</b> sides: the Sommerfeld radiation condition $\\partial_t v + c\\,\\partial_n v = 0$, $c = \\sqrt{a\\eta}$, upwind on each side face, $v_b \\leftarrow v_b - \\min(1, c\\,\\Delta t/dx)\\,(v_b - v_{in})$, so waves leave the box (and their water with them) instead of reflecting.</p>
 <p>The <b>conservative</b> scheme updates $\\eta$ from upwinded face fluxes $F = v\\,\\eta_{up}$ (limited so that no cell sends out more than it holds): the volume is conserved to rounding and $\\eta \\ge 0$. Wet/dry rule: when the cell with the higher surface is dry, the face gets $v = 0$ (a dry cell pushes nothing, and nothing flows between two dry cells), so a lake with an island stays at rest and water floods terrain.</p>
 <p>Auto time step (CFL, slide 48): $\\Delta t = C\\,dx/(|v|_{max} + \\sqrt{a\\,h_{max}})$. Volume, $|v|_{max}$, $h_{max}$ and the CFL number are GPU reductions. <b>Ctrl + drag</b> paints with the brush.</p>`,
     fr: `<p>Équations de Saint-Venant (diapos 35–40) : hauteur d’eau $\\eta$, sol $g$, surface $h = \\eta + g$, vitesse $\\mathbf v = (v_1, v_2)$ :
 $$\\partial_t \\eta + \\nabla\\cdot(\\eta\\mathbf v) = 0, \\qquad \\partial_t \\mathbf v + (\\mathbf v\\cdot\\nabla)\\mathbf v = -a\\nabla h.$$</p>
-<p>Grille décalée (MAC) : $\\eta, g$ au centre des cellules, $v_1$ sur les faces x, $v_2$ sur les faces y. Un pas du schéma <b>du cours</b> (diapos 44–47) : advection semi-lagrangienne de $\\eta, v_1, v_2$ (remontée $x - \\Delta t\\,\\mathbf v(x)$, interpolation bilinéaire) ; hauteur $\\eta \\leftarrow \\eta - \\eta\\,\\nabla\\cdot\\mathbf v\\,\\Delta t$ (coquille de la diapo corrigée) ; vitesse $\\mathbf v \\leftarrow \\mathbf v - \\Delta t\\, a\\,\\nabla h$ ; murs réfléchissants $\\mathbf v\\cdot\\mathbf n = 0$.</p>
+<p>Grille décalée (MAC) : $\\eta, g$ au centre des cellules, $v_1$ sur les faces x, $v_2$ sur les faces y. Un pas du schéma <b>du cours</b> (diapos 44–47) : advection semi-lagrangienne de $\\eta, v_1, v_2$ (remontée $x - \\Delta t\\,\\mathbf v(x)$, interpolation bilinéaire) ; hauteur $\\eta \\leftarrow \\eta - \\eta\\,\\nabla\\cdot\\mathbf v\\,\\Delta t$ (coquille de la diapo corrigée) ; vitesse $\\mathbf v \\leftarrow \\mathbf v - \\Delta t\\, a\\,\\nabla h$ ; murs réfléchissants $\\mathbf v\\cdot\\mathbf n = 0$, ou bords <b>ouverts</b> : condition de radiation de Sommerfeld $\\partial_t v + c\\,\\partial_n v = 0$, $c = \\sqrt{a\\eta}$, décentrée sur chaque face du bord, $v_b \\leftarrow v_b - \\min(1, c\\,\\Delta t/dx)\\,(v_b - v_{in})$ : les vagues (et leur eau) sortent au lieu d’être réfléchies.</p>
 <p>Le schéma <b>conservatif</b> met $\\eta$ à jour par des flux amont $F = v\\,\\eta_{amont}$ (limités pour qu’aucune cellule n’envoie plus qu’elle ne contient) : volume conservé à l’arrondi près et $\\eta \\ge 0$. Règle sec/mouillé : si la cellule de surface la plus haute est sèche, la face reçoit $v = 0$, si bien qu’un lac avec une île reste au repos et que l’eau inonde le terrain.</p>
 <p>Pas de temps automatique (CFL, diapo 48) : $\\Delta t = C\\,dx/(|v|_{max} + \\sqrt{a\\,h_{max}})$. Volume, $|v|_{max}$, $h_{max}$ et nombre CFL sont des réductions GPU. <b>Ctrl + glisser</b> peint avec le pinceau.</p>`,
   },

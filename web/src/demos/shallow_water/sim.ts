@@ -18,6 +18,8 @@ export interface Fields {
 export interface SimParams {
   /** 0 course, 1 conservative */
   scheme: number;
+  /** 0 walls (reflecting), 1 open (absorbing, water.wgsl open_face) */
+  boundary: number;
   autoDt: boolean;
   /** time step, or the largest one with autoDt (s) */
   dt: number;
@@ -188,7 +190,7 @@ export class WaterSim {
     f[8] = this.p.cfl;
     f[9] = level;
     u[10] = brush?.mode ?? 0;
-    u[11] = 0;
+    u[11] = this.p.boundary;
     f[12] = brush?.x ?? 0;
     f[13] = brush?.y ?? 0;
     f[14] = brush?.r ?? 1;

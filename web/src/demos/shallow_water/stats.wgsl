@@ -24,7 +24,7 @@ struct Params {
     cfl: f32,
     level: f32,
     brush_mode: u32,
-    _pad: u32,
+    boundary: u32,     // 0 walls, 1 open (water.wgsl)
     brush_x: f32,
     brush_y: f32,
     brush_r: f32,

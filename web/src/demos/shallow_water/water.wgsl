@@ -14,8 +14,9 @@
 //   [stats_partial, stats_final]  auto dt only: dt = C·dx/(|v|max + √(a·hmax))  (stats.wgsl)
 //   advect_*    semi-Lagrangian advection of v1, v2 (and η for "course")  → eta2, v1b, v2b
 //   height_*    η update from the advected fields                         → eta
-//   velocity_*  v update from the pressure gradient −a ∇h, and the reflecting walls
-//               (v1 = 0 on x = 0, L_x; v2 = 0 on y = 0, L_y)               → v1, v2
+//   velocity_*  v update from the pressure gradient −a ∇h, and the boundary faces: reflecting
+//               walls (v1 = 0 on x = 0, L_x; v2 = 0 on y = 0, L_y), or with P.boundary = 1
+//               the open (radiation) condition of open_face                → v1, v2
 // The course scheme fuses the last two into height_velocity_course (two passes per step); the
 // conservative one keeps three (its fluxes would cost three times over in a fused pass).
 // Scheme 0 "course" is the slides' pseudo-code (with its typos fixed); scheme 1
@@ -40,7 +41,7 @@ struct Params {
     cfl: f32,          // Courant number C of the auto dt
     level: f32,        // water surface (m) that `init` fills to
     brush_mode: u32,   // 0 water (η), 1 terrain (g)
-    _pad: u32,
+    boundary: u32,     // 0 "walls" (reflecting), 1 "open" (absorbing: see open_face)
     brush_x: f32,      // brush centre x (m)
     brush_y: f32,      // brush centre y (m)
     brush_r: f32,      // brush radius (m)
@@ -274,27 +275,29 @@ fn outflow_limit(i: u32, j: u32, s: f32) -> f32 {
     return 1.0;
 }
 
-/// Upwinded volume flux per unit length (m²/s) through x-face (i, j), 0 on the walls.
+/// Upwinded volume flux per unit length (m²/s) through x-face (i, j): 0 on the walls; on an open
+/// side (P.boundary = 1) the cell outside is taken to be the cell inside (zero gradient), so the
+/// upwind cell of a boundary face is always the one inside.
 fn flux_x(i: u32, j: u32, s: f32) -> f32 {
-    if (i == 0u || i >= P.nx) {
+    if ((i == 0u || i >= P.nx) && P.boundary == 0u) {
         return 0.0;
     }
     let u = v1b[j * (P.nx + 1u) + i];
-    var up = i;           // upwind cell: (i − 1, j) when u > 0, else (i, j)
-    if (u > 0.0) {
+    var up = min(i, P.nx - 1u); // upwind cell: (i − 1, j) when u > 0, else (i, j)
+    if (u > 0.0 && i > 0u) {
         up = i - 1u;
     }
     return u * eta2[j * P.nx + up] * outflow_limit(up, j, s);
 }
 
-/// Upwinded volume flux per unit length (m²/s) through y-face (i, j), 0 on the walls.
+/// Upwinded volume flux per unit length (m²/s) through y-face (i, j), as flux_x.
 fn flux_y(i: u32, j: u32, s: f32) -> f32 {
-    if (j == 0u || j >= P.ny) {
+    if ((j == 0u || j >= P.ny) && P.boundary == 0u) {
         return 0.0;
     }
     let u = v2b[j * P.nx + i];
-    var up = j;
-    if (u > 0.0) {
+    var up = min(j, P.ny - 1u);
+    if (u > 0.0 && j > 0u) {
         up = j - 1u;
     }
     return u * eta2[up * P.nx + i] * outflow_limit(i, up, s);
@@ -332,16 +335,32 @@ fn face_velocity(vb: f32, hl: f32, hr: f32, el: f32, er: f32, dt: f32, keep: f32
     return select(v, 0.0, wet_dry && upper <= DRY);
 }
 
+/// Open boundary (P.boundary = 1): the Sommerfeld radiation condition ∂v/∂t + c·∂v/∂n = 0 for
+/// the normal velocity v on a boundary face, n the outward normal and c = √(a·d) the speed of
+/// gravity waves over the depth d of the cell inside, discretised upwind (first order):
+///   v_b ← (v_b − r·(v_b − v_in))·keep,   r = min(1, √(a·d)·Δt/dx),
+/// with v_b the face's advected velocity and v_in that of the next face inwards (same
+/// component, same row or column). A wave reaching the side leaves through it (water flows out
+/// or in) instead of reflecting; r ≤ 1 keeps the update stable. With wet_dry (conservative
+/// scheme) a dry cell inside (d ≤ DRY) lets nothing through.
+fn open_face(vb: f32, vin: f32, d: f32, dt: f32, keep: f32, wet_dry: bool) -> f32 {
+    let r = min(1.0, sqrt(P.a * max(d, 0.0)) * dt / P.dx);
+    let v = (vb - r * (vb - vin)) * keep;
+    return select(v, 0.0, wet_dry && d <= DRY);
+}
+
 /// The faces of thread (i, j): x-face (i, j) and y-face (i, j), with advected velocities u and
 /// w, both between cell (i, j) ahead (surface h, depth e) and the cell behind, (i − 1, j) (hx,
-/// ex) or (i, j − 1) (hy, ey); 0 on the walls (slide "boundary": reflecting walls, v·n = 0 on
-/// the faces of the box's sides). keep = max(0, 1 − damping·Δt).
-fn store_faces(i: u32, j: u32, u: f32, w: f32, h: f32, hx: f32, hy: f32, e: f32, ex: f32, ey: f32, dt: f32, keep: f32, wet_dry: bool) {
+/// ex) or (i, j − 1) (hy, ey). On the box's sides (slide "boundary"): 0 with reflecting walls
+/// (v·n = 0), or ou, ow (open_face of the side's face) with P.boundary = 1.
+/// keep = max(0, 1 − damping·Δt).
+fn store_faces(i: u32, j: u32, u: f32, w: f32, ou: f32, ow: f32, h: f32, hx: f32, hy: f32, e: f32, ex: f32, ey: f32, dt: f32, keep: f32, wet_dry: bool) {
+    let open = P.boundary == 1u;
     if (i <= P.nx && j < P.ny) {
-        v1[j * (P.nx + 1u) + i] = select(0.0, face_velocity(u, hx, h, ex, e, dt, keep, wet_dry), i > 0u && i < P.nx);
+        v1[j * (P.nx + 1u) + i] = select(select(0.0, ou, open), face_velocity(u, hx, h, ex, e, dt, keep, wet_dry), i > 0u && i < P.nx);
     }
     if (i < P.nx && j <= P.ny) {
-        v2[j * P.nx + i] = select(0.0, face_velocity(w, hy, h, ey, e, dt, keep, wet_dry), j > 0u && j < P.ny);
+        v2[j * P.nx + i] = select(select(0.0, ow, open), face_velocity(w, hy, h, ey, e, dt, keep, wet_dry), j > 0u && j < P.ny);
     }
 }
 
@@ -354,9 +373,10 @@ fn course_eta(e2: f32, l: f32, r: f32, b: f32, t: f32, dt: f32) -> f32 {
 }
 
 /// What a row of a strip hands to the next one (same column): the new η (e) and surface (h)
-/// of cell (ir, jr), and the advected v2 on the upper faces of cells (ir, jr) and (ix, jr) (t,
-/// tx), which are the lower faces of the next row's cells.
-struct Row { e: f32, h: f32, t: f32, tx: f32 }
+/// of cell (ir, jr), the advected v2 on the upper faces of cells (ir, jr) and (ix, jr) (t,
+/// tx), which are the lower faces of the next row's cells, and on the lower face of (ir, jr)
+/// (lo: the face inside the top side's, for open_face on row ny).
+struct Row { e: f32, h: f32, t: f32, tx: f32, lo: f32 }
 
 /// Row j of height_velocity_course, given the row below p: the new η of cell (ir, jr) (written)
 /// and of the cell behind it in x, (ix, jr), with ir = min(i, nx − 1), ix = max(ir, 1) − 1,
@@ -378,14 +398,20 @@ fn hv_course_row(p: Row, i: u32, j: u32, dt: f32, keep: f32) -> Row {
     let u2 = v1b[jr * w + ir + 1u];
     let t = v2b[(jr + 1u) * nx + ir];
     let tx = v2b[(jr + 1u) * nx + ix];
-    let e = course_eta(eta2[c], u1, u2, p.t, t, dt);
+    let e2 = eta2[c];
+    let e = course_eta(e2, u1, u2, p.t, t, dt);
     let ex = course_eta(eta2[cx], u0, u1, p.tx, tx, dt);
     let h = e + g[c];
     if (i < nx && j < P.ny) {
         eta[c] = e;
     }
-    store_faces(i, j, u1, p.t, h, ex + g[cx], p.h, e, ex, p.e, dt, keep, false);
-    return Row(e, h, t, tx);
+    // open sides: x-face 0 (inner face 1) or nx (inner nx − 1), y-face 0 (inner 1) or ny (inner
+    // ny − 1: the lower face of row ny − 1, handed up in p.lo); the depth is η2 of cell (ir, jr),
+    // the cell inside each of them
+    let ou = open_face(select(u1, u2, i >= nx), select(u2, u1, i >= nx), e2, dt, keep, false);
+    let ow = open_face(select(p.t, t, j >= P.ny), select(t, p.lo, j >= P.ny), e2, dt, keep, false);
+    store_faces(i, j, u1, p.t, ou, ow, h, ex + g[cx], p.h, e, ex, p.e, dt, keep, false);
+    return Row(e, h, t, tx, p.t);
 }
 
 /// height_velocity_course — the course scheme's height update and velocity update fused in one
@@ -393,7 +419,7 @@ fn hv_course_row(p: Row, i: u32, j: u32, dt: f32, keep: f32) -> Row {
 /// ROWS = 4 rows: each row computes the new η of its cell (and writes it) and of the cell behind
 /// it in x (from the same eta2, v1b, v2b, so the same values), the cell below being the previous
 /// row's, then slide "v1 += −Δt·a·∂h/∂x, v2 += −Δt·a·∂h/∂y" on its faces, from the new η, and
-/// the reflecting walls. The first row computes the cell below it, (ir, max(jr, 1) − 1), too.
+/// the boundary faces. The first row computes the cell below it, (ir, max(jr, 1) − 1), too.
 @compute @workgroup_size(16, 16)
 fn height_velocity_course(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
@@ -408,7 +434,8 @@ fn height_velocity_course(@builtin(global_invocation_id) id: vec3<u32>) {
     let jy = max(jr, 1u) - 1u;
     let cy = jy * nx + ir;
     let ey = course_eta(eta2[cy], v1b[jy * w + ir], v1b[jy * w + ir + 1u], v2b[jy * nx + ir], v2b[(jy + 1u) * nx + ir], dt);
-    var r = Row(ey, ey + g[cy], v2b[jr * nx + ir], v2b[jr * nx + ix]);
+    let b = v2b[jr * nx + ir];
+    var r = Row(ey, ey + g[cy], b, v2b[jr * nx + ix], b);
     r = hv_course_row(r, i, j, dt, keep);
     r = hv_course_row(r, i, j + 1u, dt, keep);
     r = hv_course_row(r, i, j + 2u, dt, keep);
@@ -416,7 +443,7 @@ fn height_velocity_course(@builtin(global_invocation_id) id: vec3<u32>) {
 }
 
 /// velocity_conservative — slide "v1 += −Δt·a·∂h/∂x, v2 += −Δt·a·∂h/∂y" on the interior faces,
-/// from the new η, with the wet/dry rules, and the reflecting walls, up the thread's strip: per
+/// from the new η, with the wet/dry rules, and the boundary faces, up the thread's strip: per
 /// row η and g of cell (ir, jr) and of the cell behind it in x, (ix, jr), are loaded once (same
 /// clamping as hv_course_row), those of the cell below are the previous row's.
 @compute @workgroup_size(16, 16)
@@ -436,10 +463,16 @@ fn velocity_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
         let jr = min(j, P.ny - 1u);
         let c = jr * nx + ir;
         let cx = jr * nx + ix;
+        let jc = min(j, P.ny);
         let e = eta[c];
         let ex = eta[cx];
         let h = e + g[c];
-        store_faces(i, j, v1b[jr * (nx + 1u) + iu], v2b[jr * nx + ir], h, ex + g[cx], hy, e, ex, ey, dt, keep, true);
+        // the thread's faces, and the faces inside them for open_face on the sides
+        let u = v1b[jr * (nx + 1u) + iu];
+        let w = v2b[jc * nx + ir];
+        let ou = open_face(u, v1b[jr * (nx + 1u) + select(max(iu, 1u) - 1u, 1u, iu == 0u)], e, dt, keep, true);
+        let ow = open_face(w, v2b[select(max(jc, 1u) - 1u, 1u, jc == 0u) * nx + ir], e, dt, keep, true);
+        store_faces(i, j, u, w, ou, ow, h, ex + g[cx], hy, e, ex, ey, dt, keep, true);
         ey = e;
         hy = h;
     }
