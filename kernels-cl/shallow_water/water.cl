@@ -230,11 +230,14 @@ static float face_velocity(PP P, float vb, float hl, float hr, float el, float e
 // Open boundary (P->boundary = 1): Sommerfeld radiation condition dv/dt + c dv/dn = 0 for the
 // normal velocity on a boundary face, c = sqrt(a d) over the depth d of the cell inside, upwind:
 // v_b <- (v_b - r (v_b - v_in)) keep, r = min(1, sqrt(a d) dt / dx), v_in on the next face
-// inwards; with wet_dry a dry cell inside lets nothing through (open_face of the WGSL).
-static float open_face(PP P, float vb, float vin, float d, float dt, float keep, bool wet_dry) {
-    const float r = fmin(1.0f, sqrt(P->a * fmax(d, 0.0f)) * dt / P->dx);
-    const float v = (vb - r * (vb - vin)) * keep;
-    return (wet_dry && d <= DRY) ? 0.0f : v;
+// inwards; shut (conservative scheme, dry cell inside) lets nothing through (open_rate,
+// open_face of the WGSL).
+static float open_rate(PP P, float d, float dt) {
+    return fmin(1.0f, sqrt(P->a * fmax(d, 0.0f)) * dt / P->dx);
+}
+
+static float open_face(float vb, float vin, float r, float keep, bool shut) {
+    return shut ? 0.0f : (vb - r * (vb - vin)) * keep;
 }
 
 // The faces of work item (i, j): x-face (i, j) and y-face (i, j), advected velocities u and w,
@@ -276,11 +279,12 @@ static Row hv_course_row(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, Row
     const float h = e + g[c];
     if (i < nx && j < P->ny) eta[c] = e;
     // open sides: own face and the face inside it; depth eta2 of cell (ir, jr)
-    const float ou = open_face(P, i >= nx ? u2 : u1, i >= nx ? u1 : u2, e2, dt, keep, false);
-    const float ow = open_face(P, j >= P->ny ? t : p.t, j >= P->ny ? p.lo : t, e2, dt, keep, false);
+    const float r = open_rate(P, e2, dt);
+    const float ou = open_face(i >= nx ? u2 : u1, i >= nx ? u1 : u2, r, keep, false);
+    const float ow = open_face(j >= P->ny ? t : p.t, j >= P->ny ? p.lo : t, r, keep, false);
     store_faces(P, v1, v2, i, j, u1, p.t, ou, ow, h, ex + g[cx], p.h, e, ex, p.e, dt, keep, false);
-    const Row r = {e, h, t, tx, p.t};
-    return r;
+    const Row next = {e, h, t, tx, p.t};
+    return next;
 }
 
 // height_velocity_course - the course height and velocity updates fused in one pass, up the
@@ -318,8 +322,9 @@ __kernel void velocity_conservative(PP P, F g, F eta, F v1, F v2, F v1b, F v2b, 
         const float e = eta[c], ex = eta[cx];
         const float h = e + g[c];
         const float u = v1b[jr * (nx + 1u) + iu], w = v2b[jc * nx + ir];
-        const float ou = open_face(P, u, v1b[jr * (nx + 1u) + (iu == 0u ? 1u : max(iu, 1u) - 1u)], e, dt, keep, true);
-        const float ow = open_face(P, w, v2b[(jc == 0u ? 1u : max(jc, 1u) - 1u) * nx + ir], e, dt, keep, true);
+        const float r = open_rate(P, e, dt);
+        const float ou = open_face(u, v1b[jr * (nx + 1u) + (iu == 0u ? 1u : max(iu, 1u) - 1u)], r, keep, e <= DRY);
+        const float ow = open_face(w, v2b[(jc == 0u ? 1u : max(jc, 1u) - 1u) * nx + ir], r, keep, e <= DRY);
         store_faces(P, v1, v2, i, j, u, w, ou, ow, h, ex + g[cx], hy, e, ex, ey, dt, keep, true);
         ey = e;
         hy = h;

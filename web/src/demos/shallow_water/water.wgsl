@@ -342,11 +342,14 @@ fn face_velocity(vb: f32, hl: f32, hr: f32, el: f32, er: f32, dt: f32, keep: f32
 /// with v_b the face's advected velocity and v_in that of the next face inwards (same
 /// component, same row or column). A wave reaching the side leaves through it (water flows out
 /// or in) instead of reflecting; r ≤ 1 keeps the update stable. With wet_dry (conservative
-/// scheme) a dry cell inside (d ≤ DRY) lets nothing through.
-fn open_face(vb: f32, vin: f32, d: f32, dt: f32, keep: f32, wet_dry: bool) -> f32 {
-    let r = min(1.0, sqrt(P.a * max(d, 0.0)) * dt / P.dx);
-    let v = (vb - r * (vb - vin)) * keep;
-    return select(v, 0.0, wet_dry && d <= DRY);
+/// scheme) a dry cell inside (d ≤ DRY) lets nothing through. A thread's x- and y-face on the
+/// sides have the same cell inside, so r (open_rate) is computed once for both.
+fn open_rate(d: f32, dt: f32) -> f32 {
+    return min(1.0, sqrt(P.a * max(d, 0.0)) * dt / P.dx);
+}
+
+fn open_face(vb: f32, vin: f32, r: f32, keep: f32, shut: bool) -> f32 {
+    return select((vb - r * (vb - vin)) * keep, 0.0, shut);
 }
 
 /// The faces of thread (i, j): x-face (i, j) and y-face (i, j), with advected velocities u and
@@ -408,8 +411,9 @@ fn hv_course_row(p: Row, i: u32, j: u32, dt: f32, keep: f32) -> Row {
     // open sides: x-face 0 (inner face 1) or nx (inner nx − 1), y-face 0 (inner 1) or ny (inner
     // ny − 1: the lower face of row ny − 1, handed up in p.lo); the depth is η2 of cell (ir, jr),
     // the cell inside each of them
-    let ou = open_face(select(u1, u2, i >= nx), select(u2, u1, i >= nx), e2, dt, keep, false);
-    let ow = open_face(select(p.t, t, j >= P.ny), select(t, p.lo, j >= P.ny), e2, dt, keep, false);
+    let r = open_rate(e2, dt);
+    let ou = open_face(select(u1, u2, i >= nx), select(u2, u1, i >= nx), r, keep, false);
+    let ow = open_face(select(p.t, t, j >= P.ny), select(t, p.lo, j >= P.ny), r, keep, false);
     store_faces(i, j, u1, p.t, ou, ow, h, ex + g[cx], p.h, e, ex, p.e, dt, keep, false);
     return Row(e, h, t, tx, p.t);
 }
@@ -470,8 +474,9 @@ fn velocity_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
         // the thread's faces, and the faces inside them for open_face on the sides
         let u = v1b[jr * (nx + 1u) + iu];
         let w = v2b[jc * nx + ir];
-        let ou = open_face(u, v1b[jr * (nx + 1u) + select(max(iu, 1u) - 1u, 1u, iu == 0u)], e, dt, keep, true);
-        let ow = open_face(w, v2b[select(max(jc, 1u) - 1u, 1u, jc == 0u) * nx + ir], e, dt, keep, true);
+        let r = open_rate(e, dt);
+        let ou = open_face(u, v1b[jr * (nx + 1u) + select(max(iu, 1u) - 1u, 1u, iu == 0u)], r, keep, e <= DRY);
+        let ow = open_face(w, v2b[select(max(jc, 1u) - 1u, 1u, jc == 0u) * nx + ir], r, keep, e <= DRY);
         store_faces(i, j, u, w, ou, ow, h, ex + g[cx], hy, e, ex, ey, dt, keep, true);
         ey = e;
         hy = h;
