@@ -26,8 +26,8 @@
 // kernels-cl/shallow_water/water.cl is the OpenCL twin (same names, same argument order);
 // validation/water.py holds the numpy reference. All evaluate the same f32 expressions in the
 // same order, except where a kernel reuses a value it has already loaded or computed (Stencil,
-// the fused height update, the rows of a strip, see ROWS): there the result is the same value. Storage is scalar f32 arrays only
-// (no vec3 in storage).
+// the fused height update, the rows of a strip, see ROWS): there the result is the same value.
+// Storage is scalar f32 arrays only (no vec3 in storage).
 
 struct Params {
     nx: u32,           // cells along x
@@ -62,17 +62,18 @@ struct Params {
 const S_DT: u32 = 4u;
 /// A cell with η at most this (m) is dry (conservative scheme).
 const DRY: f32 = 1e-4;
-/// Rows per thread of the grid kernels: thread (i, t) handles the faces and cells (i, j) of the
-/// strip of rows j = ROWS·t … ROWS·t + ROWS − 1 (rows past ny do nothing). Neighbouring rows of
-/// a strip share loads (advection stencils, the course step's new η, the conservative fluxes
-/// through the faces between them), each loaded or computed once; on a CPU such as SwiftShader
-/// every storage load is a bounds-checked gather, and the loads set the speed.
+/// Rows per thread of the strip kernels (height_velocity_course, height_conservative,
+/// velocity_conservative): thread (i, t) handles the faces and cells (i, j) of the strip of rows
+/// j = ROWS·t … ROWS·t + ROWS − 1 (rows past ny do nothing). Neighbouring rows of a strip share
+/// what they both need (the course step's new η and the advected v2 between them, the
+/// conservative flux through the face between them), loaded or computed once; on a CPU such as
+/// SwiftShader every storage load is a bounds-checked gather. The other kernels do one row.
 const ROWS: u32 = 4u;
 // The grid kernels run in workgroups of 16 × 16 invocations (chosen by measurement on
 // SwiftShader, see docs/benchmarks.md "Shallow water"; written as literals: wgpu 30 does not find
-// the entry points of a module whose @workgroup_size names constants), each invocation a strip of
-// ROWS = 4 rows. The hosts (sim.ts WG_X/WG_Y/ROWS, runner.rs, water.py WG2/ROWS) dispatch
-// ⌈(nx+1)/16⌉ × ⌈(ny+1)/64⌉ workgroups.
+// the entry points of a module whose @workgroup_size names constants). The hosts (sim.ts
+// WG_X/WG_Y/ROWS, runner.rs, water.py WG2/ROWS) dispatch ⌈(nx+1)/16⌉ × ⌈(ny+1)/16⌉ workgroups,
+// ⌈(nx+1)/16⌉ × ⌈(ny+1)/64⌉ for the strip kernels (ROWS = 4 rows per invocation).
 
 /// The time step of this step (s).
 fn step_dt() -> f32 {
