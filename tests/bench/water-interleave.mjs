@@ -6,7 +6,8 @@
 //   N=256 REPS=40 ROUNDS=6 V=98317fd:1,new:1/4 [SCHEME=0|1] [PASS=entry] [NUMPY=1] \
 //     node tests/bench/water-interleave.mjs
 // V: name:rows per pass (1 = one row per invocation, 4 = the strip kernels); "new" is the working
-// tree's water.wgsl, any other name a git revision whose water.wgsl is read with `git show`.
+// tree's water.wgsl, an absolute path a WGSL file, any other name a git revision whose water.wgsl
+// is read with `git show`.
 import { chromium } from 'playwright';
 import { findChromium, webgpuChromiumArgs } from '../../scripts/find-chromium.mjs';
 import { spawn, execSync, spawnSync } from 'node:child_process';
@@ -17,7 +18,7 @@ import { fileURLToPath } from 'node:url';
 const ROOT = fileURLToPath(new URL('../..', import.meta.url));
 const WGSL = 'web/src/demos/shallow_water/water.wgsl';
 const N = +(process.env.N ?? 256), ROUNDS = +(process.env.ROUNDS ?? 6), REPS = +(process.env.REPS ?? 10), SCHEME = +(process.env.SCHEME ?? 0);
-const vars = (process.env.V ?? 'old:1,new:4').split(',').map((v) => { const [name, rows] = v.split(':'); return { name, rows: rows.split('/').map(Number), code: name === 'new' ? readFileSync(join(ROOT, WGSL), 'utf8') : execSync(`git show ${name}:${WGSL}`, { cwd: ROOT }).toString() }; });
+const vars = (process.env.V ?? 'old:1,new:4').split(',').map((v) => { const [name, rows] = v.split(':'); return { name, rows: rows.split('/').map(Number), code: name === 'new' ? readFileSync(join(ROOT, WGSL), 'utf8') : name.startsWith('/') ? readFileSync(name, 'utf8') : execSync(`git show ${name}:${WGSL}`, { cwd: ROOT }).toString() }; });
 const passes = SCHEME === 0 ? ['advect_course', 'height_velocity_course'] : ['advect_conservative', 'height_conservative', 'velocity_conservative'];
 const only = process.env.PASS ? [process.env.PASS] : passes;
 const PORT = process.env.PANTIN_BENCH_PORT ?? '4332';
