@@ -18,6 +18,8 @@ export interface Fields {
 export interface SimParams {
   /** 0 course, 1 conservative */
   scheme: number;
+  /** 0 walls (reflecting), 1 open (absorbing, water.wgsl open_face) */
+  boundary: number;
   autoDt: boolean;
   /** time step, or the largest one with autoDt (s) */
   dt: number;
@@ -80,6 +82,9 @@ const STEP_PASSES: readonly (readonly WaterEntry[])[] = [
 /** Workgroup of the grid kernels (WG_X × WG_Y in water.wgsl). */
 export const WG_X = 16;
 export const WG_Y = 16;
+/** ROWS of water.wgsl: the strip kernels handle ROWS rows per invocation. */
+export const ROWS = 4;
+const STRIP_ENTRIES: ReadonlySet<WaterEntry> = new Set(['height_velocity_course', 'height_conservative', 'velocity_conservative']);
 export class WaterSim {
   readonly nx: number;
   readonly ny: number;
@@ -185,7 +190,7 @@ export class WaterSim {
     f[8] = this.p.cfl;
     f[9] = level;
     u[10] = brush?.mode ?? 0;
-    u[11] = 0;
+    u[11] = this.p.boundary;
     f[12] = brush?.x ?? 0;
     f[13] = brush?.y ?? 0;
     f[14] = brush?.r ?? 1;
@@ -212,7 +217,8 @@ export class WaterSim {
   private gridGroups(pass: GPUComputePassEncoder, e: WaterEntry): void {
     pass.setPipeline(this.pipes[e]);
     pass.setBindGroup(0, this.group);
-    pass.dispatchWorkgroups(Math.ceil((this.nx + 1) / WG_X), Math.ceil((this.ny + 1) / WG_Y));
+    const rows = STRIP_ENTRIES.has(e) ? ROWS : 1;
+    pass.dispatchWorkgroups(Math.ceil((this.nx + 1) / WG_X), Math.ceil((this.ny + 1) / (WG_Y * rows)));
   }
 
   private statsPasses(pass: GPUComputePassEncoder): void {
