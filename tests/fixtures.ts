@@ -14,7 +14,7 @@ export const test = base.extend<{ watch: Watch }>({
     page.on('console', (m) => {
       if (m.type() === 'error') w.consoleErrors.push(m.text());
     });
-    page.on('pageerror', (e) => w.pageErrors.push(String(e)));
+    page.on('pageerror', (e) => w.pageErrors.push(e.stack ?? String(e))); // with the stack: a flaky failure says where
     page.on('request', (r) => {
       const u = new URL(r.url());
       if (!['127.0.0.1', 'localhost'].includes(u.hostname) && !['data:', 'blob:'].includes(u.protocol)) {

@@ -3,6 +3,7 @@
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 import { tr } from './i18n';
+import { linRange, logRange } from './plot-ranges';
 import type { Plot, PlotSpec } from './types';
 
 class TimePlot implements Plot {
@@ -181,13 +182,6 @@ export class PlotHost {
   }
 }
 
-/** Log axes need a positive, non-empty range (uPlot's tick splitter loops forever otherwise). */
-function logRange(_u: uPlot, min: number | null, max: number | null): [number, number] {
-  const lo = min != null && Number.isFinite(min) && min > 0 ? min : 1e-2;
-  const hi = max != null && Number.isFinite(max) && max > lo ? max : lo * 10;
-  return [lo, hi];
-}
-
 /** Log-axis tick labels: 0.01…1000 written out, smaller or larger as 1e-7; with many ticks only
  * the powers of ten are labelled (uPlot's own formatter rounds tiny values to "0"). */
 export function logTickLabels(_u: uPlot | null, splits: number[]): string[] {
@@ -209,17 +203,4 @@ function tickLabels(_u: uPlot, splits: number[]): string[] {
   if (big > 0 && (big < 1e-3 || big >= 1e6)) return splits.map((v) => (v === 0 ? '0' : v.toExponential(Math.max(0, Math.ceil(Math.log10(big / step)) - 1))));
   const d = Math.max(0, Math.min(12, -Math.floor(Math.log10(step) + 1e-9)));
   return splits.map((v) => v.toFixed(d));
-}
-
-/** Linear axes: pad a little, and survive empty, constant or non-finite data. */
-function linRange(_u: uPlot, min: number | null, max: number | null): [number, number] {
-  if (min == null || max == null || !Number.isFinite(min) || !Number.isFinite(max)) return [-1, 1];
-  // a (nearly) constant series: show at least ±1e-4 of its value (or ±1e-12 around 0)
-  const minSpan = Math.max(1e-12, 2e-4 * Math.max(Math.abs(min), Math.abs(max)));
-  if (max - min < minSpan) {
-    const mid = (min + max) / 2;
-    return [mid - minSpan / 2, mid + minSpan / 2];
-  }
-  const pad = 0.05 * (max - min);
-  return [min - pad, max + pad];
 }
