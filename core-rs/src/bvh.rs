@@ -282,24 +282,39 @@ pub fn parse_hierarchy(text: &str) -> Result<Bvh, BvhError> {
 impl Bvh {
     /// Replaces the motion with `motion` (`frames × channels` values, frame-major, finite).
     pub fn set_motion(&mut self, motion: Vec<f64>) -> Result<(), String> {
-        let c = self.channels();
-        if c == 0 || !motion.len().is_multiple_of(c) {
-            return Err(format!(
-                "{} motion values do not make whole frames of {c} channels",
-                motion.len()
-            ));
-        }
-        if let Some(i) = motion.iter().position(|v| !v.is_finite()) {
-            let j = self
-                .joints
-                .iter()
-                .rfind(|j| j.channel_start <= i % c)
-                .map_or("?", |j| j.name.as_str());
-            return Err(format!("non-finite value at frame {}, joint '{j}'", i / c));
-        }
-        self.frames = motion.len() / c;
+        self.check_whole_frames(motion.len())?;
+        self.check_finite(&motion, 0)?;
+        self.frames = motion.len() / self.channels();
         self.motion = motion;
         Ok(())
+    }
+
+    /// Fails unless `values` motion values make whole frames of this hierarchy's channels.
+    pub fn check_whole_frames(&self, values: usize) -> Result<(), String> {
+        let c = self.channels();
+        if c == 0 || !values.is_multiple_of(c) {
+            return Err(format!(
+                "{values} motion values do not make whole frames of {c} channels"
+            ));
+        }
+        Ok(())
+    }
+
+    /// Fails at the first value of `values` that is not finite, naming its frame and joint;
+    /// `values` starts at index `offset` of the motion (frame-major), so a caller can check the
+    /// motion a chunk at a time.
+    pub fn check_finite(&self, values: &[f64], offset: usize) -> Result<(), String> {
+        let Some(k) = values.iter().position(|v| !v.is_finite()) else {
+            return Ok(());
+        };
+        let i = offset + k;
+        let c = self.channels().max(1);
+        let j = self
+            .joints
+            .iter()
+            .rfind(|j| j.channel_start <= i % c)
+            .map_or("?", |j| j.name.as_str());
+        Err(format!("non-finite value at frame {}, joint '{j}'", i / c))
     }
 }
 

@@ -223,3 +223,36 @@ fn deep_nesting_does_not_overflow_the_stack() {
     // and the writer handles it too
     assert_eq!(bvh::parse(&b.to_text()).unwrap().joints.len(), n);
 }
+
+#[test]
+fn motion_checked_a_chunk_at_a_time_names_the_same_frame_and_joint() {
+    // 9 channels a frame: Hips 0..6, Arm 6..9. A NaN at frame 2, channel 7 (Arm).
+    let b = bvh::parse(&two_joint(
+        "Zrotation Xrotation Yrotation",
+        "0 0 0 0 0 0 0 0 0",
+    ))
+    .unwrap();
+    let mut motion = vec![0.0; 9 * 4];
+    motion[2 * 9 + 7] = f64::NAN;
+    let whole = b.clone().set_motion(motion.clone()).unwrap_err();
+    assert_eq!(whole, "non-finite value at frame 2, joint 'Arm'");
+    // the builder's way: chunks of 5 values, each with its offset in the motion
+    let first = motion
+        .chunks(5)
+        .enumerate()
+        .find_map(|(k, c)| b.check_finite(c, 5 * k).err());
+    assert_eq!(first.as_deref(), Some(whole.as_str()));
+    // the root's channels (frame 3, channel 1: Hips)
+    let mut m2 = vec![0.0; 9 * 4];
+    m2[3 * 9 + 1] = f64::INFINITY;
+    assert_eq!(
+        b.check_finite(&m2[27..], 27).unwrap_err(),
+        "non-finite value at frame 3, joint 'Hips'"
+    );
+    assert!(b.check_finite(&motion[..20], 0).is_ok());
+    assert_eq!(
+        b.check_whole_frames(35).unwrap_err(),
+        "35 motion values do not make whole frames of 9 channels"
+    );
+    assert!(b.check_whole_frames(36).is_ok());
+}

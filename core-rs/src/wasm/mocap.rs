@@ -127,18 +127,25 @@ impl MocapClipBuilderJs {
         })
     }
 
-    /// Appends motion values (frame-major, as `BvhPartsJs::take_motion` gave them).
-    pub fn push_values(&mut self, chunk: &[f64]) {
+    /// Appends motion values (frame-major, as `BvhPartsJs::take_motion` gave them). Throws at a
+    /// value that is not finite (with its frame and joint): the values are checked here, a
+    /// chunk at a time, so that `seal` has nothing left to scan.
+    pub fn push_values(&mut self, chunk: &[f64]) -> Result<(), JsError> {
+        self.bvh
+            .check_finite(chunk, self.values.len())
+            .map_err(js_err)?;
         self.values.extend_from_slice(chunk);
+        Ok(())
     }
 
-    /// Ends the values. Throws when they do not make whole frames or one is not finite (with
-    /// its frame and joint).
+    /// Ends the values. Throws when they do not make whole frames.
     pub fn seal(&mut self) -> Result<(), JsError> {
         if !self.sealed {
-            self.bvh
-                .set_motion(std::mem::take(&mut self.values))
-                .map_err(js_err)?;
+            let n = self.values.len();
+            self.bvh.check_whole_frames(n).map_err(js_err)?;
+            // finite: push_values checked every value
+            self.bvh.frames = n / self.bvh.channels();
+            self.bvh.motion = std::mem::take(&mut self.values);
             self.clip = Clip::empty_for(&self.bvh);
             self.sealed = true;
         }

@@ -4,9 +4,9 @@
 import type { DemoContext, DemoInstance, DemoState, ParamValue } from '../../app/types';
 import { bvhPicker, loadFailure } from '../../app/bvh-file';
 import { library, libraryClip } from '../../app/motions';
-import { loadCore } from '../../app/wasm';
+import { coreModule, loadCore } from '../../app/wasm';
 import type { MocapClipJs } from '../../pkg/pantin_core.js';
-import type { WorkerReply } from './parse.worker';
+import type { WorkerReply, WorkerRequest } from './parse.worker';
 
 type Core = Awaited<ReturnType<typeof loadCore>>;
 
@@ -25,14 +25,13 @@ const AXES: [number, number, number, number][] = [
   [0.35, 0.55, 1, 1],
 ];
 
-/** The URL of the wasm file, for the worker's own instance of the core. */
-/** Building a clip from a worker's parts: at most this long between two animation frames (ms), */
-const BUILD_SLICE_MS = 12;
-/** … in steps of this many frames, */
-const BUILD_STEP_FRAMES = 256;
-/** … after copying the values this many at a time (8 MB). */
-const BUILD_COPY_VALUES = 1 << 20;
-const WASM_URL = new URL('../../pkg/pantin_core_bg.wasm', import.meta.url).href;
+/** Building a clip from a worker's parts: at most about this long between two animation frames
+ * (ms), the time checked after every piece of work, */
+const BUILD_SLICE_MS = 8;
+/** … the frames built this many at a time (~0.5 ms), */
+const BUILD_STEP_FRAMES = 128;
+/** … after copying the values into the core (and checking them) this many at a time (1 MB, ~1 ms). */
+const BUILD_COPY_VALUES = 1 << 17;
 
 export async function create(ctx: DemoContext): Promise<DemoInstance> {
   const core: Core = await loadCore();
@@ -204,26 +203,47 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       /** The clip from the worker's parts, built in slices of about BUILD_SLICE_MS between frames. */
       async function build(m: Extract<WorkerReply, { kind: 'done' }>): Promise<MocapClipJs | null> {
         const b = new core.MocapClipBuilderJs(m.header, m.motion.length, m.warnings);
-        const pause = () => new Promise((r) => setTimeout(r, 0));
+        // one slice per displayed frame, right after it is painted (or after 100 ms where no frame
+        // comes, e.g. in a hidden tab): back-to-back timer slices would leave a loaded machine's
+        // compositor no CPU to paint with
+        const pause = () =>
+          new Promise<void>((r) => {
+            let go = 0;
+            const next = () => {
+              clearTimeout(go);
+              go = window.setTimeout(r, 0);
+            };
+            const frame = requestAnimationFrame(next);
+            go = window.setTimeout(() => {
+              cancelAnimationFrame(frame);
+              r();
+            }, 100);
+          });
         const show = (done: number, what: string) => {
           progress.value = done;
           loading = `${fr() ? 'construction du clip' : 'building the clip'} ${name}: ${what}`;
           status();
         };
         try {
-          // the values, in chunks (a copy into the core's memory), then the frames
-          for (let i = 0; i < m.motion.length && seq === loadSeq; i += BUILD_COPY_VALUES) {
-            b.push_values(m.motion.subarray(i, i + BUILD_COPY_VALUES));
-            show(i / m.motion.length, `${Math.round((100 * i) / m.motion.length)} %`);
+          // every call below is a piece of about a millisecond; a slice runs pieces until
+          // BUILD_SLICE_MS have passed (wall time, so a loaded machine gets shorter slices)
+          await pause(); // the builder's reservation (the whole motion) gets a frame of its own
+          const n = m.motion.length;
+          // the values, in chunks (a copy into the core's memory, checked finite there) …
+          for (let i = 0; i < n && seq === loadSeq; ) {
+            const t0 = performance.now();
+            for (; i < n && performance.now() - t0 < BUILD_SLICE_MS; i += BUILD_COPY_VALUES) b.push_values(m.motion.subarray(i, i + BUILD_COPY_VALUES));
+            show(i / n, `${Math.round((100 * Math.min(i, n)) / n)} %`);
             await pause();
           }
-          b.seal();
+          if (seq === loadSeq) b.seal();
+          // … then the frames
           const total = b.frames();
           for (let finished = false; !finished && seq === loadSeq; ) {
+            await pause();
             const t0 = performance.now();
             while (!finished && performance.now() - t0 < BUILD_SLICE_MS) finished = b.step(BUILD_STEP_FRAMES);
             show(total > 0 ? b.built() / total : 1, `${b.built()} / ${total} ${fr() ? 'trames' : 'frames'}`);
-            await pause();
           }
         } catch (e) {
           b.free();
@@ -235,7 +255,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         }
         return b.finish();
       }
-      worker.postMessage({ file, wasmUrl: WASM_URL });
+      void coreModule().then((module) => worker.postMessage({ file, module } satisfies WorkerRequest), (err: unknown) => failed(err instanceof Error ? err.message : String(err)));
     });
   }
 

@@ -1,11 +1,12 @@
 // Parses a local BVH file off the main thread: the file is read as a stream of text chunks
-// fed to the core's streaming parser (its own WASM instance, loaded here), with progress
+// fed to the core's streaming parser (its own WASM instance of the page's compiled module), with progress
 // messages. The result goes back as the hierarchy text plus the motion values (transferred); the
 // page builds the clip from them in slices (MocapClipBuilderJs) so that it keeps drawing.
 import { streamText } from '../../app/bvh-file';
 import init, { BvhStreamJs } from '../../pkg/pantin_core.js';
 
-export type WorkerRequest = { file: Blob; wasmUrl: string };
+/** The file, and the core as the page compiled it (instantiated here, not compiled again). */
+export type WorkerRequest = { file: Blob; module: WebAssembly.Module };
 export type WorkerReply =
   | { kind: 'progress'; bytes: number; total: number }
   | { kind: 'done'; header: string; motion: Float64Array; warnings: string[] }
@@ -17,10 +18,10 @@ const scope = self as unknown as {
 };
 
 scope.onmessage = async (e) => {
-  const { file, wasmUrl } = e.data;
+  const { file, module } = e.data;
   let parser: BvhStreamJs | null = null;
   try {
-    await init({ module_or_path: wasmUrl });
+    await init({ module_or_path: module });
     parser = new BvhStreamJs();
     const p = parser;
     await streamText(
