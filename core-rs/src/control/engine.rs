@@ -9,7 +9,7 @@ use glam::{DQuat, DVec3};
 
 use super::controller::{BodyInfo, BodyState, Controller, JointInfo, WorldTargets};
 use super::gains::JointGroup;
-use super::pd::PdGains;
+use super::pd::{motor_axis_limit, PdGains};
 use crate::bvh::Bvh;
 use crate::ragdoll::{
     self, BuildOptions, Formulation, JointKind, RagdollDesc, RagdollWorld, Segment, WorldParams,
@@ -137,9 +137,8 @@ impl Engine {
 
     /// rapier's motors on joint `k` toward the mocap's rotation and, with `velocity_target`,
     /// its relative angular velocity (stiffness kp, damping kd, per joint-frame axis; 0 and 0
-    /// switch it off), each axis limited to the joint's τmax (τmax/√3 per axis for a ball
-    /// joint, so that the torque's norm stays within τmax as the explicit PD's does). Returns
-    /// the target angles and velocities.
+    /// switch it off), each axis limited by [`motor_axis_limit`] (τmax/√3 per ball-joint axis,
+    /// τmax for a hinge). Returns the target angles and velocities.
     pub fn set_motor(
         &mut self,
         c: &Controller,
@@ -149,10 +148,7 @@ impl Engine {
         velocity_target: bool,
     ) -> MotorTarget {
         let t = motor_target(c, &self.desc, k, w, velocity_target);
-        let per_axis = match self.desc.joints[k].kind {
-            JointKind::Ball => gains.tau_max / 3f64.sqrt(),
-            JointKind::Hinge => gains.tau_max,
-        };
+        let per_axis = motor_axis_limit(c.joints[k].dof, gains.tau_max);
         self.world
             .set_joint_motor(0, k, t.angle, t.velocity, gains.kp, gains.kd, per_axis);
         t

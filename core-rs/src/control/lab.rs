@@ -21,7 +21,7 @@ use super::engine::{Engine, MotorTarget};
 use super::gains::{explicit_dt_limit, JointGroup};
 use super::metrics::TrackingStats;
 use super::params::{Mode, PdParams, Root};
-use super::pd::Dof;
+use super::pd::{motor_axis_limit, Dof};
 use super::reference::Reference;
 use crate::bvh::Bvh;
 use crate::hash::Fnv64;
@@ -207,11 +207,12 @@ impl PdLab {
                 let (q, w_rel) = self.engine.joint_state(k);
                 let q = if q.w < 0.0 { -q } else { q };
                 let t = self.targets[k];
-                let (axes, per_axis): (&[usize], f64) = if matches!(j.dof, Dof::Ball) {
-                    (&[0, 1, 2], j.gains.tau_max / 3f64.sqrt())
+                let axes: &[usize] = if matches!(j.dof, Dof::Ball) {
+                    &[0, 1, 2]
                 } else {
-                    (&[0], j.gains.tau_max)
+                    &[0]
                 };
+                let per_axis = motor_axis_limit(j.dof, j.gains.tau_max);
                 let mut tau2 = 0.0;
                 for &i in axes {
                     let angle = 2.0 * libm::asin(q.to_array()[i].clamp(-1.0, 1.0));

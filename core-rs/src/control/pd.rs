@@ -76,6 +76,17 @@ pub fn pd_torque(
     clamp_norm(tau, g.tau_max)
 }
 
+/// The torque limit of each motor axis (rapier's joint motors clamp every axis on its own):
+/// τmax/√3 for each of a ball joint's three axes, so that the torque's norm stays within τmax as
+/// the explicit PD's clamp keeps it, and τmax for a hinge's one axis. The motors and the lab's
+/// estimate of their torque both use it.
+pub fn motor_axis_limit(dof: Dof, tau_max: f64) -> f64 {
+    match dof {
+        Dof::Ball => tau_max / 3f64.sqrt(),
+        Dof::Hinge { .. } => tau_max,
+    }
+}
+
 /// The same law for the root's "hand of god" force: F = kp·(x_d − x) + kd·(v_d − v),
 /// clamped to `f_max` (N).
 pub fn pd_force(kp: f64, kd: f64, f_max: f64, x_d: DVec3, x: DVec3, v_d: DVec3, v: DVec3) -> DVec3 {
