@@ -11,7 +11,7 @@
 
 use super::collide::{add_penalty, Obstacles};
 use super::mesh::{Colour, Links, Pattern};
-use super::sweep::{to_flat, to_soa, Soa};
+use super::sweep::Soa;
 
 /// Adds the viscoelastic spring forces (N) of every link to `f` (flat xyz), slide 8:
 ///
@@ -106,7 +106,7 @@ struct Side<'a> {
 }
 
 impl<'a> Side<'a> {
-    fn new(x: &'a Soa, v: &'a Soa, s: usize, n: usize) -> Side<'a> {
+    fn new(x: Planes<'a>, v: Planes<'a>, s: usize, n: usize) -> Side<'a> {
         Side {
             x: [&x[0][s..s + n], &x[1][s..s + n], &x[2][s..s + n]],
             v: [&v[0][s..s + n], &v[1][s..s + n], &v[2][s..s + n]],
@@ -217,6 +217,33 @@ fn two_mut(v: &mut [f32], s: usize, d: usize, n: usize) -> (&mut [f32], &mut [f3
 pub fn spring_forces_runs(colours: &[Colour], k: [f32; 3], nu: [f32; 3], sc: &mut SpringScratch) {
     let SpringScratch { x, v, f } = sc;
     let [fx, fy, fz] = f;
+    spring_forces_planes(
+        colours,
+        k,
+        nu,
+        planes(x),
+        planes(v),
+        [&mut fx[..], &mut fy[..], &mut fz[..]],
+    );
+}
+
+/// Three arrays x, y, z (one entry per particle), borrowed.
+type Planes<'a> = [&'a [f32]; 3];
+
+fn planes(a: &Soa) -> Planes<'_> {
+    [&a[0][..], &a[1][..], &a[2][..]]
+}
+
+/// [`spring_forces_runs`] on borrowed arrays: x, v read, f (the three force arrays) added to.
+fn spring_forces_planes(
+    colours: &[Colour],
+    k: [f32; 3],
+    nu: [f32; 3],
+    x: Planes,
+    v: Planes,
+    f: [&mut [f32]; 3],
+) {
+    let [fx, fy, fz] = f;
     for col in colours {
         let kind = col.kind as usize;
         let sp = Spring {
@@ -263,7 +290,7 @@ pub fn spring_forces_runs(colours: &[Colour], k: [f32; 3], nu: [f32; 3], sc: &mu
                     if n % 2 == 1 {
                         // the last link alone: (s + 4 full, s + 4 full + 2)
                         let (i, j) = (s + 4 * full, s + 4 * full + 2);
-                        let at = |a: &Soa, i: usize| [a[0][i], a[1][i], a[2][i]];
+                        let at = |a: Planes, i: usize| [a[0][i], a[1][i], a[2][i]];
                         let g = link_force(
                             at(x, i),
                             at(x, j),
@@ -289,8 +316,8 @@ pub(crate) struct SpringModel<'a> {
     pub links: &'a Links,
     /// The same links as colours of runs, for [`spring_forces_runs`].
     pub colours: &'a [Colour],
-    /// Work arrays of [`spring_forces_runs`].
-    pub scratch: &'a mut SpringScratch,
+    /// Flat xyz copies of x, v and f for the link-by-link fallback (no colouring).
+    pub flat: &'a mut [Vec<f32>; 3],
     /// Stiffness per link kind (N).
     pub k: [f32; 3],
     /// Viscosity per link kind (N·s/m).
@@ -309,20 +336,53 @@ pub(crate) struct SpringModel<'a> {
     pub penalty: Option<(Obstacles, f32, f32)>,
 }
 
+/// `a` (3 n entries: all x, then all y, then all z) as its three arrays.
+fn split3(a: &[f32]) -> Planes<'_> {
+    let n = a.len() / 3;
+    [&a[..n], &a[n..2 * n], &a[2 * n..3 * n]]
+}
+
+fn split3_mut(a: &mut [f32]) -> [&mut [f32]; 3] {
+    let n = a.len() / 3;
+    let (x, yz) = a.split_at_mut(n);
+    let (y, z) = yz.split_at_mut(n);
+    [x, y, &mut z[..n]]
+}
+
+/// Flat xyz → planar (all x, then all y, then all z), `out` resized to the same length.
+pub(crate) fn flat_to_planar(flat: &[f32], out: &mut Vec<f32>) {
+    let n = flat.len() / 3;
+    out.resize(3 * n, 0.0);
+    let [ox, oy, oz] = split3_mut(out);
+    for (i, q) in flat.chunks_exact(3).enumerate() {
+        ox[i] = q[0];
+        oy[i] = q[1];
+        oz[i] = q[2];
+    }
+}
+
+/// Planar → flat xyz (`flat` keeps its length, 3 per particle).
+pub(crate) fn planar_to_flat(p: &[f32], flat: &mut [f32]) {
+    let [px, py, pz] = split3(p);
+    for (i, q) in flat.chunks_exact_mut(3).enumerate() {
+        q[0] = px[i];
+        q[1] = py[i];
+        q[2] = pz[i];
+    }
+}
+
 impl SpringModel<'_> {
     /// a = w·f(x, v): springs, gravity −m g ŷ, air drag −m·air·(v − wind), penalty contacts.
+    /// x, v and a are planar (all x, then all y, then all z): the integrator's state stays in
+    /// that layout for a whole step, so no evaluation converts anything (the operations per
+    /// component are those of the flat layout: the same bits).
     pub fn accel(&mut self, x: &[f32], v: &[f32], a: &mut [f32]) {
         let n = self.w.len();
         let (m, air, g, wind) = (self.m, self.air, self.g, self.wind);
-        let sc = &mut *self.scratch;
-        to_soa(x, &mut sc.x);
-        to_soa(v, &mut sc.v);
-        for f in sc.f.iter_mut() {
-            f.resize(n, 0.0);
-        }
+        let (xp, vp) = (split3(x), split3(v));
         {
-            let [vx, vy, vz] = &sc.v;
-            let [fx, fy, fz] = &mut sc.f;
+            let [vx, vy, vz] = vp;
+            let [fx, fy, fz] = split3_mut(a);
             for i in 0..n {
                 // f = m g + (−m·air·(v − wind))
                 fx[i] = -m * air * (vx[i] - wind[0]);
@@ -331,27 +391,33 @@ impl SpringModel<'_> {
             }
         }
         if self.colours.is_empty() {
-            // no colouring (not a grid): link by link
-            to_flat(&sc.f, a);
-            spring_forces(self.links, self.k, self.nu, x, v, a);
+            // no colouring (not a grid): link by link, on flat copies
+            let [fx, fv, ff] = &mut *self.flat;
+            for (flat, p) in [(&mut *fx, x), (&mut *fv, v), (&mut *ff, &*a)] {
+                flat.resize(3 * n, 0.0);
+                planar_to_flat(p, flat);
+            }
+            spring_forces(self.links, self.k, self.nu, fx, fv, ff);
+            flat_to_planar(ff, &mut *fx);
+            a.copy_from_slice(fx);
         } else {
-            spring_forces_runs(self.colours, self.k, self.nu, sc);
-            to_flat(&sc.f, a);
+            spring_forces_planes(self.colours, self.k, self.nu, xp, vp, split3_mut(a));
         }
         if let Some((obs, k_pen, c_pen)) = &self.penalty {
+            let [ax, ay, az] = split3_mut(a);
             for i in 0..n {
-                let o = 3 * i;
-                let p = [x[o], x[o + 1], x[o + 2]];
-                let vi = [v[o], v[o + 1], v[o + 2]];
-                add_penalty(obs, *k_pen, *c_pen, p, vi, &mut a[o..o + 3]);
+                let p = [xp[0][i], xp[1][i], xp[2][i]];
+                let vi = [vp[0][i], vp[1][i], vp[2][i]];
+                let mut fi = [ax[i], ay[i], az[i]];
+                add_penalty(obs, *k_pen, *c_pen, p, vi, &mut fi);
+                (ax[i], ay[i], az[i]) = (fi[0], fi[1], fi[2]);
             }
         }
-        for i in 0..n {
-            // a = w f
-            let wi = self.w[i];
-            a[3 * i] *= wi;
-            a[3 * i + 1] *= wi;
-            a[3 * i + 2] *= wi;
+        for c in split3_mut(a) {
+            for i in 0..n {
+                // a = w f
+                c[i] *= self.w[i];
+            }
         }
     }
 }

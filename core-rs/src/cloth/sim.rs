@@ -1,16 +1,18 @@
 //! The cloth lab: state, the three solvers' steps, metrics, explosion detection, grabbing, the
 //! one-iteration-at-a-time debug mode and the trace hash.
 
+use std::cell::RefCell;
+
 use super::collide::{
     generate_contacts, project_contact, project_particle, velocity_update, Contact, Obstacles,
 };
 use super::hash_grid::HashGrid;
 use super::integrate::{step_ode, OdeScratch};
-use super::mass_spring::{SpringModel, SpringScratch};
+use super::mass_spring::{flat_to_planar, planar_to_flat, SpringModel};
 use super::mesh::{Colour, Grid, LinkKind, Links};
 use super::params::{ClothParams, Solver};
 use super::pbd::{correct_stiffness, damp_velocities, project_distance, project_links};
-use super::sweep::{lengths, sweep, to_flat, to_soa, Pbd, Points, Soa, Xpbd};
+use super::sweep::{any_longer, lengths, sweep, to_flat, to_soa, Pbd, Points, Soa, Xpbd};
 use super::xpbd;
 use crate::collisions::Response;
 use crate::hash::Fnv64;
@@ -18,6 +20,64 @@ use crate::integrators::Method;
 
 /// A link stretched to more than this many times its rest length means the state exploded.
 pub const STRETCH_LIMIT: f32 = 10.0;
+/// The per-step runaway test looks at links with l² > STRETCH_MARGIN·(STRETCH_LIMIT·l0)².
+const STRETCH_MARGIN: f32 = 0.998;
+
+/// The stretch metrics of x and their work arrays (see [`Cloth::measure`]).
+#[derive(Clone, Debug, Default)]
+struct StretchCache {
+    /// The values below are not those of the current x.
+    stale: bool,
+    max_stretch: f32,
+    rms: f32,
+    xs: Soa,
+    lens: Vec<f32>,
+}
+
+/// Max structural stretch, RMS constraint error and (largest l/l0, its colour) of the link
+/// lengths `lens` (link order): per colour (one rest length each) the longest link and
+/// Σ (l − l0)², in four interleaved partial sums (a fixed order: the same bits everywhere).
+fn stretch_stats(colours: &[Colour], links: &Links, lens: &[f32]) -> (f32, f32, (f32, usize)) {
+    let mut max_s = 0.0f32;
+    let mut worst = (0.0f32, 0usize);
+    let mut sum2 = [0.0f64; 4];
+    let mut off = 0;
+    for (ci, col) in colours.iter().enumerate() {
+        let ls = &lens[off..off + col.len()];
+        let l0 = col.rest;
+        let mut lmax = [0.0f32; 4];
+        let (quads, rest) = ls.as_chunks::<4>();
+        for q in quads {
+            for t in 0..4 {
+                lmax[t] = if q[t] > lmax[t] { q[t] } else { lmax[t] };
+                let e = f64::from(q[t] - l0);
+                sum2[t] += e * e;
+            }
+        }
+        for (t, &l) in rest.iter().enumerate() {
+            lmax[t] = if l > lmax[t] { l } else { lmax[t] };
+            let e = f64::from(l - l0);
+            sum2[t] += e * e;
+        }
+        let lm = lmax.iter().fold(0.0f32, |m, &l| if l > m { l } else { m });
+        // max of l/l0 = (max l)/l0: division by l0 > 0 is monotonic
+        let ratio = lm / l0;
+        if ratio > worst.0 {
+            worst = (ratio, ci);
+        }
+        if col.kind == LinkKind::Structural && ratio - 1.0 > max_s {
+            max_s = ratio - 1.0;
+        }
+        off += col.len();
+    }
+    let total = (sum2[0] + sum2[1]) + (sum2[2] + sum2[3]);
+    let rms = if links.is_empty() {
+        0.0
+    } else {
+        f64::sqrt(total / links.len() as f64) as f32
+    };
+    (max_s, rms, worst)
+}
 /// Most self-collision partners of one particle per step.
 const SELF_PAIRS_PER_PARTICLE: usize = 8;
 /// Largest coordinate (m) of a grab target, in units of the cloth size, around the origin.
@@ -67,14 +127,21 @@ pub struct Cloth {
     pred_flat: Vec<f32>,
     /// Link lengths (m), in link order (scratch of `measure`).
     lens: Vec<f32>,
+    /// The stretch metrics, computed from x when read rather than every step.
+    stretch: RefCell<StretchCache>,
     /// XPBD multipliers λ, one per link.
     lambda: Vec<f32>,
     contacts: Vec<Contact>,
     pairs: Vec<(u32, u32)>,
     hash: HashGrid,
     ode: OdeScratch,
-    /// Work arrays of the mass-spring forces.
-    springs: SpringScratch,
+    /// The mass-spring state during a step, planar (all x, then all y, then all z): x, v,
+    /// Verlet's x_{n−1}; converted from and back to the flat arrays once per step.
+    ms_x: Vec<f32>,
+    ms_v: Vec<f32>,
+    ms_prev: Vec<f32>,
+    /// Flat work arrays of the link-by-link force fallback.
+    ms_flat: [Vec<f32>; 3],
     grab: Option<(usize, [f32; 3])>,
     t: f64,
     steps: u64,
@@ -82,8 +149,6 @@ pub struct Cloth {
     trace_on: bool,
     exploded: Option<String>,
     notices: Vec<String>,
-    max_stretch: f32,
-    rms_error: f32,
     debug: Option<DebugProjection>,
     debug_dp: Vec<f32>,
 }
@@ -117,12 +182,16 @@ impl Cloth {
             vs: Default::default(),
             pred_flat: Vec::new(),
             lens: Vec::new(),
+            stretch: RefCell::default(),
             lambda: Vec::new(),
             contacts: Vec::new(),
             pairs: Vec::new(),
             hash: HashGrid::new(),
             ode: OdeScratch::default(),
-            springs: SpringScratch::default(),
+            ms_x: Vec::new(),
+            ms_v: Vec::new(),
+            ms_prev: Vec::new(),
+            ms_flat: Default::default(),
             grab: None,
             t: 0.0,
             steps: 0,
@@ -130,8 +199,6 @@ impl Cloth {
             trace_on: false,
             exploded: None,
             notices,
-            max_stretch: 0.0,
-            rms_error: 0.0,
             debug: None,
             debug_dp: Vec::new(),
         };
@@ -328,7 +395,7 @@ impl Cloth {
         let mut model = SpringModel {
             links: &self.links,
             colours: &self.colours,
-            scratch: &mut self.springs,
+            flat: &mut self.ms_flat,
             k: [p.k, p.k, p.k * p.bending],
             nu: [p.nu, p.nu, p.nu * p.bending],
             m: self.m,
@@ -338,27 +405,40 @@ impl Cloth {
             wind: p.wind,
             penalty: (p.response == Response::Penalty).then_some((obs, p.k_pen, p.c_pen)),
         };
-        if method == Method::Verlet && !self.verlet_ready {
+        // the state in planar layout for the whole step (every formula below and in step_ode
+        // works component by component: the same bits as on flat xyz)
+        flat_to_planar(&self.x, &mut self.ms_x);
+        flat_to_planar(&self.v, &mut self.ms_v);
+        let verlet = method == Method::Verlet;
+        if verlet && !self.verlet_ready {
             // x_{−1} = x_0 − v_0 dt + ½ a_0 dt²
             let mut a = vec![0.0; self.x.len()];
-            model.accel(&self.x, &self.v, &mut a);
+            model.accel(&self.ms_x, &self.ms_v, &mut a);
+            self.ms_prev.resize(self.x.len(), 0.0);
             for i in 0..self.x.len() {
-                self.x_prev[i] = self.x[i] - self.v[i] * dt + 0.5 * a[i] * dt * dt;
+                self.ms_prev[i] = self.ms_x[i] - self.ms_v[i] * dt + 0.5 * a[i] * dt * dt;
             }
             self.verlet_ready = true;
+        } else if verlet {
+            flat_to_planar(&self.x_prev, &mut self.ms_prev);
         }
-        if method != Method::Verlet {
+        if !verlet {
             self.verlet_ready = false;
         }
         step_ode(
             method,
-            &mut self.x,
-            &mut self.v,
-            &mut self.x_prev,
+            &mut self.ms_x,
+            &mut self.ms_v,
+            &mut self.ms_prev,
             dt,
             &mut self.ode,
             |x, v, a| model.accel(x, v, a),
         );
+        planar_to_flat(&self.ms_x, &mut self.x);
+        planar_to_flat(&self.ms_v, &mut self.v);
+        if verlet {
+            planar_to_flat(&self.ms_prev, &mut self.x_prev);
+        }
         let n = self.grid.len();
         if p.response == Response::Projection {
             for i in 0..n {
@@ -608,9 +688,12 @@ impl Cloth {
         }
     }
 
-    /// Max structural stretch, RMS constraint error, and the explosion test (non-finite state,
-    /// or a link longer than [`STRETCH_LIMIT`] × its rest length). `xs_current`: `xs` already
-    /// holds x (after a position-based step); otherwise it is copied from x first.
+    /// The explosion test (non-finite state, or a link longer than [`STRETCH_LIMIT`] × its rest
+    /// length) after every step; the stretch metrics are left to be computed when read
+    /// ([`Cloth::max_stretch`], [`Cloth::constraint_error`]: once per displayed frame in the
+    /// page), unless some link comes near the limit, when they are computed here and name the
+    /// link. `xs_current`: `xs` already holds x (after a position-based step); otherwise it is
+    /// copied from x first.
     fn measure(&mut self, xs_current: bool) {
         let finite = self
             .x
@@ -631,54 +714,31 @@ impl Cloth {
                 ("velocity", i - n3)
             };
             let msg = format!("the {what} of particle {} is not finite", k / 3);
+            self.stretch.get_mut().stale = true;
             self.explode(msg);
             return;
         }
         if !xs_current {
             to_soa(&self.x, &mut self.xs);
         }
+        // l² ≤ 0.998 (10 l0)² gives l/l0 < 10 whatever the rounding: no link can fail the
+        // exact test below, which runs only when one comes that near
+        if !any_longer(
+            &self.colours,
+            &self.xs,
+            STRETCH_MARGIN * STRETCH_LIMIT * STRETCH_LIMIT,
+        ) {
+            self.stretch.get_mut().stale = true;
+            return;
+        }
         self.lens.resize(self.links.len(), 0.0);
         lengths(&self.colours, &self.xs, &mut self.lens);
-        // per colour (one rest length each): the longest link and Σ (l − l0)², in four
-        // interleaved partial sums (a fixed order: the same bits everywhere)
-        let mut max_s = 0.0f32;
-        let mut worst = (0.0f32, 0usize);
-        let mut sum2 = [0.0f64; 4];
-        let mut off = 0;
-        for (ci, col) in self.colours.iter().enumerate() {
-            let ls = &self.lens[off..off + col.len()];
-            let l0 = col.rest;
-            let mut lmax = [0.0f32; 4];
-            let (quads, rest) = ls.as_chunks::<4>();
-            for q in quads {
-                for t in 0..4 {
-                    lmax[t] = if q[t] > lmax[t] { q[t] } else { lmax[t] };
-                    let e = f64::from(q[t] - l0);
-                    sum2[t] += e * e;
-                }
-            }
-            for (t, &l) in rest.iter().enumerate() {
-                lmax[t] = if l > lmax[t] { l } else { lmax[t] };
-                let e = f64::from(l - l0);
-                sum2[t] += e * e;
-            }
-            let lm = lmax.iter().fold(0.0f32, |m, &l| if l > m { l } else { m });
-            // max of l/l0 = (max l)/l0: division by l0 > 0 is monotonic
-            let ratio = lm / l0;
-            if ratio > worst.0 {
-                worst = (ratio, ci);
-            }
-            if col.kind == LinkKind::Structural && ratio - 1.0 > max_s {
-                max_s = ratio - 1.0;
-            }
-            off += col.len();
-        }
-        self.max_stretch = max_s;
-        let total = (sum2[0] + sum2[1]) + (sum2[2] + sum2[3]);
-        self.rms_error = if self.links.is_empty() {
-            0.0
-        } else {
-            f64::sqrt(total / self.links.len() as f64) as f32
+        let (max_stretch, rms, worst) = stretch_stats(&self.colours, &self.links, &self.lens);
+        *self.stretch.get_mut() = StretchCache {
+            stale: false,
+            max_stretch,
+            rms,
+            ..std::mem::take(self.stretch.get_mut())
         };
         if worst.0 > STRETCH_LIMIT {
             // the first link of the worst colour with that length
@@ -694,6 +754,20 @@ impl Cloth {
             );
             self.explode(msg);
         }
+    }
+
+    /// (max structural stretch, RMS constraint error) of the current x, computed if stale.
+    fn stretch_metrics(&self) -> (f32, f32) {
+        let mut c = self.stretch.borrow_mut();
+        if c.stale {
+            let StretchCache { xs, lens, .. } = &mut *c;
+            to_soa(&self.x, xs);
+            lens.resize(self.links.len(), 0.0);
+            lengths(&self.colours, xs, lens);
+            let (m, r, _) = stretch_stats(&self.colours, &self.links, lens);
+            (c.max_stretch, c.rms, c.stale) = (m, r, false);
+        }
+        (c.max_stretch, c.rms)
     }
 
     fn explode(&mut self, what: String) {
@@ -904,11 +978,11 @@ impl Cloth {
     }
     /// Largest structural stretch (l − l0)/l0 (a fraction: 0.02 = 2 %) after the last step.
     pub fn max_stretch(&self) -> f32 {
-        self.max_stretch
+        self.stretch_metrics().0
     }
     /// Root-mean-square constraint error √(Σ C²/n), C = |x_i − x_j| − l0 (m), over all links.
     pub fn constraint_error(&self) -> f32 {
-        self.rms_error
+        self.stretch_metrics().1
     }
     /// Constraint projections (or spring evaluations) of one step: the work the step costs.
     pub fn work_per_step(&self) -> u64 {

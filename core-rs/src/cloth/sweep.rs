@@ -445,8 +445,54 @@ pub fn lengths(colours: &[Colour], p: &Soa, out: &mut [f32]) {
     }
 }
 
+/// Whether some link of `colours` has |p_i − p_j|² > `ratio2`·l0² (l0 its colour's rest
+/// length): the cheap per-step runaway test (no square root, nothing stored; the squares are
+/// those [`lengths`] takes the root of).
+pub fn any_longer(colours: &[Colour], p: &Soa, ratio2: f32) -> bool {
+    let [px, py, pz] = p;
+    let mut over = false;
+    for col in colours {
+        let thr = ratio2 * col.rest * col.rest;
+        for run in &col.runs {
+            let (s, n) = (run.start as usize, run.len as usize);
+            match col.pattern {
+                Pattern::Offset(d) => {
+                    let (xa, xb) = (&px[s..s + n], &px[s + d..s + d + n]);
+                    let (ya, yb) = (&py[s..s + n], &py[s + d..s + d + n]);
+                    let (za, zb) = (&pz[s..s + n], &pz[s + d..s + d + n]);
+                    for k in 0..n {
+                        over |= dist2([xa[k], ya[k], za[k]], [xb[k], yb[k], zb[k]]) > thr;
+                    }
+                }
+                Pattern::Pairs => {
+                    let (xs, _) = px[s..s + 2 * n].as_chunks::<2>();
+                    let (ys, _) = py[s..s + 2 * n].as_chunks::<2>();
+                    let (zs, _) = pz[s..s + 2 * n].as_chunks::<2>();
+                    let (xs, ys, zs) = (&xs[..n], &ys[..n], &zs[..n]);
+                    for k in 0..n {
+                        let (x, y, z) = (xs[k], ys[k], zs[k]);
+                        over |= dist2([x[0], y[0], z[0]], [x[1], y[1], z[1]]) > thr;
+                    }
+                }
+                Pattern::Quads => {
+                    for k in 0..n {
+                        let (i, j) = col.pattern.pair(s, k);
+                        over |= dist2(p.get(i), p.get(j)) > thr;
+                    }
+                }
+            }
+        }
+    }
+    over
+}
+
+#[inline(always)]
+fn dist2(a: [f32; 3], b: [f32; 3]) -> f32 {
+    let (dx, dy, dz) = (a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+    dx * dx + dy * dy + dz * dz
+}
+
 #[inline(always)]
 fn dist(a: [f32; 3], b: [f32; 3]) -> f32 {
-    let (dx, dy, dz) = (a[0] - b[0], a[1] - b[1], a[2] - b[2]);
-    f32::sqrt(dx * dx + dy * dy + dz * dz)
+    f32::sqrt(dist2(a, b))
 }
