@@ -50,6 +50,23 @@ test('the chapter renders the water height field without errors', async ({ page,
   noErrors(watch);
 });
 
+test('a 2048² grid is drawn through every 4th grid point and covers what the 512² grid covers', async ({ page, watch }) => {
+  await load(page, './?demo=shallow_water');
+  const seen: Record<number, { stride: number; vertices: number; nonBackground: number }> = {};
+  for (const grid of [512, 2048]) {
+    await openPaused(page, 'shallow_water', { preset: 'dam_break', grid });
+    const d = (await page.evaluate(() => window.pantin.call('drawn'))) as { stride: number; vertices: number };
+    const px = await page.evaluate(() => window.pantin.pixels());
+    seen[grid] = { ...d, nonBackground: px.nonBackground };
+  }
+  expect(seen[512]).toMatchObject({ stride: 1, vertices: 6 * 511 * 511 });
+  expect(seen[2048]).toMatchObject({ stride: 4, vertices: 6 * 512 * 512 });
+  // the same terrain and water outline on screen: the strided mesh spans the whole field
+  expect(seen[512]!.nonBackground).toBeGreaterThan(0.2);
+  expect(Math.abs(seen[2048]!.nonBackground - seen[512]!.nonBackground)).toBeLessThan(0.01);
+  noErrors(watch);
+});
+
 test('a brush stroke adds the expected volume; outside the grid it is ignored', async ({ page, watch }) => {
   await load(page, './?demo=shallow_water');
   await openPaused(page, 'shallow_water', { preset: 'lake', grid: 64, scheme: 'conservative' });

@@ -17,21 +17,24 @@ struct Field {
   water_shallow: vec4f,   // sRGB, alpha = opacity
   water_deep: vec4f,      // sRGB, alpha = opacity
   misc: vec4f,            // x: depth (m) at which water takes the deep colour
+  stride: u32,            // grid points per drawn cell (renderer.ts MAX_DRAWN_CELLS)
+  cells_x: u32,           // drawn cells along x: ⌈(nx − 1) / stride⌉
 }
 
 @group(1) @binding(0) var<uniform> field: Field;
 @group(1) @binding(1) var<storage, read> g: array<f32>;
 @group(1) @binding(2) var<storage, read> eta: array<f32>;
 
-// Grid corner (i, j) of vertex `vi`: 6 vertices per cell, two triangles counter-clockwise from above.
+// Grid point (i, j) of vertex `vi`: 6 vertices per drawn cell, two triangles counter-clockwise
+// from above. A drawn cell spans `stride` grid cells (the last one of a row or column fewer).
 fn corner_of(vi: u32) -> vec2i {
   var corner = array<vec2u, 6>(
     vec2u(0u, 0u), vec2u(0u, 1u), vec2u(1u, 0u),
     vec2u(1u, 0u), vec2u(0u, 1u), vec2u(1u, 1u),
   );
-  let cells_x = field.nx - 1u;
   let cell = vi / 6u;
-  return vec2i(vec2u(cell % cells_x, cell / cells_x) + corner[vi % 6u]);
+  let p = (vec2u(cell % field.cells_x, cell / field.cells_x) + corner[vi % 6u]) * field.stride;
+  return vec2i(min(p, vec2u(field.nx - 1u, field.ny - 1u)));
 }
 
 // Array index of grid point (i, j), clamped to the grid.
@@ -66,9 +69,12 @@ struct FieldOut {
 fn vs_terrain(@builtin(vertex_index) vi: u32) -> FieldOut {
   let c = corner_of(vi);
   let y = terrain_at(c.x, c.y);
-  // Normal from central differences: n ∝ (−∂g/∂x, 1, −∂g/∂z).
-  let dgdx = (terrain_at(c.x + 1, c.y) - terrain_at(c.x - 1, c.y)) / (2.0 * field.dx);
-  let dgdz = (terrain_at(c.x, c.y + 1) - terrain_at(c.x, c.y - 1)) / (2.0 * field.dx);
+  // Normal from central differences over ±stride grid points (the drawn mesh's spacing):
+  // n ∝ (−∂g/∂x, 1, −∂g/∂z).
+  let s = i32(field.stride);
+  let span = 2.0 * f32(s) * field.dx;
+  let dgdx = (terrain_at(c.x + s, c.y) - terrain_at(c.x - s, c.y)) / span;
+  let dgdz = (terrain_at(c.x, c.y + s) - terrain_at(c.x, c.y - s)) / span;
   let xz = world_xz(c);
   let world = vec3f(xz.x, y, xz.y);
   var out: FieldOut;
@@ -101,8 +107,10 @@ fn vs_water(@builtin(vertex_index) vi: u32) -> FieldOut {
     // Dry corner: sink it below the terrain so the shoreline cuts the triangle.
     y = g[k] - 0.1 * field.dx;
   }
-  let dhdx = (surface_at(c.x + 1, c.y) - surface_at(c.x - 1, c.y)) / (2.0 * field.dx);
-  let dhdz = (surface_at(c.x, c.y + 1) - surface_at(c.x, c.y - 1)) / (2.0 * field.dx);
+  let s = i32(field.stride);
+  let span = 2.0 * f32(s) * field.dx;
+  let dhdx = (surface_at(c.x + s, c.y) - surface_at(c.x - s, c.y)) / span;
+  let dhdz = (surface_at(c.x, c.y + s) - surface_at(c.x, c.y - s)) / span;
   let xz = world_xz(c);
   let world = vec3f(xz.x, y, xz.y);
   var out: FieldOut;

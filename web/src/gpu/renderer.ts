@@ -38,6 +38,10 @@ export interface HeightFieldColors {
 }
 
 export interface HeightField {
+  /** Grid points per drawn cell along each side (1 up to MAX_DRAWN_CELLS + 1 points). */
+  readonly stride: number;
+  /** Vertices drawn per pass (6 per drawn cell). */
+  readonly vertexCount: number;
   setColors(colors: HeightFieldColors): void;
   destroy(): void;
 }
@@ -79,7 +83,21 @@ const DEPTH_FORMAT: GPUTextureFormat = 'depth32float';
 /** Bytes of the Frame uniform (see the WGSL struct Frame). */
 const FRAME_BYTES = 176;
 /** Bytes of the Field uniform (see heightfield.wgsl). */
-const FIELD_BYTES = 112;
+const FIELD_BYTES = 128;
+/**
+ * A height field is drawn with at most this many cells along each side: a finer grid is drawn
+ * through every s-th grid point, s = ⌈(n − 1) / MAX_DRAWN_CELLS⌉ (2048² water is drawn as 512²
+ * cells). More triangles than the viewport has pixels add nothing to the picture, and on a CPU
+ * WebGPU (SwiftShader) 2 × 6 × 2047² vertex invocations per frame held the page's main thread for
+ * tens of seconds at a time. The simulation itself keeps every cell.
+ */
+export const MAX_DRAWN_CELLS = 512;
+
+/** Stride and drawn cells per side of an n-point side (see MAX_DRAWN_CELLS). */
+export function drawnCells(n: number): { stride: number; cells: number } {
+  const stride = Math.max(1, Math.ceil((n - 1) / MAX_DRAWN_CELLS));
+  return { stride, cells: Math.ceil((n - 1) / stride) };
+}
 /** Floats per shape instance: (a, r), (b, 0), rgba. */
 const SHAPE_FLOATS = 12;
 /** Floats per box instance: (centre, 0), (half, 0), rgba. */
@@ -240,6 +258,8 @@ class HeightFieldImpl implements HeightField {
   readonly params: GPUBuffer;
   readonly bindGroup: GPUBindGroup;
   readonly vertexCount: number;
+  /** Grid points per drawn cell along each side (see MAX_DRAWN_CELLS). */
+  readonly stride: number;
   readonly hasWater: boolean;
   private readonly device: GPUDevice;
   private readonly opts: HeightFieldOptions;
@@ -258,7 +278,9 @@ class HeightFieldImpl implements HeightField {
       if (b.size < bytes) throw new Error(`createHeightField: ${name} buffer has ${b.size} bytes, needs ${bytes} (nx·ny f32)`);
       if ((b.usage & GPUBufferUsage.STORAGE) === 0) throw new Error(`createHeightField: ${name} buffer lacks STORAGE usage`);
     }
-    this.vertexCount = 6 * (nx - 1) * (ny - 1);
+    const lod = drawnCells(Math.max(nx, ny));
+    this.stride = lod.stride;
+    this.vertexCount = 6 * Math.ceil((nx - 1) / lod.stride) * Math.ceil((ny - 1) / lod.stride);
     this.hasWater = depth !== null;
     this.params = device.createBuffer({ label: 'height field params', size: FIELD_BYTES, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
     this.bindGroup = device.createBindGroup({
@@ -296,6 +318,8 @@ class HeightFieldImpl implements HeightField {
     f.set(c.waterShallow, 16);
     f.set(c.waterDeep, 20);
     f[24] = c.deepDepth;
+    u[28] = this.stride;
+    u[29] = Math.ceil((nx - 1) / this.stride);
     this.device.queue.writeBuffer(this.params, 0, buf);
   }
 

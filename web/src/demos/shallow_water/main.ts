@@ -363,6 +363,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         return true;
       },
       limits: () => ({ maxGrid: limit.n, why: limit.why }),
+      /** The drawn mesh: grid points per drawn cell and vertices per pass (renderer.ts MAX_DRAWN_CELLS). */
+      drawn: () => ({ stride: field?.stride ?? 0, vertices: field?.vertexCount ?? 0 }),
       /** Draw the height field (true, default) or not (benchmarks). */
       draw: (on: unknown) => {
         drawField = Boolean(on);
