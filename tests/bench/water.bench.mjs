@@ -12,6 +12,11 @@ export const name = 'water';
 export const description = 'shallow water (course scheme) steps/s: WGSL in Chromium, native wgpu, OpenCL (PoCL), numpy; fraction of copy bandwidth';
 
 const SIZES = [128, 256, 512, 1024];
+// SwiftShader and numpy share the 2 cores with the OS: back-to-back runs of the same runner on a
+// quiet machine moved by up to 30 % (256² WGSL 60–85 steps/s). Each runner runs ROUNDS times,
+// the runners interleaved, and each keeps its fastest round (the same rule for all four).
+const ROUNDS = 3;
+const fastest = (runs) => runs.reduce((a, b) => (b.steps_per_s > a.steps_per_s ? b : a));
 
 function oracle(ctx, n, numpy) {
   const py = join(ctx.root, '.venv', 'bin', 'python');
@@ -53,10 +58,14 @@ export async function run(ctx) {
   const rows = [];
   for (const n of SIZES) {
     const cells = n * n;
-    const np_ = oracle(ctx, n, true);
-    const cl = oracle(ctx, n, false);
-    const nat = ctx.native(['water', '--bench', '--n', String(n), '--seconds', String(ctx.seconds)]);
-    const web = await browser(ctx, n);
+    const runs = { np: [], cl: [], nat: [], web: [] };
+    for (let k = 0; k < ROUNDS; k++) {
+      runs.np.push(oracle(ctx, n, true));
+      runs.cl.push(oracle(ctx, n, false));
+      runs.nat.push(ctx.native(['water', '--bench', '--n', String(n), '--seconds', String(ctx.seconds)]));
+      runs.web.push(await browser(ctx, n));
+    }
+    const [np_, cl, nat, web] = [fastest(runs.np), fastest(runs.cl), fastest(runs.nat), fastest(runs.web)];
     web.fraction_of_copy = (web.steps_per_s * cells * web.bytes_per_cell_step) / web.copy_bandwidth_bytes_per_s;
     const runners = [
       ['numpy (vectorised)', np_],
