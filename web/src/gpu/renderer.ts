@@ -91,12 +91,11 @@ const FIELD_BYTES = 128;
  * WebGPU (SwiftShader) 2 × 6 × 2047² vertex invocations per frame held the page's main thread for
  * tens of seconds at a time. The simulation itself keeps every cell.
  */
-export const MAX_DRAWN_CELLS = 512;
+const MAX_DRAWN_CELLS = 512;
 
-/** Stride and drawn cells per side of an n-point side (see MAX_DRAWN_CELLS). */
-export function drawnCells(n: number): { stride: number; cells: number } {
-  const stride = Math.max(1, Math.ceil((n - 1) / MAX_DRAWN_CELLS));
-  return { stride, cells: Math.ceil((n - 1) / stride) };
+/** Grid points per drawn cell of a field whose longer side has n points (see MAX_DRAWN_CELLS). */
+function drawStride(n: number): number {
+  return Math.max(1, Math.ceil((n - 1) / MAX_DRAWN_CELLS));
 }
 /** Floats per shape instance: (a, r), (b, 0), rgba. */
 const SHAPE_FLOATS = 12;
@@ -260,6 +259,8 @@ class HeightFieldImpl implements HeightField {
   readonly vertexCount: number;
   /** Grid points per drawn cell along each side (see MAX_DRAWN_CELLS). */
   readonly stride: number;
+  /** Drawn cells along x. */
+  private readonly cellsX: number;
   readonly hasWater: boolean;
   private readonly device: GPUDevice;
   private readonly opts: HeightFieldOptions;
@@ -278,9 +279,9 @@ class HeightFieldImpl implements HeightField {
       if (b.size < bytes) throw new Error(`createHeightField: ${name} buffer has ${b.size} bytes, needs ${bytes} (nx·ny f32)`);
       if ((b.usage & GPUBufferUsage.STORAGE) === 0) throw new Error(`createHeightField: ${name} buffer lacks STORAGE usage`);
     }
-    const lod = drawnCells(Math.max(nx, ny));
-    this.stride = lod.stride;
-    this.vertexCount = 6 * Math.ceil((nx - 1) / lod.stride) * Math.ceil((ny - 1) / lod.stride);
+    this.stride = drawStride(Math.max(nx, ny));
+    this.cellsX = Math.ceil((nx - 1) / this.stride);
+    this.vertexCount = 6 * this.cellsX * Math.ceil((ny - 1) / this.stride);
     this.hasWater = depth !== null;
     this.params = device.createBuffer({ label: 'height field params', size: FIELD_BYTES, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
     this.bindGroup = device.createBindGroup({
@@ -319,7 +320,7 @@ class HeightFieldImpl implements HeightField {
     f.set(c.waterDeep, 20);
     f[24] = c.deepDepth;
     u[28] = this.stride;
-    u[29] = Math.ceil((nx - 1) / this.stride);
+    u[29] = this.cellsX;
     this.device.queue.writeBuffer(this.params, 0, buf);
   }
 
