@@ -73,16 +73,15 @@ fn params(f: Formulation) -> WorldParams {
 /// Limit tolerance (rad) after 3 s, in the per-axis measure the limits are defined in
 /// ([`RagdollDesc::limit_violation`]), for both formulations.
 const LIMIT_TOL: f64 = 0.05;
-/// Share of the joints of a set (library or corpus) allowed past [`LIMIT_TOL`], impulse and
-/// multibody. Impulse joints keep rapier's per-axis limits, which push along the fixed joint
-/// axes, with the geometric limit rows on top; a hard landing can still leave a foot folded
-/// under the shin (see `ragdoll/world.rs`). Measured: impulse 2 of the library's 180 joints
-/// and 10 of the corpus' 488 (rapier's limits alone: 4 and 14); multibody 0 and 1.
-const LIMIT_OUT_SHARE: [f64; 2] = [0.03, 0.01];
-/// No joint ends farther than this past a limit (rad), impulse and multibody; measured worst:
-/// impulse 0.60 (library) and 0.81 (corpus) (rapier's limits alone: 0.92 and 1.19),
-/// multibody 0.001 and 0.20.
-const LIMIT_WORST: [f64; 2] = [1.0, 0.5];
+/// Share of the joints of a set (library or corpus) allowed past [`LIMIT_TOL`]: impulse, and
+/// multibody. Impulse joints are projected back inside their limits after each step
+/// (`RagdollWorld::project_limits`): none may end out (measured worst 0.022 rad; 12 of the 668
+/// joints without the projection, worst 0.81). Multibody: measured 0 of the library's 180
+/// joints and 1 of the corpus' 488, 0.20 rad out.
+const LIMIT_OUT_SHARE: [f64; 2] = [0.0, 0.01];
+/// No joint ends farther than this past a limit (rad): impulse, multibody (measured worst
+/// 0.022 and 0.20).
+const LIMIT_WORST: [f64; 2] = [LIMIT_TOL, 0.5];
 
 struct Settle {
     max_speed_end: f64,

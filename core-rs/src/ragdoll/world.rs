@@ -34,6 +34,10 @@
 //!   whole way at once made pinned feet jitter against the ground).
 //!
 //! Hinges keep rapier's own limit, exact for one degree of freedom.
+//!
+//! After each step, impulse joints still past their limits are projected back inside
+//! ([`RagdollWorld::project_limits`]): the velocity-level rows cannot free a joint jammed by
+//! ground contact and friction.
 
 use glam::{DQuat, DVec3, Quat, Vec3};
 use rapier3d::prelude::*;
@@ -157,6 +161,8 @@ struct Instance {
     joints: Vec<JointHandle>,
     /// Per joint: the limit-only impulse joint of a ball joint (`None` for hinges).
     limits: Vec<Option<LimitJoint>>,
+    /// Per joint: the bodies its child carries (the child and its descendants).
+    subtree: Vec<Vec<usize>>,
 }
 
 /// The limit-only joint of a ball joint (see the module docs and [`limit_rows`]).
@@ -258,6 +264,17 @@ fn limit_rows(
     }
     (rows, n)
 }
+
+/// Impulse joints past their limits by more than this (rad, [`RagdollDesc::limit_violation`])
+/// are projected back after the step ([`RagdollWorld::project_limits`]). A hinge carries a
+/// small solver error on its locked axes under load (the per-axis measure magnifies it near
+/// full flexion, by 1/cos(θ/2)): projecting it every step at 0.01 rad fought the contacts and
+/// kept landed ragdolls rocking (jump.bvh still moving at 0.8 m/s after 3 s); at 0.025 they
+/// settle as often as they do without projection.
+const PROJECT_TOL: f64 = 0.025;
+/// How far the projection turns a joint in one step at most (rad): a jammed foot must be
+/// turned out in one go (0.05 and 0.1 rad per step left the solver pushing it back).
+const PROJECT_STEP: f64 = 1.0;
 
 /// Violations deeper than this (rad, along the gradient) pull back along the shortest rotation.
 const DEEP: f64 = 0.2;
@@ -582,11 +599,30 @@ impl RagdollWorld {
         self.filter
             .tables
             .push((desc.len(), desc.no_collide.clone()));
+        let subtree = desc
+            .joints
+            .iter()
+            .map(|j| {
+                (0..desc.len())
+                    .filter(|&b| {
+                        let mut c = Some(b);
+                        while let Some(i) = c {
+                            if i == j.child {
+                                return true;
+                            }
+                            c = desc.bodies[i].parent;
+                        }
+                        false
+                    })
+                    .collect()
+            })
+            .collect();
         self.ragdolls.push(Instance {
             desc: desc.clone(),
             bodies,
             joints,
             limits,
+            subtree,
         });
         let zero = vec![(DVec3::ZERO, DVec3::ZERO); desc.len()];
         self.set_state(r, poses, vels.unwrap_or(&zero))?;
@@ -703,7 +739,78 @@ impl RagdollWorld {
     pub fn step(&mut self) {
         self.update_limits();
         self.world.step_with_events(&self.filter, &());
+        self.project_limits();
         self.steps += 1;
+    }
+
+    /// Joint-limit projection after the solver, impulse formulation (the position-level pass
+    /// PhysX calls joint projection, Box2D's non-linear Gauss–Seidel position step): every
+    /// joint more than [`PROJECT_TOL`] past its limits ([`RagdollDesc::limit_violation`]) turns
+    /// to the nearest rotation inside them ([`clamp_box`]; at most [`PROJECT_STEP`] in one
+    /// step). The child's whole subtree turns rigidly about the joint's anchor, so no other
+    /// joint of the tree moves, and the subtree's velocities turn with it. The velocity-level
+    /// limits alone left joints jammed past their limits where ground contact and friction
+    /// hold both bodies (a foot folded under the shin after a landing): in `tests/ragdoll.rs`,
+    /// 12 of the 668 library and corpus joints ended more than 0.05 rad out after 3 s, worst
+    /// 0.81 rad; with the projection none (worst 0.024), for drops of 0.15 to 0.6 m, 4
+    /// iterations and friction 0.5 as well.
+    ///
+    /// Not for multibodies: turning their links through the joint coordinates (tried, with
+    /// steps of 0.05 and 1 rad) set some ragdolls flying in the fall (roll.bvh at 147 m/s;
+    /// the corpus' thin test rods non-finite), which rapier's multibody solver does not do on
+    /// its own.
+    fn project_limits(&mut self) {
+        for inst in &self.ragdolls {
+            for (k, jd) in inst.desc.joints.iter().enumerate() {
+                let (lo, hi) = match jd.limits {
+                    Limits::Ball { swing, twist } => (
+                        [-swing[0], twist[0], -swing[1]],
+                        [swing[0], twist[1], swing[1]],
+                    ),
+                    Limits::Hinge([a, b]) => ([a, 0.0, 0.0], [b, 0.0, 0.0]),
+                };
+                if !matches!(inst.joints[k], JointHandle::Impulse(_)) {
+                    continue;
+                }
+                let bp = &self.world.bodies[inst.bodies[jd.parent]];
+                let bc = &self.world.bodies[inst.bodies[jd.child]];
+                let fp = dq(*bp.rotation()) * jd.frame_parent;
+                let fc = dq(*bc.rotation()) * jd.frame_child;
+                let mut q = (fp.inverse() * fc).normalize();
+                if q.w < 0.0 {
+                    q = -q;
+                }
+                if inst.desc.limit_violation(k, q) <= PROJECT_TOL {
+                    continue;
+                }
+                // the correction (joint frame, right of q): unit axis and angle
+                let mut u = q.inverse() * clamp_box(q, &lo, &hi);
+                if u.w < 0.0 {
+                    u = -u;
+                }
+                let v = DVec3::new(u.x, u.y, u.z);
+                let sn = v.length();
+                if sn < 1e-12 {
+                    continue;
+                }
+                let axis = v / sn;
+                let half = 0.5 * (2.0 * libm::atan2(sn, u.w)).min(PROJECT_STEP);
+                let a = axis * libm::sin(half);
+                let target = (q * DQuat::from_xyzw(a.x, a.y, a.z, libm::cos(half))).normalize();
+                // world turn d with d·fc = fp·target, about the parent's anchor
+                let d = (fp * target * fc.inverse()).normalize();
+                let anchor = dv(bp.translation()) + dq(*bp.rotation()) * jd.anchor_parent;
+                for &b in &inst.subtree[k] {
+                    let rb = &mut self.world.bodies[inst.bodies[b]];
+                    let p = anchor + d * (dv(rb.translation()) - anchor);
+                    let r = (d * dq(*rb.rotation())).normalize();
+                    let (lv, av) = (d * dv(rb.linvel()), d * dv(rb.angvel()));
+                    rb.set_position(pose(p, r), true);
+                    rb.set_linvel(v3(lv), true);
+                    rb.set_angvel(v3(av), true);
+                }
+            }
+        }
     }
 
     /// Sets the rows of every ball joint's limit joint for the coming step (see the module
