@@ -756,11 +756,12 @@ impl RagdollWorld {
     /// iterations and friction 0.5 as well.
     ///
     /// Not for multibodies: turning their links through the joint coordinates (tried, with
-    /// steps of 0.05 and 1 rad) set some ragdolls flying in the fall (roll.bvh at 147 m/s;
-    /// the corpus' thin test rods non-finite), which rapier's multibody solver does not do on
-    /// its own.
+    /// steps of 0.05 to 1 rad) set some ragdolls flying in the fall (roll.bvh at 147 m/s; the
+    /// corpus' thin test rod, whose twist inertia is 1/1000 of its swing inertia, non-finite),
+    /// which rapier's multibody solver does not do on its own.
     fn project_limits(&mut self) {
-        for inst in &self.ragdolls {
+        let mut moved = Vec::new();
+        for (r, inst) in self.ragdolls.iter().enumerate() {
             for (k, jd) in inst.desc.joints.iter().enumerate() {
                 let (lo, hi) = match jd.limits {
                     Limits::Ball { swing, twist } => (
@@ -783,6 +784,7 @@ impl RagdollWorld {
                 if inst.desc.limit_violation(k, q) <= PROJECT_TOL {
                     continue;
                 }
+                moved.push((r, k));
                 // the correction (joint frame, right of q): unit axis and angle
                 let mut u = q.inverse() * clamp_box(q, &lo, &hi);
                 if u.w < 0.0 {
@@ -809,6 +811,13 @@ impl RagdollWorld {
                     rb.set_linvel(v3(lv), true);
                     rb.set_angvel(v3(av), true);
                 }
+            }
+        }
+        // the joint's limit rows were linearised at its rotation before the turn: the next
+        // step sets them again (no row set has every bit, see `update_limits`)
+        for (r, k) in moved {
+            if let Some(lj) = self.ragdolls[r].limits[k].as_mut() {
+                lj.at = Some((DQuat::IDENTITY, u8::MAX));
             }
         }
     }
