@@ -77,10 +77,10 @@ const LIMIT_TOL: f64 = 0.05;
 /// multibody. Impulse joints are projected back inside their limits after each step
 /// (`RagdollWorld::project_limits`): none may end out (measured worst 0.024 rad; 12 of the 668
 /// joints without the projection, worst 0.81). Multibody: measured 0 of the library's 180
-/// joints and 1 of the corpus' 488, 0.20 rad out.
+/// joints and 4 of the corpus' 488, worst 0.15 rad (1, 0.20 rad, before the multibody links were damped).
 const LIMIT_OUT_SHARE: [f64; 2] = [0.0, 0.01];
 /// No joint ends farther than this past a limit (rad): impulse, multibody (measured worst
-/// 0.024 and 0.20).
+/// 0.024 and 0.15).
 const LIMIT_WORST: [f64; 2] = [LIMIT_TOL, 0.5];
 
 struct Settle {

@@ -60,6 +60,20 @@ pub enum Limits {
     Hinge([f64; 2]),
 }
 
+impl Limits {
+    /// The per-axis box (x, y, z) of the angles `2·atan2(q_a, q_w)`: lower and upper bounds
+    /// (a hinge's y and z are held at 0).
+    pub fn boxed(&self) -> ([f64; 3], [f64; 3]) {
+        match *self {
+            Limits::Ball { swing, twist } => (
+                [-swing[0], twist[0], -swing[1]],
+                [swing[0], twist[1], swing[1]],
+            ),
+            Limits::Hinge([a, b]) => ([a, 0.0, 0.0], [b, 0.0, 0.0]),
+        }
+    }
+}
+
 /// A rigid body of the ragdoll: one capsule.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BodyDesc {
@@ -244,13 +258,7 @@ impl RagdollDesc {
 /// is clamped to `[tan(lo_a / 2), tan(hi_a / 2)]`.
 pub fn clamp_to_limits(q: DQuat, limits: &Limits) -> DQuat {
     let q = if q.w < 0.0 { -q } else { q };
-    let (lo, hi) = match *limits {
-        Limits::Ball { swing, twist } => (
-            [-swing[0], twist[0], -swing[1]],
-            [swing[0], twist[1], swing[1]],
-        ),
-        Limits::Hinge([a, b]) => ([a, 0.0, 0.0], [b, 0.0, 0.0]),
-    };
+    let (lo, hi) = limits.boxed();
     let q = match limits {
         Limits::Hinge(_) => twist_about(q, DVec3::X),
         _ => q,

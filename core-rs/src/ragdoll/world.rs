@@ -570,7 +570,8 @@ impl RagdollWorld {
             // both formulations: a limit-only joint for the geometric limit rows (impulse
             // ball joints keep rapier's per-axis limits as well, see the module docs)
             limits.push(match j.limits {
-                Limits::Ball { swing, twist } => {
+                Limits::Ball { .. } => {
+                    let (lo, hi) = j.limits.boxed();
                     let lj = GenericJointBuilder::new(JointAxesMask::empty())
                         .local_frame1(pose(j.anchor_parent, j.frame_parent))
                         .local_frame2(pose(j.anchor_child, j.frame_child))
@@ -578,8 +579,8 @@ impl RagdollWorld {
                         .build();
                     Some(LimitJoint {
                         handle: self.world.impulse_joints.insert(b1, b2, lj, true),
-                        lo: [-swing[0], twist[0], -swing[1]],
-                        hi: [swing[0], twist[1], swing[1]],
+                        lo,
+                        hi,
                         at: None,
                     })
                 }
@@ -738,9 +739,47 @@ impl RagdollWorld {
     /// Advances one step.
     pub fn step(&mut self) {
         self.update_limits();
+        let damping = self.multibody_damping();
+        for &(h, t) in &damping {
+            self.world.bodies[h].add_torque(t, true);
+        }
         self.world.step_with_events(&self.filter, &());
+        for &(h, t) in &damping {
+            self.world.bodies[h].add_torque(-t, true);
+        }
         self.project_limits();
         self.steps += 1;
+    }
+
+    /// The damping torques of multibody links for the coming step: rapier's multibodies ignore
+    /// their links' angular damping, so each link gets the torque `−c·I·ω` (world inertia,
+    /// world angular velocity) that the rate `c` ([`WorldParams::damping`]) gives a free body,
+    /// explicitly (`c·dt ≤ 20/60` over the parameter range: stable). Impulse bodies keep
+    /// rapier's own damping, `ω ← ω / (1 + c·dt)` per step.
+    fn multibody_damping(&self) -> Vec<(RigidBodyHandle, Vec3)> {
+        let c = self.params.damping;
+        let mut out = Vec::new();
+        if c == 0.0 {
+            return out;
+        }
+        for inst in &self.ragdolls {
+            if !inst
+                .joints
+                .iter()
+                .any(|j| matches!(j, JointHandle::Multibody(_)))
+            {
+                continue;
+            }
+            for (b, &h) in inst.bodies.iter().enumerate() {
+                let rb = &self.world.bodies[h];
+                let r = dq(*rb.rotation());
+                let i = inst.desc.bodies[b].inertia;
+                let w = r.inverse() * dv(rb.angvel());
+                let t = r * DVec3::new(i[0] * w.x, i[1] * w.y, i[2] * w.z) * -c;
+                out.push((h, v3(t)));
+            }
+        }
+        out
     }
 
     /// Joint-limit projection after the solver, impulse formulation (the position-level pass
@@ -763,13 +802,6 @@ impl RagdollWorld {
         let mut moved = Vec::new();
         for (r, inst) in self.ragdolls.iter().enumerate() {
             for (k, jd) in inst.desc.joints.iter().enumerate() {
-                let (lo, hi) = match jd.limits {
-                    Limits::Ball { swing, twist } => (
-                        [-swing[0], twist[0], -swing[1]],
-                        [swing[0], twist[1], swing[1]],
-                    ),
-                    Limits::Hinge([a, b]) => ([a, 0.0, 0.0], [b, 0.0, 0.0]),
-                };
                 if !matches!(inst.joints[k], JointHandle::Impulse(_)) {
                     continue;
                 }
@@ -786,6 +818,7 @@ impl RagdollWorld {
                 }
                 moved.push((r, k));
                 // the correction (joint frame, right of q): unit axis and angle
+                let (lo, hi) = jd.limits.boxed();
                 let mut u = q.inverse() * clamp_box(q, &lo, &hi);
                 if u.w < 0.0 {
                     u = -u;
