@@ -42,7 +42,7 @@
 use glam::{DQuat, DVec3, Quat, Vec3};
 use rapier3d::prelude::*;
 
-use super::build::{JointKind, Limits, RagdollDesc};
+use super::build::{JointDesc, JointKind, Limits, RagdollDesc};
 use crate::hash::Fnv64;
 
 /// Joint formulation.
@@ -418,6 +418,15 @@ fn dv(v: Vec3) -> DVec3 {
 
 fn dq(q: Quat) -> DQuat {
     DQuat::from_xyzw(q.x as f64, q.y as f64, q.z as f64, q.w as f64)
+}
+
+/// The joint frames of `jd` in the world (parent's, child's) and the joint rotation between
+/// them, `q = fp⁻¹ fc` with `q_w ≥ 0`.
+fn joint_frames(bp: &RigidBody, bc: &RigidBody, jd: &JointDesc) -> (DQuat, DQuat, DQuat) {
+    let fp = dq(*bp.rotation()) * jd.frame_parent;
+    let fc = dq(*bc.rotation()) * jd.frame_child;
+    let q = (fp.inverse() * fc).normalize();
+    (fp, fc, if q.w < 0.0 { -q } else { q })
 }
 
 fn pose(p: DVec3, q: DQuat) -> Pose {
@@ -807,12 +816,7 @@ impl RagdollWorld {
                 }
                 let bp = &self.world.bodies[inst.bodies[jd.parent]];
                 let bc = &self.world.bodies[inst.bodies[jd.child]];
-                let fp = dq(*bp.rotation()) * jd.frame_parent;
-                let fc = dq(*bc.rotation()) * jd.frame_child;
-                let mut q = (fp.inverse() * fc).normalize();
-                if q.w < 0.0 {
-                    q = -q;
-                }
+                let (fp, fc, q) = joint_frames(bp, bc, jd);
                 if inst.desc.limit_violation(k, q) <= PROJECT_TOL {
                     continue;
                 }
@@ -868,12 +872,7 @@ impl RagdollWorld {
                 };
                 let bp = &self.world.bodies[inst.bodies[jd.parent]];
                 let bc = &self.world.bodies[inst.bodies[jd.child]];
-                let fp = dq(*bp.rotation()) * jd.frame_parent;
-                let fc = dq(*bc.rotation()) * jd.frame_child;
-                let mut q = (fp.inverse() * fc).normalize();
-                if q.w < 0.0 {
-                    q = -q;
-                }
+                let (fp, _, q) = joint_frames(bp, bc, jd);
                 let w_rel = fp.inverse() * (dv(bc.angvel()) - dv(bp.angvel()));
                 let reach = (LIMIT_REACH + w_rel.length() * dt).min(0.5);
                 let (rows, n) = limit_rows(q, &lj.lo, &lj.hi, reach, DEEP_STEP);
