@@ -74,14 +74,13 @@ fn params(f: Formulation) -> WorldParams {
 /// ([`RagdollDesc::limit_violation`]), for both formulations.
 const LIMIT_TOL: f64 = 0.05;
 /// Share of the joints of a set (library or corpus) allowed past [`LIMIT_TOL`]: impulse, and
-/// multibody. Impulse joints are projected back inside their limits after each step
-/// (`RagdollWorld::project_limits`): none may end out (measured worst 0.024 rad; 12 of the 668
-/// joints without the projection, worst 0.81). Multibody: measured 0 of the library's 180
-/// joints and 4 of the corpus' 488, worst 0.15 rad (1, 0.20 rad, before the multibody links were damped).
-const LIMIT_OUT_SHARE: [f64; 2] = [0.0, 0.01];
-/// No joint ends farther than this past a limit (rad): impulse, multibody (measured worst
-/// 0.024 and 0.15).
-const LIMIT_WORST: [f64; 2] = [LIMIT_TOL, 0.5];
+/// multibody. Joints are projected back inside their limits after each step
+/// (`RagdollWorld::project_limits`; multibody ball joints outside impacts): none may end out.
+/// Without the projection, 12 of the 668 impulse joints ended out (worst 0.81 rad) and 4 of
+/// the 668 multibody joints (worst 0.15 rad).
+const LIMIT_OUT_SHARE: [f64; 2] = [0.0, 0.0];
+/// No joint ends farther than this past a limit (rad): impulse, multibody.
+const LIMIT_WORST: [f64; 2] = [LIMIT_TOL, LIMIT_TOL];
 
 struct Settle {
     max_speed_end: f64,

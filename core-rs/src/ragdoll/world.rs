@@ -35,9 +35,9 @@
 //!
 //! Hinges keep rapier's own limit, exact for one degree of freedom.
 //!
-//! After each step, impulse joints still past their limits are projected back inside
-//! ([`RagdollWorld::project_limits`]): the velocity-level rows cannot free a joint jammed by
-//! ground contact and friction.
+//! After each step, joints still past their limits are projected back inside
+//! ([`RagdollWorld::project_limits`]; multibody ball joints only outside impacts): the
+//! velocity-level rows cannot free a joint jammed by ground contact and friction.
 
 use glam::{DQuat, DVec3, Quat, Vec3};
 use rapier3d::prelude::*;
@@ -275,6 +275,14 @@ const PROJECT_TOL: f64 = 0.025;
 /// How far the projection turns a joint in one step at most (rad): a jammed foot must be
 /// turned out in one go (0.05 and 0.1 rad per step left the solver pushing it back).
 const PROJECT_STEP: f64 = 1.0;
+
+/// Multibody joints are projected only while every body of their ragdoll turns slower than
+/// this (rad/s): a joint turned in the middle of an impact keeps its velocity and comes back
+/// out faster. Projected through impacts, the corpus' thin test rod (twist inertia 1/1000 of
+/// its swing inertia) went non-finite and a 23-joint spine chain dropped from 0.6 m ran away
+/// at 4000 m/s; with this guard, no ragdoll passed 20 m/s over ten perturbed settle scenes
+/// (docs/benchmarks.md, "Ragdoll: multibody joint-limit projection").
+const MB_REST_SPIN: f64 = 10.0;
 
 /// Violations deeper than this (rad, along the gradient) pull back along the shortest rotation.
 const DEEP: f64 = 0.2;
@@ -791,32 +799,44 @@ impl RagdollWorld {
         out
     }
 
-    /// Joint-limit projection after the solver, impulse formulation (the position-level pass
-    /// PhysX calls joint projection, Box2D's non-linear Gauss–Seidel position step): every
-    /// joint more than [`PROJECT_TOL`] past its limits ([`RagdollDesc::limit_violation`]) turns
-    /// to the nearest rotation inside them ([`clamp_box`]; at most [`PROJECT_STEP`] in one
-    /// step). The child's whole subtree turns rigidly about the joint's anchor, so no other
-    /// joint of the tree moves, and the subtree's velocities turn with it. The velocity-level
-    /// limits alone left joints jammed past their limits where ground contact and friction
-    /// hold both bodies (a foot folded under the shin after a landing): in `tests/ragdoll.rs`,
-    /// 12 of the 668 library and corpus joints ended more than 0.05 rad out after 3 s, worst
-    /// 0.81 rad; with the projection none (worst 0.024), for drops of 0.15 to 0.6 m, 4
-    /// iterations and friction 0.5 as well.
-    ///
-    /// Not for multibodies: turning their links through the joint coordinates (tried, with
-    /// steps of 0.05 to 1 rad) set some ragdolls flying in the fall (roll.bvh at 147 m/s; the
-    /// corpus' thin test rod, whose twist inertia is 1/1000 of its swing inertia, non-finite),
-    /// which rapier's multibody solver does not do on its own.
+    /// Joint-limit projection after the solver (the position-level pass PhysX calls joint
+    /// projection, Box2D's non-linear Gauss–Seidel position step): every joint more than
+    /// [`PROJECT_TOL`] past its limits ([`RagdollDesc::limit_violation`]) turns to the nearest
+    /// rotation inside them ([`clamp_box`]; at most [`PROJECT_STEP`] in one step). The child's
+    /// whole subtree turns rigidly about the joint's anchor, so no other joint of the tree
+    /// moves. The velocity-level limits alone left joints jammed past their limits where
+    /// ground contact and friction hold both bodies (a foot folded under the shin after a
+    /// landing).
+    /// - Impulse joints: the subtree's bodies are turned, and their velocities with them. In
+    ///   `tests/ragdoll.rs`, 12 of the 668 library and corpus joints ended more than 0.05 rad
+    ///   out after 3 s, worst 0.81 rad; with the projection none (worst 0.024), for drops of
+    ///   0.15 to 0.6 m, 4 iterations and friction 0.5 as well.
+    /// - Multibody ball joints: the joint's own rotation is turned (rapier's joint
+    ///   coordinates, its relative velocity kept) and forward kinematics places the subtree;
+    ///   only outside impacts ([`MB_REST_SPIN`]). Hinges have one degree of
+    ///   freedom, which rapier limits exactly.
     fn project_limits(&mut self) {
         let mut moved = Vec::new();
+        let mut multibodies: Vec<MultibodyJointHandle> = Vec::new();
         for (r, inst) in self.ragdolls.iter().enumerate() {
+            // multibody joints are turned only outside impacts (see `MB_REST_SPIN`)
+            let at_rest = inst
+                .bodies
+                .iter()
+                .all(|&h| dv(self.world.bodies[h].angvel()).length() <= MB_REST_SPIN);
             for (k, jd) in inst.desc.joints.iter().enumerate() {
-                if !matches!(inst.joints[k], JointHandle::Impulse(_)) {
-                    continue;
-                }
+                let multibody = match inst.joints[k] {
+                    JointHandle::Impulse(_) => None,
+                    // a multibody hinge has one degree of freedom, limited exactly by rapier
+                    JointHandle::Multibody(h) if jd.kind == JointKind::Ball => Some(h),
+                    _ => continue,
+                };
                 let bp = &self.world.bodies[inst.bodies[jd.parent]];
                 let bc = &self.world.bodies[inst.bodies[jd.child]];
                 let (fp, fc, q) = joint_frames(bp, bc, jd);
+                if multibody.is_some() && !at_rest {
+                    continue;
+                }
                 if inst.desc.limit_violation(k, q) <= PROJECT_TOL {
                     continue;
                 }
@@ -836,6 +856,34 @@ impl RagdollWorld {
                 let half = 0.5 * (2.0 * libm::atan2(sn, u.w)).min(PROJECT_STEP);
                 let a = axis * libm::sin(half);
                 let target = (q * DQuat::from_xyzw(a.x, a.y, a.z, libm::cos(half))).normalize();
+                if let Some(h) = multibody {
+                    // reduced coordinates: the joint's rotation (rapier keeps it in the
+                    // parent's joint frame) turns by target·q⁻¹, on the left; its velocity
+                    // (relative, same frame) stays; forward kinematics moves the subtree below
+                    let Some((mb, id)) = self.world.multibody_joints.get_mut(h) else {
+                        continue;
+                    };
+                    let Some(link) = mb.link_mut(id) else {
+                        continue;
+                    };
+                    let mut d = (target * q.inverse()).normalize();
+                    if d.w < 0.0 {
+                        d = -d;
+                    }
+                    // its rotation vector (libm, as everywhere here: WASM = native)
+                    let dv3 = DVec3::new(d.x, d.y, d.z);
+                    let ds = dv3.length();
+                    if ds < 1e-12 {
+                        continue;
+                    }
+                    let s = dv3 * (2.0 * libm::atan2(ds, d.w) / ds);
+                    link.joint
+                        .apply_displacement(&[s.x as f32, s.y as f32, s.z as f32]);
+                    if !multibodies.contains(&h) {
+                        multibodies.push(h);
+                    }
+                    continue;
+                }
                 // world turn d with d·fc = fp·target, about the parent's anchor
                 let d = (fp * target * fc.inverse()).normalize();
                 let anchor = dv(bp.translation()) + dq(*bp.rotation()) * jd.anchor_parent;
@@ -848,6 +896,19 @@ impl RagdollWorld {
                     rb.set_linvel(v3(lv), true);
                     rb.set_angvel(v3(av), true);
                 }
+            }
+        }
+        // the turned multibodies' links take their poses from the joints; `set_position` (not
+        // rapier's `update_rigid_bodies`) so that their colliders move with them before the
+        // next collision detection
+        for h in multibodies {
+            let Some((mb, _)) = self.world.multibody_joints.get_mut(h) else {
+                continue;
+            };
+            mb.forward_kinematics(&self.world.bodies, true);
+            for link in mb.links() {
+                let p = *link.local_to_world();
+                self.world.bodies[link.rigid_body_handle()].set_position(p, true);
             }
         }
         // the joint's limit rows were linearised at its rotation before the turn: the next
