@@ -410,6 +410,8 @@ pub struct RagdollWorld {
     balls: Vec<RigidBodyHandle>,
     obstacles: Vec<RigidBodyHandle>,
     steps: u64,
+    /// Buffer of [`RagdollWorld::multibody_damping`]: link, damping torque, the link's own torque.
+    damping: Vec<(RigidBodyHandle, Vec3, Vec3)>,
 }
 
 fn v3(v: DVec3) -> Vec3 {
@@ -466,6 +468,7 @@ impl RagdollWorld {
             balls: Vec::new(),
             obstacles: Vec::new(),
             steps: 0,
+            damping: Vec::new(),
         })
     }
 
@@ -756,28 +759,35 @@ impl RagdollWorld {
     /// Advances one step.
     pub fn step(&mut self) {
         self.update_limits();
-        let damping = self.multibody_damping();
-        for &(h, t) in &damping {
+        // the multibody damping torques act for this step only: each link's own torque (the
+        // PD controllers') is put back exactly afterwards
+        let mut damping = std::mem::take(&mut self.damping);
+        self.multibody_damping(&mut damping);
+        for &(h, t, _) in &damping {
             self.world.bodies[h].add_torque(t, true);
         }
         self.world.step_with_events(&self.filter, &());
-        for &(h, t) in &damping {
-            self.world.bodies[h].add_torque(-t, true);
+        for &(h, _, user) in &damping {
+            let rb = &mut self.world.bodies[h];
+            rb.reset_torques(false);
+            rb.add_torque(user, false);
         }
+        self.damping = damping;
         self.project_limits();
         self.steps += 1;
     }
 
-    /// The damping torques of multibody links for the coming step: rapier's multibodies ignore
-    /// their links' angular damping, so each link gets the torque `−c·I·ω` (world inertia,
-    /// world angular velocity) that the rate `c` ([`WorldParams::damping`]) gives a free body,
-    /// explicitly (`c·dt ≤ 20/60` over the parameter range: stable). Impulse bodies keep
-    /// rapier's own damping, `ω ← ω / (1 + c·dt)` per step.
-    fn multibody_damping(&self) -> Vec<(RigidBodyHandle, Vec3)> {
+    /// The damping torques of multibody links for the coming step, with each link's torque
+    /// before them: rapier's multibodies ignore their links' angular damping, so each link
+    /// gets the torque `−c·I·ω` (world inertia, world angular velocity) that the rate `c`
+    /// ([`WorldParams::damping`]) gives a free body, explicitly (`c·dt ≤ 20/60` over the
+    /// parameter range: stable). Impulse bodies keep rapier's own damping, `ω ← ω / (1 + c·dt)`
+    /// per step.
+    fn multibody_damping(&self, out: &mut Vec<(RigidBodyHandle, Vec3, Vec3)>) {
+        out.clear();
         let c = self.params.damping;
-        let mut out = Vec::new();
         if c == 0.0 {
-            return out;
+            return;
         }
         for inst in &self.ragdolls {
             if !inst
@@ -793,10 +803,9 @@ impl RagdollWorld {
                 let i = inst.desc.bodies[b].inertia;
                 let w = r.inverse() * dv(rb.angvel());
                 let t = r * DVec3::new(i[0] * w.x, i[1] * w.y, i[2] * w.z) * -c;
-                out.push((h, v3(t)));
+                out.push((h, v3(t), rb.user_torque()));
             }
         }
-        out
     }
 
     /// Joint-limit projection after the solver (the position-level pass PhysX calls joint
