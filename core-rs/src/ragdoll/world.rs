@@ -245,17 +245,11 @@ fn limit_rows(
     if n > 0 && rows[0].bound < -DEEP {
         // deep past a limit: one row back along the shortest rotation to the nearest allowed
         // rotation of the box (the per-axis gradients are a poor guide that far out)
-        let c = clamp_box(q, lo, hi);
-        let u = q.inverse() * c;
-        let u = if u.w < 0.0 { -u } else { u };
-        let v = DVec3::new(u.x, u.y, u.z);
-        let s = v.length();
-        if s > 1e-9 {
-            let angle = 2.0 * libm::atan2(s, u.w);
+        if let Some((axis, angle)) = axis_angle(q.inverse() * clamp_box(q, lo, hi)) {
             // at most `deep_step` per step: a jammed joint (a foot pinned under the body) is
             // freed gently instead of being kicked against the ground every step
             rows[0] = LimitRow {
-                dir: -v / s,
+                dir: -axis,
                 bound: -angle.min(deep_step),
                 bit: DEEP_BIT,
             };
@@ -437,6 +431,15 @@ fn joint_frames(bp: &RigidBody, bc: &RigidBody, jd: &JointDesc) -> (DQuat, DQuat
     let fc = dq(*bc.rotation()) * jd.frame_child;
     let q = (fp.inverse() * fc).normalize();
     (fp, fc, if q.w < 0.0 { -q } else { q })
+}
+
+/// Unit axis and angle (rad, in [0, π]) of the shortest rotation `q` or `−q` stands for;
+/// `None` for (nearly) no rotation. `libm`, as all maths here: WASM = native.
+fn axis_angle(q: DQuat) -> Option<(DVec3, f64)> {
+    let q = if q.w < 0.0 { -q } else { q };
+    let v = DVec3::new(q.x, q.y, q.z);
+    let sn = v.length();
+    (sn >= 1e-12).then(|| (v / sn, 2.0 * libm::atan2(sn, q.w)))
 }
 
 fn pose(p: DVec3, q: DQuat) -> Pose {
@@ -852,17 +855,10 @@ impl RagdollWorld {
                 moved.push((r, k));
                 // the correction (joint frame, right of q): unit axis and angle
                 let (lo, hi) = jd.limits.boxed();
-                let mut u = q.inverse() * clamp_box(q, &lo, &hi);
-                if u.w < 0.0 {
-                    u = -u;
-                }
-                let v = DVec3::new(u.x, u.y, u.z);
-                let sn = v.length();
-                if sn < 1e-12 {
+                let Some((axis, angle)) = axis_angle(q.inverse() * clamp_box(q, &lo, &hi)) else {
                     continue;
-                }
-                let axis = v / sn;
-                let half = 0.5 * (2.0 * libm::atan2(sn, u.w)).min(PROJECT_STEP);
+                };
+                let half = 0.5 * angle.min(PROJECT_STEP);
                 let a = axis * libm::sin(half);
                 let target = (q * DQuat::from_xyzw(a.x, a.y, a.z, libm::cos(half))).normalize();
                 if let Some(h) = multibody {
@@ -875,17 +871,10 @@ impl RagdollWorld {
                     let Some(link) = mb.link_mut(id) else {
                         continue;
                     };
-                    let mut d = (target * q.inverse()).normalize();
-                    if d.w < 0.0 {
-                        d = -d;
-                    }
-                    // its rotation vector (libm, as everywhere here: WASM = native)
-                    let dv3 = DVec3::new(d.x, d.y, d.z);
-                    let ds = dv3.length();
-                    if ds < 1e-12 {
+                    let Some((axis, angle)) = axis_angle((target * q.inverse()).normalize()) else {
                         continue;
-                    }
-                    let s = dv3 * (2.0 * libm::atan2(ds, d.w) / ds);
+                    };
+                    let s = axis * angle;
                     link.joint
                         .apply_displacement(&[s.x as f32, s.y as f32, s.z as f32]);
                     if !multibodies.contains(&h) {
