@@ -263,11 +263,18 @@ pub fn clamp_to_limits(q: DQuat, limits: &Limits) -> DQuat {
         Limits::Hinge(_) => twist_about(q, DVec3::X),
         _ => q,
     };
+    clamp_box(q, &lo, &hi)
+}
+
+/// The rotation of the per-axis box `[lo, hi]` nearest `q` (`q_w ≥ 0`; the measure of
+/// [`RagdollDesc::joint_angles`]): each ratio `q_a / q_w` clamped to
+/// `[tan(lo_a / 2), tan(hi_a / 2)]` (`libm`: WASM = native).
+pub fn clamp_box(q: DQuat, lo: &[f64; 3], hi: &[f64; 3]) -> DQuat {
     let w = q.w.max(1e-9);
     let r = [q.x / w, q.y / w, q.z / w];
     let mut c = [0.0; 3];
     for a in 0..3 {
-        c[a] = r[a].clamp((lo[a] * 0.5).tan(), (hi[a] * 0.5).tan());
+        c[a] = r[a].clamp(libm::tan(lo[a] * 0.5), libm::tan(hi[a] * 0.5));
     }
     DQuat::from_xyzw(c[0], c[1], c[2], 1.0).normalize()
 }

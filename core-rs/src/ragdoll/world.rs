@@ -42,7 +42,7 @@
 use glam::{DQuat, DVec3, Quat, Vec3};
 use rapier3d::prelude::*;
 
-use super::build::{JointDesc, JointKind, Limits, RagdollDesc};
+use super::build::{clamp_box, JointDesc, JointKind, Limits, RagdollDesc};
 use crate::hash::Fnv64;
 
 /// Joint formulation.
@@ -163,15 +163,14 @@ struct Instance {
     limits: Vec<Option<LimitJoint>>,
     /// Per joint: the bodies its child carries (the child and its descendants).
     subtree: Vec<Vec<usize>>,
+    /// Whether its joints are multibody joints (its formulation when it was added).
+    multibody: bool,
 }
 
 /// The limit-only joint of a ball joint (see the module docs and [`limit_rows`]).
 #[derive(Clone, Copy, Debug)]
 struct LimitJoint {
     handle: ImpulseJointHandle,
-    /// Per-axis bounds of `θ = 2·atan2(q_a, q_w)` in the joint frame (x, y, z; rad).
-    lo: [f64; 3],
-    hi: [f64; 3],
     /// Rotation the rows were linearised at, and which limits they hold (bit 2a: lower limit
     /// of axis a, bit 2a + 1: upper); `None`: no rows.
     at: Option<(DQuat, u8)>,
@@ -285,18 +284,6 @@ const DEEP_BIT: u8 = 6;
 /// How far that row turns a joint back in one step at most (rad): the whole way at once made
 /// feet pinned under the body jitter against the ground.
 const DEEP_STEP: f64 = 0.02;
-
-/// The rotation of the per-axis box nearest `q` in the sense of [`super::build::clamp_to_limits`]:
-/// each ratio `q_a / q_w` clamped to `[tan(lo_a / 2), tan(hi_a / 2)]` (`libm`).
-fn clamp_box(q: DQuat, lo: &[f64; 3], hi: &[f64; 3]) -> DQuat {
-    let w = q.w.max(1e-9);
-    let r = [q.x / w, q.y / w, q.z / w];
-    let mut c = [0.0; 3];
-    for a in 0..3 {
-        c[a] = r[a].clamp(libm::tan(lo[a] * 0.5), libm::tan(hi[a] * 0.5));
-    }
-    DQuat::from_xyzw(c[0], c[1], c[2], 1.0).normalize()
-}
 
 /// The frame of a joint's limit rows: an orthonormal frame `R` whose columns `e_k` follow the
 /// row directions (Gram–Schmidt in row order), then turned by `E` so that each row's bound
@@ -442,6 +429,15 @@ fn axis_angle(q: DQuat) -> Option<(DVec3, f64)> {
     (sn >= 1e-12).then(|| (v / sn, 2.0 * libm::atan2(sn, q.w)))
 }
 
+/// Turns a multibody ball joint by `d` (joint frame of the parent, on the left of its
+/// rotation, which is how rapier keeps it): its coordinates move by d's rotation vector.
+fn turn_ball(joint: &mut MultibodyJoint, d: DQuat) {
+    if let Some((axis, angle)) = axis_angle(d.normalize()) {
+        let s = axis * angle;
+        joint.apply_displacement(&[s.x as f32, s.y as f32, s.z as f32]);
+    }
+}
+
 fn pose(p: DVec3, q: DQuat) -> Pose {
     Pose::from_parts(v3(p), q4(q))
 }
@@ -580,13 +576,13 @@ impl RagdollWorld {
                 g = g.limits(JointAxis::AngX, [lo as f32, hi as f32]);
             }
             // impulse ball joints also keep rapier's per-axis limits (see the module docs)
-            if let (Limits::Ball { swing, twist }, Formulation::Impulse) =
-                (j.limits, self.params.formulation)
+            if let (Limits::Ball { .. }, Formulation::Impulse) = (j.limits, self.params.formulation)
             {
+                let (lo, hi) = j.limits.boxed();
                 g = g
-                    .limits(JointAxis::AngX, [-swing[0] as f32, swing[0] as f32])
-                    .limits(JointAxis::AngZ, [-swing[1] as f32, swing[1] as f32])
-                    .limits(JointAxis::AngY, [twist[0] as f32, twist[1] as f32]);
+                    .limits(JointAxis::AngX, [lo[0] as f32, hi[0] as f32])
+                    .limits(JointAxis::AngZ, [lo[2] as f32, hi[2] as f32])
+                    .limits(JointAxis::AngY, [lo[1] as f32, hi[1] as f32]);
             }
             let g = g.build();
             let (b1, b2) = (bodies[j.parent], bodies[j.child]);
@@ -594,7 +590,6 @@ impl RagdollWorld {
             // ball joints keep rapier's per-axis limits as well, see the module docs)
             limits.push(match j.limits {
                 Limits::Ball { .. } => {
-                    let (lo, hi) = j.limits.boxed();
                     let lj = GenericJointBuilder::new(JointAxesMask::empty())
                         .local_frame1(pose(j.anchor_parent, j.frame_parent))
                         .local_frame2(pose(j.anchor_child, j.frame_child))
@@ -602,8 +597,6 @@ impl RagdollWorld {
                         .build();
                     Some(LimitJoint {
                         handle: self.world.impulse_joints.insert(b1, b2, lj, true),
-                        lo,
-                        hi,
                         at: None,
                     })
                 }
@@ -641,12 +634,16 @@ impl RagdollWorld {
                     .collect()
             })
             .collect();
+        let multibody = joints
+            .iter()
+            .any(|j| matches!(j, JointHandle::Multibody(_)));
         self.ragdolls.push(Instance {
             desc: desc.clone(),
             bodies,
             joints,
             limits,
             subtree,
+            multibody,
         });
         let zero = vec![(DVec3::ZERO, DVec3::ZERO); desc.len()];
         self.set_state(r, poses, vels.unwrap_or(&zero))?;
@@ -678,15 +675,9 @@ impl RagdollWorld {
             b.reset_forces(false);
             b.reset_torques(false);
         }
-        if self.params.formulation == Formulation::Multibody
-            || inst
-                .joints
-                .iter()
-                .any(|j| matches!(j, JointHandle::Multibody(_)))
-        {
+        if inst.multibody {
             let rot: Vec<DQuat> = poses.iter().map(|p| p.1).collect();
             let q = inst.desc.joint_rotations(&rot);
-            let mut touched = Vec::new();
             for (k, j) in inst.desc.joints.iter().enumerate() {
                 let JointHandle::Multibody(h) = inst.joints[k] else {
                     continue;
@@ -702,14 +693,7 @@ impl RagdollWorld {
                 let assembly = link.assembly_id();
                 match j.kind {
                     JointKind::Ball => {
-                        let d = (q[k] * jr.inverse()).normalize();
-                        let d = if d.w < 0.0 { -d } else { d };
-                        let disp = d.to_scaled_axis();
-                        link.joint.apply_displacement(&[
-                            disp.x as f32,
-                            disp.y as f32,
-                            disp.z as f32,
-                        ]);
+                        turn_ball(&mut link.joint, q[k] * jr.inverse());
                         let mut gv = mb.generalized_velocity_mut();
                         gv[assembly] = w_rel.x as f32;
                         gv[assembly + 1] = w_rel.y as f32;
@@ -725,7 +709,6 @@ impl RagdollWorld {
                         gv[assembly] = w_rel.x as f32;
                     }
                 }
-                touched.push(h);
             }
             // root velocities (free joint: world linear velocity of the centre of mass, then
             // world angular velocity) and forward kinematics, once per multibody
@@ -754,7 +737,6 @@ impl RagdollWorld {
                 mb.forward_kinematics(&self.world.bodies, true);
                 mb.update_rigid_bodies(&mut self.world.bodies, false);
             }
-            let _ = touched;
         }
         Ok(())
     }
@@ -792,14 +774,7 @@ impl RagdollWorld {
         if c == 0.0 {
             return;
         }
-        for inst in &self.ragdolls {
-            if !inst
-                .joints
-                .iter()
-                .any(|j| matches!(j, JointHandle::Multibody(_)))
-            {
-                continue;
-            }
+        for inst in self.ragdolls.iter().filter(|i| i.multibody) {
             for (b, &h) in inst.bodies.iter().enumerate() {
                 let rb = &self.world.bodies[h];
                 let r = dq(*rb.rotation());
@@ -832,10 +807,11 @@ impl RagdollWorld {
         let mut multibodies: Vec<MultibodyJointHandle> = Vec::new();
         for (r, inst) in self.ragdolls.iter().enumerate() {
             // multibody joints are turned only outside impacts (see `MB_REST_SPIN`)
-            let at_rest = inst
-                .bodies
-                .iter()
-                .all(|&h| dv(self.world.bodies[h].angvel()).length() <= MB_REST_SPIN);
+            let at_rest = inst.multibody
+                && inst
+                    .bodies
+                    .iter()
+                    .all(|&h| dv(self.world.bodies[h].angvel()).length() <= MB_REST_SPIN);
             for (k, jd) in inst.desc.joints.iter().enumerate() {
                 let multibody = match inst.joints[k] {
                     JointHandle::Impulse(_) => None,
@@ -871,12 +847,7 @@ impl RagdollWorld {
                     let Some(link) = mb.link_mut(id) else {
                         continue;
                     };
-                    let Some((axis, angle)) = axis_angle((target * q.inverse()).normalize()) else {
-                        continue;
-                    };
-                    let s = axis * angle;
-                    link.joint
-                        .apply_displacement(&[s.x as f32, s.y as f32, s.z as f32]);
+                    turn_ball(&mut link.joint, target * q.inverse());
                     if !multibodies.contains(&h) {
                         multibodies.push(h);
                     }
@@ -934,7 +905,8 @@ impl RagdollWorld {
                 let (fp, _, q) = joint_frames(bp, bc, jd);
                 let w_rel = fp.inverse() * (dv(bc.angvel()) - dv(bp.angvel()));
                 let reach = (LIMIT_REACH + w_rel.length() * dt).min(0.5);
-                let (rows, n) = limit_rows(q, &lj.lo, &lj.hi, reach, DEEP_STEP);
+                let (lo, hi) = jd.limits.boxed();
+                let (rows, n) = limit_rows(q, &lo, &hi, reach, DEEP_STEP);
                 let bits = rows[..n].iter().fold(0u8, |m, r| m | 1 << r.bit);
                 let keep = match lj.at {
                     None => n == 0,
