@@ -1,4 +1,4 @@
-//! The settle scene of `tests/ragdoll.rs` for any BVH files and scene parameters, for the
+//! The settle scene of `tests/ragdoll.rs` (`pantin_core::ragdoll::settle`) for any BVH files and scene parameters, for the
 //! measurements in docs/benchmarks.md ("Ragdoll: impulse joint-limit projection"):
 //!
 //! ```text
@@ -10,9 +10,8 @@
 //! ragdoll still faster than 0.5 m/s or faster than 15 m/s during the fall, and per
 //! formulation the joints out, the worst violation and the unsettled ragdolls.
 
-use glam::DVec3;
-use pantin_core::ragdoll::mocap::{placement, poses_at};
-use pantin_core::ragdoll::{build, BuildOptions, Formulation, RagdollWorld, WorldParams};
+use pantin_core::ragdoll::settle::settle;
+use pantin_core::ragdoll::{build, BuildOptions, Formulation, WorldParams};
 use pantin_core::skeleton::Clip;
 
 fn main() {
@@ -48,28 +47,18 @@ fn main() {
             .unwrap_or_default();
         let desc = build(&name, &clip, &BuildOptions::default()).expect("a ragdoll");
         for &f in &forms {
-            let base = poses_at(&desc, &clip, 0.0, DVec3::ZERO);
-            let off = placement(&desc, &base, 0.0, 0.0, drop);
-            let poses: Vec<_> = base.iter().map(|(p, q)| (*p + off, *q)).collect();
-            let mut w = RagdollWorld::new(WorldParams {
-                formulation: f,
-                ..params
-            })
+            let st = settle(
+                &desc,
+                &clip,
+                WorldParams {
+                    formulation: f,
+                    ..params
+                },
+                drop,
+            )
             .expect("parameters in range");
-            w.add_ragdoll(&desc, &poses, None).expect("the ragdoll");
-            let top = poses.iter().map(|p| p.0.y).fold(f64::MIN, f64::max);
-            let extent = top - desc.lowest_point(&poses);
-            let steps = (180.0 * (extent / 1.75).max(1.0).sqrt()).ceil() as usize;
-            let mut run_max = 0.0f64;
-            for _ in 0..steps {
-                w.step();
-                run_max = run_max.max(w.max_speed().0);
-            }
-            let rot: Vec<_> = w.bodies(0).iter().map(|b| b.rotation).collect();
-            let q = desc.joint_rotations(&rot);
             let s = &mut sum[(f == Formulation::Multibody) as usize];
-            for (j, qj) in q.iter().enumerate() {
-                let v = desc.limit_violation(j, *qj);
+            for (j, &v) in st.limit_violation.iter().enumerate() {
                 s.1 += 1;
                 s.2 = s.2.max(v);
                 if v > 0.05 {
@@ -81,11 +70,12 @@ fn main() {
                     );
                 }
             }
-            let end = w.max_speed().0;
+            let end = st.max_speed_end;
             if end > 0.5 {
                 s.3 += 1;
                 println!("{name:45} {:9} still moving at {end:.2} m/s", f.name());
             }
+            let run_max = st.max_speed_run;
             if run_max > 15.0 {
                 println!("{name:45} {:9} {run_max:.1} m/s during the fall", f.name());
             }

@@ -14,6 +14,7 @@ pub mod build;
 pub mod cli;
 pub mod mocap;
 pub mod segment;
+pub mod settle;
 pub mod world;
 
 pub use build::{

@@ -97,51 +97,29 @@ struct Settle {
     drift_steps: f64,
 }
 
+/// The settle scene (`pantin_core::ragdoll::settle`): a drop of 0.2 m at the default world.
 fn settle(desc: &RagdollDesc, clip: &Clip, f: Formulation) -> Settle {
-    let base = poses_at(desc, clip, 0.0, DVec3::ZERO);
-    let off = placement(desc, &base, 0.0, 0.0, 0.2);
-    let poses: Vec<_> = base.iter().map(|(p, q)| (*p + off, *q)).collect();
-    let mut w = RagdollWorld::new(params(f)).unwrap();
-    w.add_ragdoll(desc, &poses, None).unwrap();
-    let highest_start = poses.iter().map(|p| p.0.y).fold(f64::MIN, f64::max);
-    let mut max_speed_run: f64 = 0.0;
-    let mut drift_max: f64 = 0.0;
-    let mut drift_steps = 0usize;
-    // 3 s for a person; a taller skeleton (the corpus has 3 m and 15 m test rods) gets
-    // 3 s × √(extent / 1.75 m), since falling times scale with √(L/g)
-    let extent = highest_start - desc.lowest_point(&poses);
-    let steps = (180.0 * (extent / 1.75).max(1.0).sqrt()).ceil() as usize;
-    for _ in 0..steps {
-        w.step();
-        let (v, bad) = w.max_speed();
-        assert!(!bad, "{}: non-finite state ({})", desc.skeleton, f.name());
-        max_speed_run = max_speed_run.max(v);
-        let d = w.joint_drift().0;
-        drift_max = drift_max.max(d);
-        drift_steps += usize::from(d > 1e-4);
-    }
-    let st = w.bodies(0);
-    let rot: Vec<_> = st.iter().map(|b| b.rotation).collect();
-    let q = desc.joint_rotations(&rot);
+    let s = pantin_core::ragdoll::settle::settle(desc, clip, params(f), 0.2).unwrap();
+    assert!(
+        s.non_finite_at.is_none(),
+        "{}: non-finite state ({})",
+        desc.skeleton,
+        f.name()
+    );
     // the limits bound the per-axis angle 2·atan2(q_a, q_w) of the joint rotation (what
     // `limit_violation` measures), for both formulations
-    let viol: Vec<f64> = (0..desc.joints.len())
-        .map(|j| desc.limit_violation(j, q[j]))
-        .collect();
-    let limit_viol = viol.iter().copied().fold(0.0, f64::max);
-    let limit_out = viol.iter().filter(|&&v| v > LIMIT_TOL).count();
-    let poses_end: Vec<_> = st.iter().map(|b| (b.position, b.rotation)).collect();
+    let viol = &s.limit_violation;
     Settle {
-        max_speed_end: w.max_speed().0,
-        max_speed_run,
-        lowest_end: desc.lowest_point(&poses_end),
-        highest_end: st.iter().map(|b| b.position.y).fold(f64::MIN, f64::max),
-        highest_start,
-        limit_viol,
-        limit_out,
+        max_speed_end: s.max_speed_end,
+        max_speed_run: s.max_speed_run,
+        lowest_end: s.lowest_end,
+        highest_end: s.highest_end,
+        highest_start: s.highest_start,
+        limit_viol: viol.iter().copied().fold(0.0, f64::max),
+        limit_out: viol.iter().filter(|&&v| v > LIMIT_TOL).count(),
         joints: viol.len(),
-        drift_max,
-        drift_steps: drift_steps as f64 / steps as f64,
+        drift_max: s.drift_max,
+        drift_steps: s.drift_steps,
     }
 }
 
