@@ -18,7 +18,10 @@ test('dragging a vertex through the automation API moves it; the canvas is not b
   await load(page, './?demo=cloth');
   await openPaused(page, 'cloth', { nx: 16, ny: 12, solver_a: 'ms_symplectic_euler', solver_b: 'xpbd', dt: 0.001 });
   const i = 6 * 16 + 8;
-  const before = await page.evaluate((i) => Array.from((window.pantin.state().positionsB as Float32Array).slice(3 * i, 3 * i + 3)), i);
+  const before = await page.evaluate(
+    (i) => Array.from((window.pantin.state().positionsB as Float32Array).slice(3 * i, 3 * i + 3)),
+    i,
+  );
   await page.evaluate((i) => window.pantin.call('grab', i, 0.3, 1.7, 0.2), i);
   await page.evaluate(() => window.pantin.step(600));
   const st = await page.evaluate(() => window.pantin.state());
@@ -26,7 +29,9 @@ test('dragging a vertex through the automation API moves it; the canvas is not b
     const x = st[key] as Float32Array;
     expect(Math.abs(x[3 * i]! - 0.3), key).toBeLessThan(1e-4);
     expect(Math.abs(x[3 * i + 1]! - 1.7), key).toBeLessThan(1e-4);
-    expect(Math.hypot(x[3 * i]! - before[0]!, x[3 * i + 1]! - before[1]!, x[3 * i + 2]! - before[2]!)).toBeGreaterThan(0.4);
+    expect(Math.hypot(x[3 * i]! - before[0]!, x[3 * i + 1]! - before[1]!, x[3 * i + 2]! - before[2]!)).toBeGreaterThan(
+      0.4,
+    );
   }
   // dragged far outside the view: clamped, finite, no explosion pause for XPBD
   await page.evaluate((i) => window.pantin.call('grab', i, 1e9, -1e9, 1e9), i);
@@ -42,9 +47,19 @@ test('dragging a vertex through the automation API moves it; the canvas is not b
   noErrors(watch);
 });
 
-test('the mouse grabs the vertex under the pointer and drags it, with the camera held still', async ({ page, watch }) => {
+test('the mouse grabs the vertex under the pointer and drags it, with the camera held still', async ({
+  page,
+  watch,
+}) => {
   await load(page, './?demo=cloth');
-  await openPaused(page, 'cloth', { nx: 12, ny: 12, solver_a: 'xpbd', solver_b: 'pbd', dt: 1 / 120, obstacles: 'none' });
+  await openPaused(page, 'cloth', {
+    nx: 12,
+    ny: 12,
+    solver_a: 'xpbd',
+    solver_b: 'pbd',
+    dt: 1 / 120,
+    obstacles: 'none',
+  });
   await page.evaluate(() => window.pantin.step(60));
   const i = 11 * 12 + 6; // bottom row, middle
   const [sx, sy] = (await page.evaluate((i) => window.pantin.call('project', 0, i), i)) as number[];
@@ -78,7 +93,17 @@ test('explicit Euler above its limit explodes: paused, explained with dt and √
 for (const solver of ['ms_rk4', 'xpbd', 'pbd'] as const) {
   test(`WASM trajectory equals the native one bit for bit (${solver})`, async ({ page, watch }) => {
     await load(page, './?demo=cloth');
-    await openPaused(page, 'cloth', { nx: 10, ny: 7, solver_a: solver, solver_b: 'ms_verlet', dt: solver === 'ms_rk4' ? 0.001 : 1 / 240, substeps: 2, damping: 0.02, obstacles: 'both', wind: 2 });
+    await openPaused(page, 'cloth', {
+      nx: 10,
+      ny: 7,
+      solver_a: solver,
+      solver_b: 'ms_verlet',
+      dt: solver === 'ms_rk4' ? 0.001 : 1 / 240,
+      substeps: 2,
+      damping: 0.02,
+      obstacles: 'both',
+      wind: 2,
+    });
     const web = await page.evaluate(async () => {
       await window.pantin.call('trace', true);
       window.pantin.step(150);

@@ -12,7 +12,8 @@ test('time-of-impact rebound is r²·h; discrete detection tunnels and swept doe
   const apex = ((await page.evaluate(() => window.pantin.call('apexes'))) as number[][])[2]!;
   expect(apex.length).toBeGreaterThanOrEqual(4);
   // arcs above 1 cm (dozens of steps long); below that the particle comes to rest
-  for (let n = 1; n < apex.length && apex[n]! > 0.01; n++) expect(Math.abs(apex[n]! / apex[n - 1]! - 0.49) / 0.49).toBeLessThan(0.01);
+  for (let n = 1; n < apex.length && apex[n]! > 0.01; n++)
+    expect(Math.abs(apex[n]! / apex[n - 1]! - 0.49) / 0.49).toBeLessThan(0.01);
   const st = await page.evaluate(() => window.pantin.state());
   expect(st.tunnelDiscrete as number).toBeGreaterThan(0); // u·dt = 0.25 m > w = 0.05 m
   expect(st.tunnelSwept).toBe(0);

@@ -11,7 +11,11 @@ const ROOT = fileURLToPath(new URL('..', import.meta.url));
 /** Ready chapters, read from their meta.ts files (one generated test each; checked against the registry below). */
 const DEMO_DIR = join(ROOT, 'web', 'src', 'demos');
 const READY = readdirSync(DEMO_DIR)
-  .filter((id) => existsSync(join(DEMO_DIR, id, 'meta.ts')) && /\bstatus:\s*'ready'/.test(readFileSync(join(DEMO_DIR, id, 'meta.ts'), 'utf8')))
+  .filter(
+    (id) =>
+      existsSync(join(DEMO_DIR, id, 'meta.ts')) &&
+      /\bstatus:\s*'ready'/.test(readFileSync(join(DEMO_DIR, id, 'meta.ts'), 'utf8')),
+  )
   .sort();
 
 test('the generated per-chapter tests cover exactly the ready demos of the registry', async ({ page }) => {

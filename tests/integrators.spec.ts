@@ -45,17 +45,54 @@ for (const sys of ['spring', 'pendulum'] as const) {
   test(`sweep.wgsl in the browser matches the native CPU twin (${sys})`, async ({ page, watch }) => {
     await load(page, './?demo=integrators');
     await openPaused(page, 'integrators');
-    const k = 4, m = 1.5, g = 9.81, l = 0.8, x0 = 1.1, v0 = 0.3, n = 64, steps = 300;
+    const k = 4,
+      m = 1.5,
+      g = 9.81,
+      l = 0.8,
+      x0 = 1.1,
+      v0 = 0.3,
+      n = 64,
+      steps = 300;
     const omega = sys === 'spring' ? Math.sqrt(k / m) : Math.sqrt(g / l);
     for (let mi = 0; mi < 5; mi++) {
       const cpu = pantinCli([
-        'sweep', '--system', sys, '--method', METHODS[mi]!, '--k', String(k), '--m', String(m), '--g', String(g), '--l', String(l),
-        '--x0', String(x0), '--v0', String(v0), '--n', String(n), '--steps', String(steps), '--dt-max', String(0.5 / omega), '--backend', 'cpu',
+        'sweep',
+        '--system',
+        sys,
+        '--method',
+        METHODS[mi]!,
+        '--k',
+        String(k),
+        '--m',
+        String(m),
+        '--g',
+        String(g),
+        '--l',
+        String(l),
+        '--x0',
+        String(x0),
+        '--v0',
+        String(v0),
+        '--n',
+        String(n),
+        '--steps',
+        String(steps),
+        '--dt-max',
+        String(0.5 / omega),
+        '--backend',
+        'cpu',
       ]) as { dt: number[]; results: { x: number[]; v: number[] }[] };
-      const gpu = (await page.evaluate(
-        (spec) => window.pantin.call('sweepWith', spec),
-        { method: mi, system: sys === 'spring' ? 0 : 1, k_over_m: Math.fround(k / m), c_over_m: 0, g_over_l: Math.fround(g / l), x0, v0, dt: cpu.dt, nsteps: cpu.dt.map(() => steps) },
-      )) as { x: number[]; v: number[] };
+      const gpu = (await page.evaluate((spec) => window.pantin.call('sweepWith', spec), {
+        method: mi,
+        system: sys === 'spring' ? 0 : 1,
+        k_over_m: Math.fround(k / m),
+        c_over_m: 0,
+        g_over_l: Math.fround(g / l),
+        x0,
+        v0,
+        dt: cpu.dt,
+        nsteps: cpu.dt.map(() => steps),
+      })) as { x: number[]; v: number[] };
       const ref = cpu.results[0]!;
       // ω·dt ≤ 0.5 and 300 steps: well-conditioned runs; f32 on both sides (SwiftShader's sin
       // may differ from libm's sinf by a few ulps), so compare on the orbit's scale
@@ -69,7 +106,8 @@ for (const sys of ['spring', 'pendulum'] as const) {
         // explicit Euler and RK2 pump energy into the pendulum until it goes over the top: a
         // chaotic map where f32 sin differences decorrelate the angle; compare energies instead
         const e = (x: number, v: number) => (0.5 * v * v) / (omega * omega) + 1 - Math.cos(x);
-        for (let i = 0; i < n; i++) worst = Math.max(worst, Math.abs(e(gpu.x[i]!, gpu.v[i]!) / e(ref.x[i]!, ref.v[i]!) - 1));
+        for (let i = 0; i < n; i++)
+          worst = Math.max(worst, Math.abs(e(gpu.x[i]!, gpu.v[i]!) / e(ref.x[i]!, ref.v[i]!) - 1));
         console.log(`sweep pendulum ${METHODS[mi]}: max |E_GPU/E_CPU − 1| = ${worst.toExponential(2)}`);
         expect(worst).toBeLessThan(0.05);
         continue;
@@ -102,7 +140,10 @@ test('the WGSL stability sweep in the browser shows the analytic stability limit
   noErrors(watch);
 });
 
-test('a dt past every limit is detected: methods are marked broken and the demo pauses and explains', async ({ page, watch }) => {
+test('a dt past every limit is detected: methods are marked broken and the demo pauses and explains', async ({
+  page,
+  watch,
+}) => {
   await load(page, './?demo=integrators');
   await openPaused(page, 'integrators', { dt: 1.2, k: 10, m: 1 });
   await page.evaluate(() => window.pantin.step(400));

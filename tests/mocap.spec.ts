@@ -24,8 +24,20 @@ function corpus(name: string): string {
   return readFileSync(p, 'utf8');
 }
 
-type Info = { name: string; source: string; licence: string; frames: number; frameTime: number; unit: string; up: string; scale: number; names: string[]; warnings: string[] };
-const info = (page: import('@playwright/test').Page) => page.evaluate(() => window.pantin.call('info')) as Promise<Info>;
+type Info = {
+  name: string;
+  source: string;
+  licence: string;
+  frames: number;
+  frameTime: number;
+  unit: string;
+  up: string;
+  scale: number;
+  names: string[];
+  warnings: string[];
+};
+const info = (page: import('@playwright/test').Page) =>
+  page.evaluate(() => window.pantin.call('info')) as Promise<Info>;
 
 test('the library walk plays, is drawn, and its WASM FK equals the native FK', async ({ page, watch }) => {
   await load(page, './?demo=mocap');
@@ -37,7 +49,20 @@ test('the library walk plays, is drawn, and its WASM FK equals the native FK', a
   expect([i.unit, i.up]).toEqual(['m', 'Y']);
   await expect(page.locator('.mocap-panel')).toContainText('zlib (pybullet)');
   const lib = (await page.evaluate(() => window.pantin.call('library'))) as { name: string }[];
-  expect(lib.map((c) => c.name)).toEqual(expect.arrayContaining(['walk', 'run', 'jump', 'roll', 'getup_faceup', 'getup_facedown', 'kick', 'punch', 'cartwheel', 'backflip']));
+  expect(lib.map((c) => c.name)).toEqual(
+    expect.arrayContaining([
+      'walk',
+      'run',
+      'jump',
+      'roll',
+      'getup_faceup',
+      'getup_facedown',
+      'kick',
+      'punch',
+      'cartwheel',
+      'backflip',
+    ]),
+  );
 
   // playback: 60 steps of 1/60 s at speed 1 is one second
   await page.evaluate(() => window.pantin.step(60));
@@ -60,7 +85,10 @@ test('the library walk plays, is drawn, and its WASM FK equals the native FK', a
   noErrors(watch);
 });
 
-test('a local file parses in the worker; a malformed one shows its line and keeps the previous clip', async ({ page, watch }) => {
+test('a local file parses in the worker; a malformed one shows its line and keeps the previous clip', async ({
+  page,
+  watch,
+}) => {
   await load(page, './?demo=mocap');
   await openPaused(page, 'mocap', { clip: 'run' });
   const walk = corpus('cmu_02_01_walk.bvh');
@@ -85,7 +113,13 @@ test('a local file parses in the worker; a malformed one shows its line and keep
   expect(i.frames).toBe(343);
 
   // the file picker path, with a file that has a warning (one extra data line)
-  await page.locator('.mocap-panel input[type=file]').setInputFiles({ name: 'boxing.bvh', mimeType: 'text/plain', buffer: Buffer.from(corpus('assimp_Boxing_Toes_fall.bvh')) });
+  await page
+    .locator('.mocap-panel input[type=file]')
+    .setInputFiles({
+      name: 'boxing.bvh',
+      mimeType: 'text/plain',
+      buffer: Buffer.from(corpus('assimp_Boxing_Toes_fall.bvh')),
+    });
   await expect.poll(async () => (await info(page)).frames).toBe(3069);
   i = await info(page);
   expect(i.warnings.join(' ')).toContain('ignored');
@@ -114,8 +148,12 @@ test('export of a frame range reads back with the same poses; units can be overr
   const yHeight = async () => {
     const w = (await page.evaluate(() => window.pantin.state().world)) as Float32Array;
     const n = (await page.evaluate(() => window.pantin.state().joints)) as number;
-    let lo = Infinity, hi = -Infinity;
-    for (let j = 0; j < n; j++) { lo = Math.min(lo, w[3 * j + 1]!); hi = Math.max(hi, w[3 * j + 1]!); }
+    let lo = Infinity,
+      hi = -Infinity;
+    for (let j = 0; j < n; j++) {
+      lo = Math.min(lo, w[3 * j + 1]!);
+      hi = Math.max(hi, w[3 * j + 1]!);
+    }
     return hi - lo;
   };
   const hz = await yHeight();
@@ -127,7 +165,10 @@ test('export of a frame range reads back with the same poses; units can be overr
   noErrors(watch);
 });
 
-test('a 100 MB file streams through the worker with progress while the page stays responsive', async ({ page, watch }, testInfo) => {
+test('a 100 MB file streams through the worker with progress while the page stays responsive', async ({
+  page,
+  watch,
+}, testInfo) => {
   // ~100 MB: the CMU walk's header and its 343 frames repeated, with the Frames: line to match
   const src = corpus('cmu_02_01_walk.bvh');
   const m = /Frames:\s*\d+\s*\r?\nFrame Time:[^\n]*\n/.exec(src);
@@ -135,10 +176,16 @@ test('a 100 MB file streams through the worker with progress while the page stay
   const head = src.slice(0, m.index);
   const body = Buffer.from(src.slice(m.index + m[0].length).replace(/\s+$/, '') + '\n');
   const repeats = Math.ceil(100e6 / body.length);
-  const framesPer = body.toString().split('\n').filter((l) => l.trim()).length;
+  const framesPer = body
+    .toString()
+    .split('\n')
+    .filter((l) => l.trim()).length;
   const frames = repeats * framesPer;
   const file = testInfo.outputPath('huge.bvh');
-  writeFileSync(file, Buffer.concat([Buffer.from(`${head}Frames: ${frames}\nFrame Time: 0.008333\n`), ...Array(repeats).fill(body)]));
+  writeFileSync(
+    file,
+    Buffer.concat([Buffer.from(`${head}Frames: ${frames}\nFrame Time: 0.008333\n`), ...Array(repeats).fill(body)]),
+  );
   const bytes = statSync(file).size;
   expect(bytes).toBeGreaterThan(100e6);
 
@@ -206,7 +253,10 @@ test('a 100 MB file streams through the worker with progress while the page stay
   noErrors(watch);
 });
 
-test('NaN in the motion is reported with its line, frame and joint, and the previous clip is kept', async ({ page, watch }) => {
+test('NaN in the motion is reported with its line, frame and joint, and the previous clip is kept', async ({
+  page,
+  watch,
+}) => {
   await load(page, './?demo=mocap');
   await openPaused(page, 'mocap', { clip: 'jump' });
   const before = await info(page);
@@ -239,13 +289,19 @@ test('NaN in the motion is reported with its line, frame and joint, and the prev
   // main thread and worker (the file picker's path) alike
   expect(await page.evaluate((t) => window.pantin.call('loadText', t, 'nan.bvh'), bad)).toBe(false);
   expectMessage((await page.evaluate(() => window.pantin.call('error'))) as string);
-  await page.locator('.mocap-panel input[type=file]').setInputFiles({ name: 'nan.bvh', mimeType: 'text/plain', buffer: Buffer.from(bad) });
+  await page
+    .locator('.mocap-panel input[type=file]')
+    .setInputFiles({ name: 'nan.bvh', mimeType: 'text/plain', buffer: Buffer.from(bad) });
   await expect(page.locator('.mocap-panel [data-k="status"]')).toContainText(`frame ${frame}`);
   expectMessage(await page.locator('.mocap-panel [data-k="status"]').innerText());
-  await expect(page.locator('.mocap-panel [data-k="status"]')).toContainText(/previous clip is kept|clip précédent est conservé/);
+  await expect(page.locator('.mocap-panel [data-k="status"]')).toContainText(
+    /previous clip is kept|clip précédent est conservé/,
+  );
   expect(await info(page)).toEqual(before);
   // and the state that plays is still finite
   await page.evaluate(() => window.pantin.step(10));
-  expect(Array.from((await page.evaluate(() => window.pantin.state().world)) as Float32Array).every(Number.isFinite)).toBe(true);
+  expect(
+    Array.from((await page.evaluate(() => window.pantin.state().world)) as Float32Array).every(Number.isFinite),
+  ).toBe(true);
   noErrors(watch);
 });

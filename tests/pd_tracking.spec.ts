@@ -20,9 +20,19 @@ function pantinCli(args: string[]): Record<string, unknown> {
   return JSON.parse(execFileSync(exe, args, { encoding: 'utf8', maxBuffer: 64 << 20 }));
 }
 
-type Summary = { mean_error_deg: number; steps: number; hash: string; exploded: string | null; root_height_min: number; groups: Record<string, { mean_deg: number }> };
+type Summary = {
+  mean_error_deg: number;
+  steps: number;
+  hash: string;
+  exploded: string | null;
+  root_height_min: number;
+  groups: Record<string, { mean_deg: number }>;
+};
 
-test('the default scene tracks the walk within the bound, draws, and plots per-group errors', async ({ page, watch }) => {
+test('the default scene tracks the walk within the bound, draws, and plots per-group errors', async ({
+  page,
+  watch,
+}) => {
   await load(page, './?demo=pd_tracking');
   await openPaused(page, 'pd_tracking', {});
   const steps = await page.evaluate(() => Math.round(2 / window.pantin.dt()));
@@ -47,15 +57,30 @@ test('the default scene tracks the walk within the bound, draws, and plots per-g
   noErrors(watch);
 });
 
-for (const [mode, root] of [['explicit', 'hand_of_god'], ['motors', 'physical']] as const) {
+for (const [mode, root] of [
+  ['explicit', 'hand_of_god'],
+  ['motors', 'physical'],
+] as const) {
   test(`WASM run equals the native CLI's (${mode}, ${root})`, async ({ page, watch }) => {
     await load(page, './?demo=pd_tracking');
     await openPaused(page, 'pd_tracking', { mode, root, dt: mode === 'explicit' ? 1 / 600 : 1 / 60, kp_knees: 2 });
     const web = await page.evaluate(async () => {
       window.pantin.step(300);
-      return { summary: (await window.pantin.call('summary')) as Summary, params: (await window.pantin.call('coreParams')) as Record<string, number> };
+      return {
+        summary: (await window.pantin.call('summary')) as Summary,
+        params: (await window.pantin.call('coreParams')) as Record<string, number>,
+      };
     });
-    const native = pantinCli(['pd', 'track', '--bvh', WALK, '--steps', '300', '--params', JSON.stringify(web.params)]) as unknown as Summary;
+    const native = pantinCli([
+      'pd',
+      'track',
+      '--bvh',
+      WALK,
+      '--steps',
+      '300',
+      '--params',
+      JSON.stringify(web.params),
+    ]) as unknown as Summary;
     expect(native.steps).toBe(300);
     expect(web.summary.hash).toBe(native.hash);
     expect(web.summary.mean_error_deg).toBe(native.mean_error_deg);
@@ -63,9 +88,18 @@ for (const [mode, root] of [['explicit', 'hand_of_god'], ['motors', 'physical']]
   });
 }
 
-test('explicit PD at a large dt blows up: paused, explained with kd, dt and the limit; motors hold', async ({ page, watch }) => {
+test('explicit PD at a large dt blows up: paused, explained with kd, dt and the limit; motors hold', async ({
+  page,
+  watch,
+}) => {
   await load(page, './?demo=pd_tracking');
-  await openPaused(page, 'pd_tracking', { mode: 'explicit', dt: 1 / 60, kp_ankles: 100, kd_ankles: 100, tau_ankles: 100 });
+  await openPaused(page, 'pd_tracking', {
+    mode: 'explicit',
+    dt: 1 / 60,
+    kp_ankles: 100,
+    kd_ankles: 100,
+    tau_ankles: 100,
+  });
   await page.evaluate(() => window.pantin.step(120));
   const why = await page.evaluate(() => window.pantin.exploded());
   expect(why).toMatch(/kd/);
@@ -95,7 +129,10 @@ test('URL values are clamped and reported', async ({ page, watch }) => {
   noErrors(watch);
 });
 
-test('a local BVH from the file picker is tracked; a malformed one names its line and keeps the clip', async ({ page, watch }) => {
+test('a local BVH from the file picker is tracked; a malformed one names its line and keeps the clip', async ({
+  page,
+  watch,
+}) => {
   await load(page, './?demo=pd_tracking');
   await openPaused(page, 'pd_tracking', {});
   const input = page.locator('.pd-panel input[type=file]');
@@ -107,9 +144,21 @@ test('a local BVH from the file picker is tracked; a malformed one names its lin
   // the ragdoll now tracks that file: the same trajectory as the native CLI on it
   const web = await page.evaluate(async () => {
     window.pantin.step(120);
-    return { summary: (await window.pantin.call('summary')) as Summary, params: (await window.pantin.call('coreParams')) as Record<string, number> };
+    return {
+      summary: (await window.pantin.call('summary')) as Summary,
+      params: (await window.pantin.call('coreParams')) as Record<string, number>,
+    };
   });
-  const native = pantinCli(['pd', 'track', '--bvh', RUN, '--steps', '120', '--params', JSON.stringify(web.params)]) as unknown as Summary;
+  const native = pantinCli([
+    'pd',
+    'track',
+    '--bvh',
+    RUN,
+    '--steps',
+    '120',
+    '--params',
+    JSON.stringify(web.params),
+  ]) as unknown as Summary;
   expect(web.summary.steps).toBe(120);
   expect(web.summary.exploded).toBeNull();
   expect(web.summary.hash).toBe(native.hash);

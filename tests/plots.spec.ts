@@ -20,7 +20,7 @@ function cases(): [number, number][] {
     [1e-40, 1e40],
   ];
   let s = 12345;
-  const rnd = () => ((s = (Math.imul(s, 1103515245) + 12345) >>> 0) / 2 ** 32);
+  const rnd = () => (s = (Math.imul(s, 1103515245) + 12345) >>> 0) / 2 ** 32;
   for (let i = 0; i < 600; i++) {
     const lo = 10 ** (-12 + 14 * rnd());
     out.push([lo, i % 3 === 0 ? lo * (1 + 0.01 * rnd()) : lo * 10 ** (4 * rnd())]);
@@ -33,7 +33,7 @@ function cases(): [number, number][] {
   return out;
 }
 
-test('no data range makes uPlot\'s tick splitters run away (log and linear axes)', async ({ page, watch }) => {
+test("no data range makes uPlot's tick splitters run away (log and linear axes)", async ({ page, watch }) => {
   await page.setContent('<!doctype html><div id="p" style="width:640px"></div>');
   await page.addScriptTag({ path: UPLOT });
   const r = await page.evaluate(
@@ -42,7 +42,15 @@ test('no data range makes uPlot\'s tick splitters run away (log and linear axes)
       const linR = new Function(`return ${linSrc}`)();
       const errors: string[] = [];
       window.addEventListener('error', (e) => errors.push(String(e.error?.stack ?? e.message)));
-      const U = (window as unknown as { uPlot: new (o: object, d: unknown, el: HTMLElement) => { setData(d: unknown): void; axes: { _splits?: number[] }[]; destroy(): void } }).uPlot;
+      const U = (
+        window as unknown as {
+          uPlot: new (
+            o: object,
+            d: unknown,
+            el: HTMLElement,
+          ) => { setData(d: unknown): void; axes: { _splits?: number[] }[]; destroy(): void };
+        }
+      ).uPlot;
       const el = document.getElementById('p')!;
       const mk = (log: boolean) =>
         new U(
@@ -60,7 +68,10 @@ test('no data range makes uPlot\'s tick splitters run away (log and linear axes)
       let checked = 0;
       for (const [lo, hi] of cs) {
         for (const u of plots) {
-          u.setData([[0, 1, 2], [lo, hi, (lo + hi) / 2]]);
+          u.setData([
+            [0, 1, 2],
+            [lo, hi, (lo + hi) / 2],
+          ]);
           await Promise.resolve(); // uPlot commits in a microtask
           most = Math.max(most, u.axes[0]!._splits?.length ?? 0, u.axes[1]!._splits?.length ?? 0);
           checked++;

@@ -22,7 +22,12 @@ test('the ragdoll chapter draws the mocap, then the ragdoll after the hand-over'
   let px = await page.evaluate(() => window.pantin.pixels());
   expect(px.nonBackground).toBeGreaterThan(0.1);
   expect(px.distinctColors).toBeGreaterThan(20);
-  const info = (await page.evaluate(() => window.pantin.call('info'))) as { names: string[]; masses: number[]; massTable: string; totalMass: number };
+  const info = (await page.evaluate(() => window.pantin.call('info'))) as {
+    names: string[];
+    masses: number[];
+    massTable: string;
+    totalMass: number;
+  };
   expect(info.names).toHaveLength(13);
   expect(info.massTable).toContain('de Leva');
   expect(info.masses.reduce((a, b) => a + b, 0)).toBeCloseTo(info.totalMass, 6);
@@ -38,7 +43,7 @@ test('the ragdoll chapter draws the mocap, then the ragdoll after the hand-over'
   noErrors(watch);
 });
 
-test('go limp: pose and velocities right after the hand-over are the mocap\'s', async ({ page, watch }) => {
+test("go limp: pose and velocities right after the hand-over are the mocap's", async ({ page, watch }) => {
   await load(page, './?demo=ragdoll');
   await openPaused(page, 'ragdoll', { clip: 'run', limp_at: 30 });
   await page.evaluate(() => window.pantin.step(33)); // mocap at t = 0.55 s
@@ -52,7 +57,8 @@ test('go limp: pose and velocities right after the hand-over are the mocap\'s', 
     const after = (await page.evaluate(() => window.pantin.state().bodies)) as Float64Array;
     expect(await page.evaluate(() => window.pantin.state().limp)).toBe(1);
     expect(after.length).toBe(before.length);
-    let dp = 0, dv = 0;
+    let dp = 0,
+      dv = 0;
     for (let b = 0; b < after.length / 13; b++) {
       for (let k = 0; k < 3; k++) dp = Math.max(dp, Math.abs(after[13 * b + k]! - before[13 * b + k]!));
       for (let k = 7; k < 13; k++) dv = Math.max(dv, Math.abs(after[13 * b + k]! - before[13 * b + k]!));
@@ -64,7 +70,8 @@ test('go limp: pose and velocities right after the hand-over are the mocap\'s', 
     const next = (await page.evaluate(() => window.pantin.state().bodies)) as Float64Array;
     let jump = 0;
     for (let b = 0; b < next.length / 13; b++) {
-      for (let k = 0; k < 3; k++) jump = Math.max(jump, Math.abs(next[13 * b + k]! - (after[13 * b + k]! + after[13 * b + 7 + k]! / 60)));
+      for (let k = 0; k < 3; k++)
+        jump = Math.max(jump, Math.abs(next[13 * b + k]! - (after[13 * b + k]! + after[13 * b + 7 + k]! / 60)));
     }
     expect(jump, `${f}: first step off the ballistic prediction (m)`).toBeLessThan(0.01);
     await page.evaluate(() => window.pantin.call('play'));
@@ -78,7 +85,9 @@ test('a click throws a ball along the picking ray and it hits the ragdoll', asyn
   await openPaused(page, 'ragdoll', { clip: 'walk', limp_at: 0 });
   await page.evaluate(() => window.pantin.step(1)); // limp at t = 0
   expect(await page.evaluate(() => window.pantin.state().limp)).toBe(1);
-  const chest = (await page.evaluate(() => (window.pantin.call('info') as Promise<{ names: string[] }>).then((i) => i.names.indexOf('chest')))) as number;
+  const chest = (await page.evaluate(() =>
+    (window.pantin.call('info') as Promise<{ names: string[] }>).then((i) => i.names.indexOf('chest')),
+  )) as number;
   expect(chest).toBeGreaterThan(0);
   const at = (await page.evaluate((b) => window.pantin.call('screenOf', b), chest)) as { x: number; y: number };
   await page.mouse.click(at.x, at.y);
@@ -100,14 +109,43 @@ test('WASM = native: the same scene gives the hash of `pantin ragdoll run`', asy
   await load(page, './?demo=ragdoll');
   await openPaused(page, 'ragdoll', { clip: 'walk' });
   for (const f of ['impulse', 'multibody']) {
-    const page_ = (await page.evaluate((f) => window.pantin.call('runScene', 0.5, 90, f), f)) as { hash: string; exploded: string | null };
-    const nat = native(['ragdoll', 'run', '--bvh', join(ROOT, 'web/public/motions/walk.bvh'), '--limp-at', '0.5', '--steps', '90', '--formulation', f, '--iterations', '8']);
+    const page_ = (await page.evaluate((f) => window.pantin.call('runScene', 0.5, 90, f), f)) as {
+      hash: string;
+      exploded: string | null;
+    };
+    const nat = native([
+      'ragdoll',
+      'run',
+      '--bvh',
+      join(ROOT, 'web/public/motions/walk.bvh'),
+      '--limp-at',
+      '0.5',
+      '--steps',
+      '90',
+      '--formulation',
+      f,
+      '--iterations',
+      '8',
+    ]);
     expect(page_.exploded).toBeNull();
     expect(page_.hash, f).toBe(nat.hash);
   }
   // the in-page benchmark runs the CLI's bench scene
-  const b = (await page.evaluate(() => window.pantin.call('bench', { count: 2, seconds: 0.5, formulation: 'impulse', iterations: 8 }))) as { hash: string; steps: number; bodies: number };
-  const nb = native(['ragdoll', 'bench', '--bvh', join(ROOT, 'web/public/motions/walk.bvh'), '--count', '2', '--seconds', '0.5', '--iterations', '8']);
+  const b = (await page.evaluate(() =>
+    window.pantin.call('bench', { count: 2, seconds: 0.5, formulation: 'impulse', iterations: 8 }),
+  )) as { hash: string; steps: number; bodies: number };
+  const nb = native([
+    'ragdoll',
+    'bench',
+    '--bvh',
+    join(ROOT, 'web/public/motions/walk.bvh'),
+    '--count',
+    '2',
+    '--seconds',
+    '0.5',
+    '--iterations',
+    '8',
+  ]);
   expect(b.steps).toBe(nb.steps);
   expect(b.bodies).toBe(nb.bodies);
   expect(b.hash).toBe(nb.hash);
@@ -129,13 +167,26 @@ test('out-of-range URL parameters are clamped and reported', async ({ page, watc
   noErrors(watch);
 });
 
-test('a fast heavy ball on a bouncy multibody ragdoll with one iteration explodes: paused, explained, reset recovers', async ({ page, watch }) => {
+test('a fast heavy ball on a bouncy multibody ragdoll with one iteration explodes: paused, explained, reset recovers', async ({
+  page,
+  watch,
+}) => {
   // all within the sliders' ranges: multibody joints, restitution 1, 1 solver iteration, a 20 kg ball at 40 m/s
   await load(page, './?demo=ragdoll');
-  await openPaused(page, 'ragdoll', { clip: 'walk', limp_at: 0, formulation: 'multibody', restitution: 1, iterations: 1, ball_speed: 40, ball_mass: 20 });
+  await openPaused(page, 'ragdoll', {
+    clip: 'walk',
+    limp_at: 0,
+    formulation: 'multibody',
+    restitution: 1,
+    iterations: 1,
+    ball_speed: 40,
+    ball_mass: 20,
+  });
   expect(await page.evaluate(() => window.pantin.notices())).toEqual([]);
   await page.evaluate(() => window.pantin.step(1)); // limp at t = 0
-  const chest = (await page.evaluate(() => (window.pantin.call('info') as Promise<{ names: string[] }>).then((i) => i.names.indexOf('chest')))) as number;
+  const chest = (await page.evaluate(() =>
+    (window.pantin.call('info') as Promise<{ names: string[] }>).then((i) => i.names.indexOf('chest')),
+  )) as number;
   const at = (await page.evaluate((b) => window.pantin.call('screenOf', b), chest)) as { x: number; y: number };
   await page.mouse.click(at.x, at.y);
   expect(((await page.evaluate(() => window.pantin.call('lastPick'))) as { kind: number }).kind).toBe(1);

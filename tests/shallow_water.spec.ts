@@ -18,7 +18,11 @@ function readNpy(path: string): { shape: number[]; data: number[] } {
   const start = major === 1 ? 10 : 12;
   const header = b.subarray(start, start + hlen).toString('latin1');
   const descr = /'descr':\s*'([^']+)'/.exec(header)![1]!;
-  const shape = /'shape':\s*\(([^)]*)\)/.exec(header)![1]!.split(',').filter((s) => s.trim()).map(Number);
+  const shape = /'shape':\s*\(([^)]*)\)/
+    .exec(header)![1]!
+    .split(',')
+    .filter((s) => s.trim())
+    .map(Number);
   const body = b.subarray(start + hlen);
   const n = shape.reduce((a, c) => a * c, 1);
   const data: number[] = [];
@@ -44,13 +48,20 @@ test('the chapter renders the water height field without errors', async ({ page,
   const px = await page.evaluate(() => window.pantin.pixels());
   expect(px.distinctColors).toBeGreaterThan(50);
   expect(px.nonBackground).toBeGreaterThan(0.2);
-  const st = (await page.evaluate(() => window.pantin.call('stats'))) as { volume: number; nonFinite: number; hmax: number };
+  const st = (await page.evaluate(() => window.pantin.call('stats'))) as {
+    volume: number;
+    nonFinite: number;
+    hmax: number;
+  };
   expect(st.nonFinite).toBe(0);
   expect(st.volume).toBeGreaterThan(60); // 8 m × 8 m × 1 m pool plus the drop
   noErrors(watch);
 });
 
-test('a 2048² grid is drawn through every 4th grid point and covers what the 512² grid covers', async ({ page, watch }) => {
+test('a 2048² grid is drawn through every 4th grid point and covers what the 512² grid covers', async ({
+  page,
+  watch,
+}) => {
   await load(page, './?demo=shallow_water');
   const seen: Record<number, { stride: number; vertices: number; nonBackground: number }> = {};
   for (const grid of [512, 2048]) {
@@ -105,7 +116,14 @@ test('a brush stroke adds the expected volume; outside the grid it is ignored', 
 
 test('a preset link reproduces its state', async ({ page, watch }) => {
   await load(page, './?demo=shallow_water');
-  await openPaused(page, 'shallow_water', { preset: 'dam_break', grid: 64, scheme: 'course', auto_dt: false, dt: 0.01, gravity: 5 });
+  await openPaused(page, 'shallow_water', {
+    preset: 'dam_break',
+    grid: 64,
+    scheme: 'course',
+    auto_dt: false,
+    dt: 0.01,
+    gravity: 5,
+  });
   await page.evaluate(() => window.pantin.step(30));
   const a = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
   const url = await page.evaluate(() => window.pantin.url());
@@ -115,7 +133,12 @@ test('a preset link reproduces its state', async ({ page, watch }) => {
     window.pantin.pause();
     window.pantin.reset();
   });
-  expect(await page.evaluate(() => window.pantin.params())).toMatchObject({ preset: 'dam_break', grid: 64, scheme: 'course', gravity: 5 });
+  expect(await page.evaluate(() => window.pantin.params())).toMatchObject({
+    preset: 'dam_break',
+    grid: 64,
+    scheme: 'course',
+    gravity: 5,
+  });
   await page.evaluate(() => window.pantin.step(30));
   const b = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
   expect(b.eta).toEqual(a.eta);
@@ -130,9 +153,21 @@ test('a grid too large for the adapter falls back with a message; bad fields are
   await openPaused(page, 'shallow_water', { grid: 64 });
   const lim = (await page.evaluate(() => window.pantin.call('limits'))) as { maxGrid: number };
   expect(lim.maxGrid).toBeGreaterThanOrEqual(2048); // WebGPU default limits allow 2048²
-  const err = await page.evaluate(() => window.pantin.call('loadScenario', { nx: 100000, ny: 4, dx: 1, dt: 0.1, fields: { eta: [] } }).then(() => '', (e) => String(e)));
+  const err = await page.evaluate(() =>
+    window.pantin.call('loadScenario', { nx: 100000, ny: 4, dx: 1, dt: 0.1, fields: { eta: [] } }).then(
+      () => '',
+      (e) => String(e),
+    ),
+  );
   expect(err).toMatch(/nx = 100000 exceeds this adapter/);
-  const bad = await page.evaluate(() => window.pantin.call('loadScenario', { nx: 4, ny: 4, dx: 1, dt: 0.1, fields: { eta: new Array(16).fill(1), v1: [1, 2] } }).then(() => '', (e) => String(e)));
+  const bad = await page.evaluate(() =>
+    window.pantin
+      .call('loadScenario', { nx: 4, ny: 4, dx: 1, dt: 0.1, fields: { eta: new Array(16).fill(1), v1: [1, 2] } })
+      .then(
+        () => '',
+        (e) => String(e),
+      ),
+  );
   expect(bad).toMatch(/v1 has 2 values, expected 20/);
   const neg = await page.evaluate(() => {
     try {
@@ -146,14 +181,26 @@ test('a grid too large for the adapter falls back with a message; bad fields are
   noErrors(watch);
 });
 
-test('open sides: a dropdown and a URL param select them (a bad value is reported); the drop’s waves take water out of an open box', async ({ page, watch }) => {
+test('open sides: a dropdown and a URL param select them (a bad value is reported); the drop’s waves take water out of an open box', async ({
+  page,
+  watch,
+}) => {
   await load(page, './?demo=shallow_water&boundary=sponge');
   expect((await page.evaluate(() => window.pantin.params())).boundary).toBe('walls');
-  expect((await page.evaluate(() => window.pantin.notices())).join(' ')).toMatch(/boundary=sponge is not one of walls, open/);
+  expect((await page.evaluate(() => window.pantin.notices())).join(' ')).toMatch(
+    /boundary=sponge is not one of walls, open/,
+  );
   await expect(page.locator('[data-param="boundary"] select option')).toHaveCount(2);
   const drift: Record<string, number> = {};
   for (const boundary of ['walls', 'open']) {
-    await openPaused(page, 'shallow_water', { preset: 'drop', grid: 64, scheme: 'conservative', auto_dt: false, dt: 0.01, boundary });
+    await openPaused(page, 'shallow_water', {
+      preset: 'drop',
+      grid: 64,
+      scheme: 'conservative',
+      auto_dt: false,
+      dt: 0.01,
+      boundary,
+    });
     const a = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
     await page.evaluate(() => window.pantin.step(300));
     const b = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
@@ -162,7 +209,21 @@ test('open sides: a dropdown and a URL param select them (a bad value is reporte
   // walls: the conservative scheme keeps the volume; open: the waves that left took water with them
   expect(Math.abs(drift.walls!)).toBeLessThan(1e-5);
   expect(drift.open!).toBeLessThan(-1e-4);
-  const bad = await page.evaluate(() => window.pantin.call('loadScenario', { nx: 4, ny: 4, dx: 1, dt: 0.1, boundary: 'sponge', fields: { eta: new Array(16).fill(1) } }).then(() => '', (e) => String(e)));
+  const bad = await page.evaluate(() =>
+    window.pantin
+      .call('loadScenario', {
+        nx: 4,
+        ny: 4,
+        dx: 1,
+        dt: 0.1,
+        boundary: 'sponge',
+        fields: { eta: new Array(16).fill(1) },
+      })
+      .then(
+        () => '',
+        (e) => String(e),
+      ),
+  );
   expect(bad).toMatch(/boundary = sponge is not walls or open/);
   noErrors(watch);
 });
@@ -199,7 +260,11 @@ for (const name of ['drop_bump', 'dam_break', 'flood_island', 'wave_open']) {
         const eta = readNpy(join(dir, 'eta.npy')).data;
         const hmax = Math.max(...eta);
         const c = Math.sqrt(s.gravity * hmax);
-        for (const [k, scale] of [['eta', hmax], ['v1', c], ['v2', c]] as const) {
+        for (const [k, scale] of [
+          ['eta', hmax],
+          ['v1', c],
+          ['v2', c],
+        ] as const) {
           const ref = k === 'eta' ? eta : readNpy(join(dir, `${k}.npy`)).data;
           const got = f[k];
           expect(got.length, `${k} size`).toBe(ref.length);

@@ -100,7 +100,10 @@ test('without WebGPU the page says what to do', async ({ page }) => {
   await expect(page.locator('#no-webgpu')).toContainText('Chrome');
 });
 
-test('the built site works from a plain static server and makes no request outside localhost', async ({ page, watch }) => {
+test('the built site works from a plain static server and makes no request outside localhost', async ({
+  page,
+  watch,
+}) => {
   await load(page, './');
   const ready = (await page.evaluate(() => window.pantin.demos())).filter((d) => d.status === 'ready').map((d) => d.id);
   expect(ready.length).toBeGreaterThanOrEqual(2);
@@ -116,9 +119,11 @@ test('the built site works from a plain static server and makes no request outsi
 
 test('uncaught errors and GPU validation errors show a banner and go to console.error', async ({ page, watch }) => {
   await load(page, './?demo=collisions');
-  await page.evaluate(() => setTimeout(() => {
-    throw new Error('boom from a test');
-  }, 0));
+  await page.evaluate(() =>
+    setTimeout(() => {
+      throw new Error('boom from a test');
+    }, 0),
+  );
   await expect(page.locator('.banner-error').first()).toContainText('boom from a test');
   await page.evaluate(() => window.pantin.selfTest('gpu-validation'));
   await expect(page.locator('.banner-error', { hasText: 'GPU validation' })).toBeVisible();

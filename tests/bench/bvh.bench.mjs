@@ -51,9 +51,31 @@ export async function run(ctx) {
     const peerMBs = Number(peer.stdout.trim().split(/\s+/)[0]);
     rows.push(
       { case: label, runner: 'native (release)', value: native.mb_per_s, unit: 'MB/s', ratio: 1, baseline: 'native' },
-      { case: label, runner: 'WASM (Chromium)', value: web.mb_per_s, unit: 'MB/s', ratio: web.mb_per_s / native.mb_per_s, baseline: 'native' },
-      { case: label, runner: 'Python bvh 0.3', value: peerMBs, unit: 'MB/s', ratio: native.mb_per_s / peerMBs, baseline: 'native ÷ Python' },
-      { case: label, runner: 'native vs target', value: native.mb_per_s, unit: 'MB/s', ratio: native.mb_per_s / 50, baseline: '50 MB/s', target: 1 },
+      {
+        case: label,
+        runner: 'WASM (Chromium)',
+        value: web.mb_per_s,
+        unit: 'MB/s',
+        ratio: web.mb_per_s / native.mb_per_s,
+        baseline: 'native',
+      },
+      {
+        case: label,
+        runner: 'Python bvh 0.3',
+        value: peerMBs,
+        unit: 'MB/s',
+        ratio: native.mb_per_s / peerMBs,
+        baseline: 'native ÷ Python',
+      },
+      {
+        case: label,
+        runner: 'native vs target',
+        value: native.mb_per_s,
+        unit: 'MB/s',
+        ratio: native.mb_per_s / 50,
+        baseline: '50 MB/s',
+        target: 1,
+      },
     );
   }
   return rows;

@@ -5,7 +5,21 @@
 // core (Math.sqrt in f64).
 
 /** An n×n cloth, the core's default parameters: size 1 m, height 1.2 m, two corners (or the top edge) pinned. */
-export function makeCloth(n, { pin = 'corners', iterations = 10, substeps = 1, dt = 0.001, compliance = 1e-6, bending = 0.1, mass = 1, g = 9.81, air = 0.2, friction = 0.3 } = {}) {
+export function makeCloth(
+  n,
+  {
+    pin = 'corners',
+    iterations = 10,
+    substeps = 1,
+    dt = 0.001,
+    compliance = 1e-6,
+    bending = 0.1,
+    mass = 1,
+    g = 9.81,
+    air = 0.2,
+    friction = 0.3,
+  } = {},
+) {
   const N = n * n;
   const s = 1 / (n - 1);
   const x = new Float32Array(3 * N);
@@ -30,12 +44,23 @@ export function makeCloth(n, { pin = 'corners', iterations = 10, substeps = 1, d
   // the core's link order (core-rs/src/cloth/mesh.rs): twelve colours, no two links of a colour
   // sharing a particle; structural rows by the parity of c, columns by the parity of r, both
   // shear diagonals by the parity of r, bending rows by c mod 4, bending columns by r mod 4
-  for (const q of [0, 1]) for (let r = 0; r < n; r++) for (let c = q; c < n - 1; c += 2) add(r * n + c, r * n + c + 1, s, false);
-  for (const q of [0, 1]) for (let r = q; r < n - 1; r += 2) for (let c = 0; c < n; c++) add(r * n + c, (r + 1) * n + c, s, false);
-  for (const q of [0, 1]) for (let r = q; r < n - 1; r += 2) for (let c = 0; c < n - 1; c++) add(r * n + c, (r + 1) * n + c + 1, s * Math.SQRT2, false);
-  for (const q of [0, 1]) for (let r = q; r < n - 1; r += 2) for (let c = 0; c < n - 1; c++) add(r * n + c + 1, (r + 1) * n + c, s * Math.SQRT2, false);
-  for (const q of [0, 2]) for (let r = 0; r < n; r++) for (let c = 0; c < n - 2; c++) if ((c & 3) === q || (c & 3) === q + 1) add(r * n + c, r * n + c + 2, 2 * s, true);
-  for (const q of [0, 2]) for (let r = 0; r < n - 2; r++) if ((r & 3) === q || (r & 3) === q + 1) for (let c = 0; c < n; c++) add(r * n + c, (r + 2) * n + c, 2 * s, true);
+  for (const q of [0, 1])
+    for (let r = 0; r < n; r++) for (let c = q; c < n - 1; c += 2) add(r * n + c, r * n + c + 1, s, false);
+  for (const q of [0, 1])
+    for (let r = q; r < n - 1; r += 2) for (let c = 0; c < n; c++) add(r * n + c, (r + 1) * n + c, s, false);
+  for (const q of [0, 1])
+    for (let r = q; r < n - 1; r += 2)
+      for (let c = 0; c < n - 1; c++) add(r * n + c, (r + 1) * n + c + 1, s * Math.SQRT2, false);
+  for (const q of [0, 1])
+    for (let r = q; r < n - 1; r += 2)
+      for (let c = 0; c < n - 1; c++) add(r * n + c + 1, (r + 1) * n + c, s * Math.SQRT2, false);
+  for (const q of [0, 2])
+    for (let r = 0; r < n; r++)
+      for (let c = 0; c < n - 2; c++)
+        if ((c & 3) === q || (c & 3) === q + 1) add(r * n + c, r * n + c + 2, 2 * s, true);
+  for (const q of [0, 2])
+    for (let r = 0; r < n - 2; r++)
+      if ((r & 3) === q || (r & 3) === q + 1) for (let c = 0; c < n; c++) add(r * n + c, (r + 2) * n + c, 2 * s, true);
   const I = Uint32Array.from(li);
   const J = Uint32Array.from(lj);
   const L0 = Float32Array.from(rest);

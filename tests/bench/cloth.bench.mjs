@@ -38,7 +38,9 @@ export async function run(ctx) {
       // stretches past the 10× limit within 0.4 s, and a benchmark of a blown-up state means nothing
       const dt = solver === 'xpbd' ? 1 / 60 : 1e-5;
       const it = solver === 'xpbd' ? 'iterations=1&substeps=10&pin=top_edge' : 'iterations=10&substeps=1';
-      await ctx.page.goto(`${ctx.base}?demo=cloth&nx=${n}&ny=${n}&solver_a=${solver}&solver_b=${solver}&${it}&obstacles=none&self_collision=false&dt=${dt}`);
+      await ctx.page.goto(
+        `${ctx.base}?demo=cloth&nx=${n}&ny=${n}&solver_a=${solver}&solver_b=${solver}&${it}&obstacles=none&self_collision=false&dt=${dt}`,
+      );
       await ctx.page.waitForFunction(() => typeof window.pantin !== 'undefined');
       const web = await ctx.page.evaluate(async (sec) => {
         await window.pantin.ready();
@@ -50,13 +52,45 @@ export async function run(ctx) {
       if (web.exploded) throw new Error(`cloth bench ${n}² ${solver}: ${web.exploded}`);
       const native = ctx.native(['cloth', 'bench', '--params', JSON.stringify(web.params), '--seconds', String(sec)]);
       const cs = `${n}², ${label}, ${solver === 'xpbd' ? '10 substeps × 1 it.' : '10 it. (unused)'}`;
-      rows.push({ case: cs, runner: 'native (release)', value: native.ms_per_step, unit: 'ms/step', ratio: 1, baseline: 'native' });
+      rows.push({
+        case: cs,
+        runner: 'native (release)',
+        value: native.ms_per_step,
+        unit: 'ms/step',
+        ratio: 1,
+        baseline: 'native',
+      });
       // ratio = speed relative to native (native ms / WASM ms)
-      rows.push({ case: cs, runner: 'WASM (Chromium)', value: web.ms_per_step, unit: 'ms/step', ratio: native.ms_per_step / web.ms_per_step, baseline: 'native', target: 0.6 });
+      rows.push({
+        case: cs,
+        runner: 'WASM (Chromium)',
+        value: web.ms_per_step,
+        unit: 'ms/step',
+        ratio: native.ms_per_step / web.ms_per_step,
+        baseline: 'native',
+        target: 0.6,
+      });
       if (solver === 'xpbd') {
         const js = jsBaseline(n, sec);
-        rows.push({ case: cs, runner: 'plain JS (Node)', value: js, unit: 'ms/step', ratio: js / web.ms_per_step, baseline: 'WASM ÷ JS speed-up', target: 2 });
-        if (n === 128) rows.push({ case: '128² XPBD, 10 sweeps: WASM within 4 ms', runner: 'WASM (Chromium)', value: web.ms_per_step, unit: 'ms/step', ratio: 4 / web.ms_per_step, baseline: '4 ms', target: 1 });
+        rows.push({
+          case: cs,
+          runner: 'plain JS (Node)',
+          value: js,
+          unit: 'ms/step',
+          ratio: js / web.ms_per_step,
+          baseline: 'WASM ÷ JS speed-up',
+          target: 2,
+        });
+        if (n === 128)
+          rows.push({
+            case: '128² XPBD, 10 sweeps: WASM within 4 ms',
+            runner: 'WASM (Chromium)',
+            value: web.ms_per_step,
+            unit: 'ms/step',
+            ratio: 4 / web.ms_per_step,
+            baseline: '4 ms',
+            target: 1,
+          });
       }
     }
   }

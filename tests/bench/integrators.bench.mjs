@@ -25,7 +25,14 @@ export async function run(ctx) {
     return { steps_per_s: steps / ((performance.now() - t0) / 1000) };
   }, ctx.seconds);
   return [
-    { case: 'spring, 5 methods', runner: 'native (release)', value: native.steps_per_s, unit: 'steps/s', ratio: 1, baseline: 'native' },
+    {
+      case: 'spring, 5 methods',
+      runner: 'native (release)',
+      value: native.steps_per_s,
+      unit: 'steps/s',
+      ratio: 1,
+      baseline: 'native',
+    },
     {
       case: 'spring, 5 methods',
       runner: 'WASM (Chromium)',

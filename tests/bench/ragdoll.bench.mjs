@@ -15,7 +15,8 @@ import { existsSync } from 'node:fs';
 import { join } from 'node:path';
 
 export const name = 'ragdoll';
-export const description = 'Ragdoll ms/step at 60 Hz, 1/10/100 ragdolls: native vs WASM in Chromium vs pybullet (Bullet)';
+export const description =
+  'Ragdoll ms/step at 60 Hz, 1/10/100 ragdolls: native vs WASM in Chromium vs pybullet (Bullet)';
 
 const COUNTS = [1, 10, 100];
 // [rapier formulation, pybullet's equivalent]
@@ -46,37 +47,111 @@ export async function run(ctx) {
 
   // V8 compiles WASM in tiers: one untimed run per formulation first
   for (const [formulation] of FORMULATIONS) {
-    await ctx.page.evaluate((o) => window.pantin.call('bench', o), { count: 4, seconds: 1, formulation, iterations: ITERATIONS, dt: DT });
+    await ctx.page.evaluate((o) => window.pantin.call('bench', o), {
+      count: 4,
+      seconds: 1,
+      formulation,
+      iterations: ITERATIONS,
+      dt: DT,
+    });
   }
   const rows = [];
   for (const count of COUNTS) {
     for (const [formulation, bullet] of FORMULATIONS) {
       const cs = `${count} ragdoll${count > 1 ? 's' : ''}, ${formulation}, ${ITERATIONS} it.`;
-      const args = ['--count', String(count), '--seconds', String(SIM_SECONDS), '--formulation', formulation, '--iterations', String(ITERATIONS), '--dt', String(DT)];
+      const args = [
+        '--count',
+        String(count),
+        '--seconds',
+        String(SIM_SECONDS),
+        '--formulation',
+        formulation,
+        '--iterations',
+        String(ITERATIONS),
+        '--dt',
+        String(DT),
+      ];
       const runs = { native: [], web: [], bullet: [] };
       for (let k = 0; k < (count <= 10 ? REPEATS : 1); k++) {
         runs.native.push(ctx.native(['ragdoll', 'bench', '--bvh', bvh, ...args]));
-        runs.web.push(await ctx.page.evaluate((o) => window.pantin.call('bench', o), { count, seconds: SIM_SECONDS, formulation, iterations: ITERATIONS, dt: DT }));
-        const pb = spawnSync(py, ['-m', 'validation', 'ragdoll-bench', '--bvh', bvh, '--pantin', cli, ...args.map((a) => (a === formulation ? bullet : a))], { cwd: ctx.root, encoding: 'utf8' });
+        runs.web.push(
+          await ctx.page.evaluate((o) => window.pantin.call('bench', o), {
+            count,
+            seconds: SIM_SECONDS,
+            formulation,
+            iterations: ITERATIONS,
+            dt: DT,
+          }),
+        );
+        const pb = spawnSync(
+          py,
+          [
+            '-m',
+            'validation',
+            'ragdoll-bench',
+            '--bvh',
+            bvh,
+            '--pantin',
+            cli,
+            ...args.map((a) => (a === formulation ? bullet : a)),
+          ],
+          { cwd: ctx.root, encoding: 'utf8' },
+        );
         if (pb.status !== 0) throw new Error(`pybullet ragdoll bench failed: ${pb.stderr}`);
         runs.bullet.push(JSON.parse(pb.stdout.trim().split('\n').pop()));
       }
       const [native, web, bulletRun] = [fastest(runs.native), fastest(runs.web), fastest(runs.bullet)];
-      for (const [who, r] of [['WASM', web], ['pybullet', bulletRun]]) {
+      for (const [who, r] of [
+        ['WASM', web],
+        ['pybullet', bulletRun],
+      ]) {
         // the same ragdolls, the same number of steps, or the comparison means nothing
         if (r.bodies !== native.bodies || r.count !== count || r.steps !== native.steps) {
-          throw new Error(`${cs}: ${who} ran ${r.count} ragdolls / ${r.bodies} bodies / ${r.steps} steps, native ${native.count} / ${native.bodies} / ${native.steps}`);
+          throw new Error(
+            `${cs}: ${who} ran ${r.count} ragdolls / ${r.bodies} bodies / ${r.steps} steps, native ${native.count} / ${native.bodies} / ${native.steps}`,
+          );
         }
       }
       // the same trajectory too: the core promises WASM = native bit for bit
-      if (web.hash !== native.hash) throw new Error(`${cs}: WASM state hash ${web.hash} differs from native ${native.hash}`);
-      rows.push({ case: cs, runner: 'native (release)', value: native.ms_per_step, unit: 'ms/step', ratio: 1, baseline: 'native' });
+      if (web.hash !== native.hash)
+        throw new Error(`${cs}: WASM state hash ${web.hash} differs from native ${native.hash}`);
+      rows.push({
+        case: cs,
+        runner: 'native (release)',
+        value: native.ms_per_step,
+        unit: 'ms/step',
+        ratio: 1,
+        baseline: 'native',
+      });
       // ratio = speed relative to native (native ms / WASM ms)
-      rows.push({ case: cs, runner: 'WASM (Chromium)', value: web.ms_per_step, unit: 'ms/step', ratio: native.ms_per_step / web.ms_per_step, baseline: 'native', target: 0.5 });
+      rows.push({
+        case: cs,
+        runner: 'WASM (Chromium)',
+        value: web.ms_per_step,
+        unit: 'ms/step',
+        ratio: native.ms_per_step / web.ms_per_step,
+        baseline: 'native',
+        target: 0.5,
+      });
       // ratio = native's speed-up over Bullet (pybullet ms / native ms)
-      rows.push({ case: cs, runner: `pybullet 3.2.7 (${bullet})`, value: bulletRun.ms_per_step, unit: 'ms/step', ratio: bulletRun.ms_per_step / native.ms_per_step, baseline: 'pybullet ÷ native' });
+      rows.push({
+        case: cs,
+        runner: `pybullet 3.2.7 (${bullet})`,
+        value: bulletRun.ms_per_step,
+        unit: 'ms/step',
+        ratio: bulletRun.ms_per_step / native.ms_per_step,
+        baseline: 'pybullet ÷ native',
+      });
       if (count === 100) {
-        rows.push({ case: `100 ragdolls, ${formulation}: native within 16 ms`, runner: 'native (release)', value: native.ms_per_step, unit: 'ms/step', ratio: 16 / native.ms_per_step, baseline: '16 ms', target: 1 });
+        rows.push({
+          case: `100 ragdolls, ${formulation}: native within 16 ms`,
+          runner: 'native (release)',
+          value: native.ms_per_step,
+          unit: 'ms/step',
+          ratio: 16 / native.ms_per_step,
+          baseline: '16 ms',
+          target: 1,
+        });
       }
     }
   }

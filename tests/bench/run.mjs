@@ -55,7 +55,9 @@ const ctx = {
 const results = [];
 const failures = [];
 try {
-  const files = readdirSync(join(REPO_ROOT, 'tests', 'bench')).filter((f) => f.endsWith('.bench.mjs')).sort();
+  const files = readdirSync(join(REPO_ROOT, 'tests', 'bench'))
+    .filter((f) => f.endsWith('.bench.mjs'))
+    .sort();
   for (const f of files) {
     const mod = await import(pathToFileURL(join(REPO_ROOT, 'tests', 'bench', f)).href);
     if (only && !only.includes(mod.name)) continue;
@@ -70,7 +72,13 @@ try {
       continue;
     }
     for (const r of rows) {
-      console.log(`  ${r.case.padEnd(28)} ${r.runner.padEnd(20)} ${fmt(r.value)} ${r.unit}` + (r.ratio != null ? `  ratio ${r.ratio.toFixed(3)} vs ${r.baseline}` + (r.target != null ? ` (target ≥ ${r.target}: ${r.ratio >= r.target ? 'met' : 'NOT met'})` : '') : ''));
+      console.log(
+        `  ${r.case.padEnd(28)} ${r.runner.padEnd(20)} ${fmt(r.value)} ${r.unit}` +
+          (r.ratio != null
+            ? `  ratio ${r.ratio.toFixed(3)} vs ${r.baseline}` +
+              (r.target != null ? ` (target ≥ ${r.target}: ${r.ratio >= r.target ? 'met' : 'NOT met'})` : '')
+            : ''),
+      );
       results.push({ bench: mod.name, ...r });
     }
   }

@@ -9,7 +9,8 @@ import { spawnSync } from 'node:child_process';
 import { join } from 'node:path';
 
 export const name = 'water';
-export const description = 'shallow water (course scheme) steps/s: WGSL in Chromium, native wgpu, OpenCL (PoCL), numpy; fraction of copy bandwidth';
+export const description =
+  'shallow water (course scheme) steps/s: WGSL in Chromium, native wgpu, OpenCL (PoCL), numpy; fraction of copy bandwidth';
 
 const SIZES = [128, 256, 512, 1024];
 // SwiftShader and numpy share the 2 cores with the OS: back-to-back runs of the same runner on a
@@ -28,7 +29,9 @@ function oracle(ctx, n, numpy) {
 }
 
 async function browser(ctx, n) {
-  await ctx.page.goto(`${ctx.base}?demo=shallow_water&preset=drop&grid=${n}&scheme=course&auto_dt=0&dt=${(0.2 * (8 / n)) / Math.sqrt(9.81 * 1.1)}`);
+  await ctx.page.goto(
+    `${ctx.base}?demo=shallow_water&preset=drop&grid=${n}&scheme=course&auto_dt=0&dt=${(0.2 * (8 / n)) / Math.sqrt(9.81 * 1.1)}`,
+  );
   await ctx.page.waitForFunction(() => typeof window.pantin !== 'undefined');
   return ctx.page.evaluate(
     async ([n, seconds]) => {

@@ -133,7 +133,8 @@ const api: PantinApi = {
   },
   pixels: () => {
     const p = requirePage(page);
-    if (!p.rendering) return Promise.reject(new Error('pantin.pixels(): rendering is off; call pantin.rendering(true) first'));
+    if (!p.rendering)
+      return Promise.reject(new Error('pantin.pixels(): rendering is off; call pantin.rendering(true) first'));
     return pixelStats(p);
   },
   errors,
@@ -165,7 +166,11 @@ const api: PantinApi = {
     const g = await getGpu();
     // MAP_READ may only be combined with COPY_DST: this buffer is invalid, outside any error
     // scope, so the device raises 'uncapturederror', which must reach the banner.
-    g.device.createBuffer({ size: 16, usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.STORAGE, label: 'self-test: invalid usage' });
+    g.device.createBuffer({
+      size: 16,
+      usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.STORAGE,
+      label: 'self-test: invalid usage',
+    });
     await g.device.queue.onSubmittedWorkDone();
   },
 };

@@ -49,7 +49,11 @@ export interface BvhPicker {
 }
 
 /** A BVH picker: choosing a file or dropping one on `canvas` calls `open(file, name)`. */
-export function bvhPicker(canvas: HTMLCanvasElement, lang: () => Lang, open: (file: Blob, name: string) => void): BvhPicker {
+export function bvhPicker(
+  canvas: HTMLCanvasElement,
+  lang: () => Lang,
+  open: (file: Blob, name: string) => void,
+): BvhPicker {
   const element = document.createElement('div');
   element.innerHTML = `<div><label><span></span> <input type="file" accept=".bvh,.BVH,text/plain"></label></div>
     <div><progress max="1" value="0" hidden></progress></div>`;
@@ -69,7 +73,8 @@ export function bvhPicker(canvas: HTMLCanvasElement, lang: () => Lang, open: (fi
   canvas.addEventListener('dragover', onDragOver);
   canvas.addEventListener('drop', onDrop);
   const labels = () => {
-    label.textContent = lang() === 'fr' ? 'Ouvrir un BVH (local, jamais envoyé) :' : 'Open a BVH (local, never uploaded):';
+    label.textContent =
+      lang() === 'fr' ? 'Ouvrir un BVH (local, jamais envoyé) :' : 'Open a BVH (local, never uploaded):';
   };
   labels();
   return {

@@ -4,8 +4,10 @@ import katex from 'katex';
 import 'katex/dist/katex.min.css';
 
 export function renderMath(html: string): string {
-  const display = (tex: string) => katex.renderToString(tex, { displayMode: true, throwOnError: false, output: 'html' });
-  const inline = (tex: string) => katex.renderToString(tex, { displayMode: false, throwOnError: false, output: 'html' });
+  const display = (tex: string) =>
+    katex.renderToString(tex, { displayMode: true, throwOnError: false, output: 'html' });
+  const inline = (tex: string) =>
+    katex.renderToString(tex, { displayMode: false, throwOnError: false, output: 'html' });
   return html
     .replace(/\$\$([\s\S]+?)\$\$/g, (_m, tex: string) => display(tex))
     .replace(/\$([^$\n]+?)\$/g, (_m, tex: string) => inline(tex));

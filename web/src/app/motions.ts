@@ -25,7 +25,10 @@ const clips = new Map<string, Promise<LibraryClip>>();
 /** The clips of the library (fetched once; a failed fetch is retried on the next call). */
 export function library(): Promise<LibraryEntry[]> {
   index ??= fetch('motions/index.json').then(async (r) => {
-    if (!r.ok) throw new Error(`motion library missing (motions/index.json: HTTP ${r.status}); run \`node scripts/motion-library.mjs\``);
+    if (!r.ok)
+      throw new Error(
+        `motion library missing (motions/index.json: HTTP ${r.status}); run \`node scripts/motion-library.mjs\``,
+      );
     return ((await r.json()) as { clips: LibraryEntry[] }).clips;
   });
   index.catch(() => (index = null));

@@ -72,8 +72,7 @@ export function fromQuery(
 ): { values: ParamValues; notices: string[] } {
   const values = defaults(specs);
   const notices: string[] = [];
-  const entries: [string, unknown][] =
-    query instanceof URLSearchParams ? [...query.entries()] : Object.entries(query);
+  const entries: [string, unknown][] = query instanceof URLSearchParams ? [...query.entries()] : Object.entries(query);
   const byKey = new Map(specs.map((s) => [s.key, s]));
   for (const [k, raw] of entries) {
     if (reserved.includes(k)) continue;

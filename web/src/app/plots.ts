@@ -127,12 +127,21 @@ export class PlotHost {
       legend: { show: true, live: !xy },
       cursor: { show: !xy, drag: { x: false, y: false } },
       scales: {
-        x: spec.logX ? { time: false, auto: true, distr: 3, log: 10, range: logRange } : { time: false, auto: true, range: linRange },
+        x: spec.logX
+          ? { time: false, auto: true, distr: 3, log: 10, range: logRange }
+          : { time: false, auto: true, range: linRange },
         y: spec.logY ? { auto: true, distr: 3, log: 10, range: logRange } : { auto: true, range: linRange },
       },
       axes: [
         { label: spec.xLabel, size: 36, labelSize: 16, stroke: '#9aa4b2', grid: { stroke: '#2a3140' } },
-        { label: spec.yLabel, size: 72, labelSize: 16, stroke: '#9aa4b2', grid: { stroke: '#2a3140' }, values: spec.logY ? logTickLabels : tickLabels },
+        {
+          label: spec.yLabel,
+          size: 72,
+          labelSize: 16,
+          stroke: '#9aa4b2',
+          grid: { stroke: '#2a3140' },
+          values: spec.logY ? logTickLabels : tickLabels,
+        },
       ],
       hooks: {
         draw: [
@@ -154,7 +163,9 @@ export class PlotHost {
         ],
       },
     };
-    const empty = xy ? ([null, ...spec.series.map(() => [[], []])] as unknown as uPlot.AlignedData) : ([[], ...spec.series.map(() => [])] as uPlot.AlignedData);
+    const empty = xy
+      ? ([null, ...spec.series.map(() => [[], []])] as unknown as uPlot.AlignedData)
+      : ([[], ...spec.series.map(() => [])] as uPlot.AlignedData);
     const u = new uPlot(opts, empty, el);
     const plot = new TimePlot(spec, u);
     self = plot;
@@ -200,7 +211,8 @@ function tickLabels(_u: uPlot, splits: number[]): string[] {
   if (splits.length < 2) return splits.map((v) => String(v));
   const step = Math.abs(splits[1]! - splits[0]!);
   const big = Math.max(...splits.map((v) => Math.abs(v)));
-  if (big > 0 && (big < 1e-3 || big >= 1e6)) return splits.map((v) => (v === 0 ? '0' : v.toExponential(Math.max(0, Math.ceil(Math.log10(big / step)) - 1))));
+  if (big > 0 && (big < 1e-3 || big >= 1e6))
+    return splits.map((v) => (v === 0 ? '0' : v.toExponential(Math.max(0, Math.ceil(Math.log10(big / step)) - 1))));
   const d = Math.max(0, Math.min(12, -Math.floor(Math.log10(step) + 1e-9)));
   return splits.map((v) => v.toFixed(d));
 }

@@ -45,7 +45,12 @@ export function pointerDrag(canvas: HTMLCanvasElement, camera: { enabled: boolea
 }
 
 /** Clicks on `canvas`: a left press that `accept` takes and a release within `slop` px of it. */
-export function pointerClick(canvas: HTMLCanvasElement, accept: (e: PointerEvent) => boolean, click: (e: PointerEvent) => void, slop = 5): () => void {
+export function pointerClick(
+  canvas: HTMLCanvasElement,
+  accept: (e: PointerEvent) => boolean,
+  click: (e: PointerEvent) => void,
+  slop = 5,
+): () => void {
   let down: { x: number; y: number } | null = null;
   const onDown = (e: PointerEvent) => {
     if (e.button === 0 && accept(e)) down = { x: e.clientX, y: e.clientY };

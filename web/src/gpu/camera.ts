@@ -124,7 +124,10 @@ export class OrbitCamera {
     drag.y = e.clientY;
     if (drag.mode === 'orbit') {
       this.yaw -= dx * ORBIT_SPEED;
-      this.pitch = Math.min(Math.PI / 2 - POLE_MARGIN, Math.max(-Math.PI / 2 + POLE_MARGIN, this.pitch + dy * ORBIT_SPEED));
+      this.pitch = Math.min(
+        Math.PI / 2 - POLE_MARGIN,
+        Math.max(-Math.PI / 2 + POLE_MARGIN, this.pitch + dy * ORBIT_SPEED),
+      );
     } else {
       this.pan(dx, dy);
     }

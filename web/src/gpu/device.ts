@@ -52,7 +52,9 @@ function messageOf(e: unknown): string {
  */
 export async function initGpu(onLost: (msg: string) => void, onError: (msg: string) => void): Promise<Gpu> {
   if (typeof navigator === 'undefined' || !('gpu' in navigator) || !navigator.gpu) {
-    throw new NoWebGPUError('navigator.gpu is missing: this browser has no WebGPU, or the page is not served from a secure context (https or localhost)');
+    throw new NoWebGPUError(
+      'navigator.gpu is missing: this browser has no WebGPU, or the page is not served from a secure context (https or localhost)',
+    );
   }
   let adapter: GPUAdapter | null;
   try {

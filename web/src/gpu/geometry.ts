@@ -42,12 +42,36 @@ export function capsuleMesh(slices: number, ringsPerHalf: number): { vertices: F
 export function cubeMesh(): { vertices: Float32Array; indices: Uint16Array } {
   // Each face: normal n and tangents u, v with u × v = n.
   const faces: [number[], number[], number[]][] = [
-    [[1, 0, 0], [0, 1, 0], [0, 0, 1]],
-    [[-1, 0, 0], [0, 0, 1], [0, 1, 0]],
-    [[0, 1, 0], [0, 0, 1], [1, 0, 0]],
-    [[0, -1, 0], [1, 0, 0], [0, 0, 1]],
-    [[0, 0, 1], [1, 0, 0], [0, 1, 0]],
-    [[0, 0, -1], [0, 1, 0], [1, 0, 0]],
+    [
+      [1, 0, 0],
+      [0, 1, 0],
+      [0, 0, 1],
+    ],
+    [
+      [-1, 0, 0],
+      [0, 0, 1],
+      [0, 1, 0],
+    ],
+    [
+      [0, 1, 0],
+      [0, 0, 1],
+      [1, 0, 0],
+    ],
+    [
+      [0, -1, 0],
+      [1, 0, 0],
+      [0, 0, 1],
+    ],
+    [
+      [0, 0, 1],
+      [1, 0, 0],
+      [0, 1, 0],
+    ],
+    [
+      [0, 0, -1],
+      [0, 1, 0],
+      [1, 0, 0],
+    ],
   ];
   const vertices = new Float32Array(24 * 6);
   const indices = new Uint16Array(36);
@@ -65,7 +89,10 @@ export function cubeMesh(): { vertices: Float32Array; indices: Uint16Array } {
         vertices[o + 3 + j] = n[j]!;
       }
     });
-    indices.set([0, 1, 2, 0, 2, 3].map((x) => 4 * f + x), 6 * f);
+    indices.set(
+      [0, 1, 2, 0, 2, 3].map((x) => 4 * f + x),
+      6 * f,
+    );
   });
   return { vertices, indices };
 }

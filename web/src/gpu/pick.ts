@@ -30,7 +30,9 @@ export function rayPlane(origin: V3, dir: V3, point: V3, normal: V3): number | n
   const dn = dir[0]! * normal[0]! + dir[1]! * normal[1]! + dir[2]! * normal[2]!;
   if (Math.abs(dn) < 1e-12) return null;
   const t =
-    ((point[0]! - origin[0]!) * normal[0]! + (point[1]! - origin[1]!) * normal[1]! + (point[2]! - origin[2]!) * normal[2]!) /
+    ((point[0]! - origin[0]!) * normal[0]! +
+      (point[1]! - origin[1]!) * normal[1]! +
+      (point[2]! - origin[2]!) * normal[2]!) /
     dn;
   return t >= 0 ? t : null;
 }

@@ -182,7 +182,8 @@ function checkCount(what: string, length: number, per: number): number {
 
 function checkColor(what: string, color: RGBA | Float32Array, count: number): void {
   if (color instanceof Float32Array) {
-    if (color.length !== 4 * count) throw new Error(`${what}: ${color.length} colour floats for ${count} items (need 4 per item)`);
+    if (color.length !== 4 * count)
+      throw new Error(`${what}: ${color.length} colour floats for ${count} items (need 4 per item)`);
   } else if (color.length !== 4) {
     throw new Error(`${what}: a colour is [r, g, b, a]`);
   }
@@ -210,14 +211,28 @@ class DynamicMeshImpl implements DynamicMesh {
   private readonly normalScratch: Float32Array;
   destroyed = false;
 
-  constructor(device: GPUDevice, layout: GPUBindGroupLayout, triangles: Uint32Array, vertexCount: number, opts: MeshOptions) {
+  constructor(
+    device: GPUDevice,
+    layout: GPUBindGroupLayout,
+    triangles: Uint32Array,
+    vertexCount: number,
+    opts: MeshOptions,
+  ) {
     this.device = device;
     this.triangles = triangles;
     this.vertexCount = vertexCount;
     const color = opts.color ?? [0.85, 0.35, 0.25, 1];
     const back = opts.backColor ?? color;
-    this.positions = device.createBuffer({ label: 'mesh positions', size: vertexCount * 12, usage: GPUBufferUsage.VERTEX | GPUBufferUsage.COPY_DST });
-    this.normals = device.createBuffer({ label: 'mesh normals', size: vertexCount * 12, usage: GPUBufferUsage.VERTEX | GPUBufferUsage.COPY_DST });
+    this.positions = device.createBuffer({
+      label: 'mesh positions',
+      size: vertexCount * 12,
+      usage: GPUBufferUsage.VERTEX | GPUBufferUsage.COPY_DST,
+    });
+    this.normals = device.createBuffer({
+      label: 'mesh normals',
+      size: vertexCount * 12,
+      usage: GPUBufferUsage.VERTEX | GPUBufferUsage.COPY_DST,
+    });
     this.normalScratch = new Float32Array(vertexCount * 3);
     if (opts.wireframe) {
       const edges = uniqueEdges(triangles, vertexCount);
@@ -231,15 +246,25 @@ class DynamicMeshImpl implements DynamicMesh {
       this.indexCount = triangles.length;
       this.edgeColors = null;
     }
-    this.colorUniform = staticBuffer(device, 'mesh colours', new Float32Array([...color, ...back]), GPUBufferUsage.UNIFORM);
-    this.bindGroup = device.createBindGroup({ label: 'mesh colours', layout, entries: [{ binding: 0, resource: { buffer: this.colorUniform } }] });
+    this.colorUniform = staticBuffer(
+      device,
+      'mesh colours',
+      new Float32Array([...color, ...back]),
+      GPUBufferUsage.UNIFORM,
+    );
+    this.bindGroup = device.createBindGroup({
+      label: 'mesh colours',
+      layout,
+      entries: [{ binding: 0, resource: { buffer: this.colorUniform } }],
+    });
   }
 
   update(positions: Float32Array, normals?: Float32Array): void {
     if (this.destroyed) throw new Error('DynamicMesh.update: the mesh was destroyed');
     const n = 3 * this.vertexCount;
     if (positions.length !== n) throw new Error(`DynamicMesh.update: ${positions.length} position floats, need ${n}`);
-    if (normals && normals.length !== n) throw new Error(`DynamicMesh.update: ${normals.length} normal floats, need ${n}`);
+    if (normals && normals.length !== n)
+      throw new Error(`DynamicMesh.update: ${normals.length} normal floats, need ${n}`);
     this.device.queue.writeBuffer(this.positions, 0, positions.buffer, positions.byteOffset, n * 4);
     if (this.edgeColors) return; // wireframes are unlit
     const nrm = normals ?? computeNormals(positions, this.triangles, this.normalScratch);
@@ -271,19 +296,29 @@ class HeightFieldImpl implements HeightField {
     this.device = device;
     this.opts = opts;
     const { nx, ny, dx, ground, depth } = opts;
-    if (!Number.isInteger(nx) || !Number.isInteger(ny) || nx < 2 || ny < 2) throw new Error(`createHeightField: nx, ny must be integers ≥ 2 (got ${nx}, ${ny})`);
+    if (!Number.isInteger(nx) || !Number.isInteger(ny) || nx < 2 || ny < 2)
+      throw new Error(`createHeightField: nx, ny must be integers ≥ 2 (got ${nx}, ${ny})`);
     if (!(dx > 0)) throw new Error(`createHeightField: dx must be > 0 (got ${dx})`);
     const bytes = nx * ny * 4;
-    for (const [name, b] of [['ground', ground], ['depth', depth]] as const) {
+    for (const [name, b] of [
+      ['ground', ground],
+      ['depth', depth],
+    ] as const) {
       if (!b) continue;
-      if (b.size < bytes) throw new Error(`createHeightField: ${name} buffer has ${b.size} bytes, needs ${bytes} (nx·ny f32)`);
-      if ((b.usage & GPUBufferUsage.STORAGE) === 0) throw new Error(`createHeightField: ${name} buffer lacks STORAGE usage`);
+      if (b.size < bytes)
+        throw new Error(`createHeightField: ${name} buffer has ${b.size} bytes, needs ${bytes} (nx·ny f32)`);
+      if ((b.usage & GPUBufferUsage.STORAGE) === 0)
+        throw new Error(`createHeightField: ${name} buffer lacks STORAGE usage`);
     }
     this.stride = drawStride(Math.max(nx, ny));
     this.cellsX = Math.ceil((nx - 1) / this.stride);
     this.vertexCount = 6 * this.cellsX * Math.ceil((ny - 1) / this.stride);
     this.hasWater = depth !== null;
-    this.params = device.createBuffer({ label: 'height field params', size: FIELD_BYTES, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
+    this.params = device.createBuffer({
+      label: 'height field params',
+      size: FIELD_BYTES,
+      usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST,
+    });
     this.bindGroup = device.createBindGroup({
       label: 'height field',
       layout,
@@ -417,12 +452,22 @@ export class Renderer {
       alphaMode: 'opaque',
     });
 
-    this.frameUniform = device.createBuffer({ label: 'frame uniform', size: FRAME_BYTES, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
+    this.frameUniform = device.createBuffer({
+      label: 'frame uniform',
+      size: FRAME_BYTES,
+      usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST,
+    });
     const frameLayout = device.createBindGroupLayout({
       label: 'frame',
-      entries: [{ binding: 0, visibility: GPUShaderStage.VERTEX | GPUShaderStage.FRAGMENT, buffer: { type: 'uniform' } }],
+      entries: [
+        { binding: 0, visibility: GPUShaderStage.VERTEX | GPUShaderStage.FRAGMENT, buffer: { type: 'uniform' } },
+      ],
     });
-    this.frameBindGroup = device.createBindGroup({ label: 'frame', layout: frameLayout, entries: [{ binding: 0, resource: { buffer: this.frameUniform } }] });
+    this.frameBindGroup = device.createBindGroup({
+      label: 'frame',
+      layout: frameLayout,
+      entries: [{ binding: 0, resource: { buffer: this.frameUniform } }],
+    });
     this.meshLayout = device.createBindGroupLayout({
       label: 'mesh colours',
       entries: [{ binding: 0, visibility: GPUShaderStage.FRAGMENT, buffer: { type: 'uniform' } }],
@@ -437,7 +482,10 @@ export class Renderer {
     });
     const layout0 = device.createPipelineLayout({ label: 'frame only', bindGroupLayouts: [frameLayout] });
     const layoutMesh = device.createPipelineLayout({ label: 'mesh', bindGroupLayouts: [frameLayout, this.meshLayout] });
-    const layoutField = device.createPipelineLayout({ label: 'height field', bindGroupLayouts: [frameLayout, this.fieldLayout] });
+    const layoutField = device.createPipelineLayout({
+      label: 'height field',
+      bindGroupLayouts: [frameLayout, this.fieldLayout],
+    });
 
     const shapes = device.createShaderModule({ label: 'shapes.wgsl', code: withIncludes(shapesWgsl) });
     const ground = device.createShaderModule({ label: 'ground.wgsl', code: withIncludes(groundWgsl) });
@@ -478,7 +526,9 @@ export class Renderer {
         multisample,
       });
 
-    this.groundPipeline = pipeline('ground', layout0, ground, 'vs_ground', 'fs_ground', [], opaque, { topology: 'triangle-list' });
+    this.groundPipeline = pipeline('ground', layout0, ground, 'vs_ground', 'fs_ground', [], opaque, {
+      topology: 'triangle-list',
+    });
     this.capsulePipeline = pipeline(
       'capsules',
       layout0,
@@ -528,7 +578,10 @@ export class Renderer {
       opaque,
       { topology: 'triangle-list', cullMode: 'back', frontFace: 'ccw' },
     );
-    const pos3: GPUVertexBufferLayout = { arrayStride: 12, attributes: [{ shaderLocation: 0, offset: 0, format: 'float32x3' }] };
+    const pos3: GPUVertexBufferLayout = {
+      arrayStride: 12,
+      attributes: [{ shaderLocation: 0, offset: 0, format: 'float32x3' }],
+    };
     this.meshPipeline = pipeline(
       'mesh',
       layoutMesh,
@@ -550,7 +603,10 @@ export class Renderer {
       { topology: 'line-list' },
       { format: DEPTH_FORMAT, depthWriteEnabled: true, depthCompare: 'less-equal' },
     );
-    this.terrainPipeline = pipeline('terrain', layoutField, field, 'vs_terrain', 'fs_terrain', [], opaque, { topology: 'triangle-list', cullMode: 'none' });
+    this.terrainPipeline = pipeline('terrain', layoutField, field, 'vs_terrain', 'fs_terrain', [], opaque, {
+      topology: 'triangle-list',
+      cullMode: 'none',
+    });
     this.waterPipeline = pipeline(
       'water',
       layoutField,
@@ -674,7 +730,14 @@ export class Renderer {
     this.pushShapes('capsules', a, b, n, radius, color);
   }
 
-  private pushShapes(what: string, a: Float32Array, b: Float32Array, n: number, radius: number | Float32Array, color: RGBA | Float32Array): void {
+  private pushShapes(
+    what: string,
+    a: Float32Array,
+    b: Float32Array,
+    n: number,
+    radius: number | Float32Array,
+    color: RGBA | Float32Array,
+  ): void {
     checkRadius(what, radius, n);
     checkColor(what, color, n);
     const at = this.shapeList.reserve(SHAPE_FLOATS * n);
@@ -709,15 +772,18 @@ export class Renderer {
 
   heightField(h: HeightField): void {
     this.requireFrame('heightField');
-    if (!(h instanceof HeightFieldImpl)) throw new Error('heightField: not a height field made by Renderer.createHeightField');
+    if (!(h instanceof HeightFieldImpl))
+      throw new Error('heightField: not a height field made by Renderer.createHeightField');
     if (!h.destroyed) this.fieldList.push(h);
   }
 
   createMesh(indices: Uint32Array, vertexCount: number, opts: MeshOptions = {}): DynamicMesh {
-    if (!Number.isInteger(vertexCount) || vertexCount < 1) throw new Error(`createMesh: vertexCount must be a positive integer (got ${vertexCount})`);
+    if (!Number.isInteger(vertexCount) || vertexCount < 1)
+      throw new Error(`createMesh: vertexCount must be a positive integer (got ${vertexCount})`);
     checkCount('createMesh indices', indices.length, 3);
     for (let i = 0; i < indices.length; i++) {
-      if (indices[i]! >= vertexCount) throw new Error(`createMesh: index ${indices[i]} at ${i} is ≥ vertexCount ${vertexCount}`);
+      if (indices[i]! >= vertexCount)
+        throw new Error(`createMesh: index ${indices[i]} at ${i} is ≥ vertexCount ${vertexCount}`);
     }
     return new DynamicMeshImpl(this.device, this.meshLayout, indices.slice(), vertexCount, opts);
   }
@@ -769,11 +835,23 @@ export class Renderer {
     this.depthTexture?.destroy();
     this.msaaTexture?.destroy();
     const size = { width, height };
-    this.depthTexture = this.device.createTexture({ label: 'depth', size, format: DEPTH_FORMAT, sampleCount: this.sampleCount, usage: GPUTextureUsage.RENDER_ATTACHMENT });
+    this.depthTexture = this.device.createTexture({
+      label: 'depth',
+      size,
+      format: DEPTH_FORMAT,
+      sampleCount: this.sampleCount,
+      usage: GPUTextureUsage.RENDER_ATTACHMENT,
+    });
     this.depthView = this.depthTexture.createView();
     this.msaaTexture =
       this.sampleCount > 1
-        ? this.device.createTexture({ label: 'msaa colour', size, format: this.format, sampleCount: this.sampleCount, usage: GPUTextureUsage.RENDER_ATTACHMENT })
+        ? this.device.createTexture({
+            label: 'msaa colour',
+            size,
+            format: this.format,
+            sampleCount: this.sampleCount,
+            usage: GPUTextureUsage.RENDER_ATTACHMENT,
+          })
         : null;
     this.msaaView = this.msaaTexture?.createView() ?? null;
   }
@@ -793,14 +871,22 @@ export class Renderer {
     const view = texture.createView();
     const bg = this.encodeInShader ? this.background : this.background.map(srgbToLinear);
     const encoder = device.createCommandEncoder({ label: 'frame' });
-    const clear: Omit<GPURenderPassColorAttachment, 'view' | 'storeOp'> = { clearValue: { r: bg[0]!, g: bg[1]!, b: bg[2]!, a: 1 }, loadOp: 'clear' };
+    const clear: Omit<GPURenderPassColorAttachment, 'view' | 'storeOp'> = {
+      clearValue: { r: bg[0]!, g: bg[1]!, b: bg[2]!, a: 1 },
+      loadOp: 'clear',
+    };
     const color: GPURenderPassColorAttachment = this.msaaView
       ? { ...clear, view: this.msaaView, resolveTarget: view, storeOp: 'discard' }
       : { ...clear, view, storeOp: 'store' };
     const pass = encoder.beginRenderPass({
       label: 'scene',
       colorAttachments: [color],
-      depthStencilAttachment: { view: this.depthView!, depthClearValue: 1, depthLoadOp: 'clear', depthStoreOp: 'discard' },
+      depthStencilAttachment: {
+        view: this.depthView!,
+        depthClearValue: 1,
+        depthLoadOp: 'clear',
+        depthStoreOp: 'discard',
+      },
     });
     pass.setBindGroup(0, this.frameBindGroup);
 
@@ -873,7 +959,11 @@ export class Renderer {
       const width = texture.width;
       const height = texture.height;
       const bytesPerRow = Math.ceil((width * 4) / 256) * 256;
-      const buffer = device.createBuffer({ label: 'capture', size: bytesPerRow * height, usage: GPUBufferUsage.COPY_DST | GPUBufferUsage.MAP_READ });
+      const buffer = device.createBuffer({
+        label: 'capture',
+        size: bytesPerRow * height,
+        usage: GPUBufferUsage.COPY_DST | GPUBufferUsage.MAP_READ,
+      });
       encoder.copyTextureToBuffer({ texture }, { buffer, bytesPerRow, rowsPerImage: height }, { width, height });
       readback = { buffer, bytesPerRow, width, height };
     }
@@ -904,11 +994,14 @@ export class Renderer {
           }
           data[i + 3] = 255; // alphaMode 'opaque': the page shows every pixel opaque
         }
-        for (const c of captures) c.resolve({ width: r.width, height: r.height, data: captures.length > 1 ? data.slice() : data });
+        for (const c of captures)
+          c.resolve({ width: r.width, height: r.height, data: captures.length > 1 ? data.slice() : data });
       },
       (e: unknown) => {
         r.buffer.destroy();
-        const err = new Error(`capturePixels: mapping the read-back buffer failed: ${e instanceof Error ? e.message : String(e)}`);
+        const err = new Error(
+          `capturePixels: mapping the read-back buffer failed: ${e instanceof Error ? e.message : String(e)}`,
+        );
         for (const c of captures) c.reject(err);
       },
     );
@@ -923,7 +1016,8 @@ export class Renderer {
     for (const c of this.captures) c.reject(err);
     this.captures = [];
     for (const a of [this.shapeArena, this.boxArena, this.linePosArena, this.lineColorArena]) a.destroy();
-    for (const b of [this.frameUniform, this.capsuleVertices, this.capsuleIndices, this.cubeVertices, this.cubeIndices]) b.destroy();
+    for (const b of [this.frameUniform, this.capsuleVertices, this.capsuleIndices, this.cubeVertices, this.cubeIndices])
+      b.destroy();
     this.depthTexture?.destroy();
     this.msaaTexture?.destroy();
     this.context.unconfigure();

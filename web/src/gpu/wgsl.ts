@@ -11,7 +11,8 @@ const INCLUDE = /^\/\/ #include (\S+).*$/gm;
 export function withIncludes(code: string): string {
   return code.replace(INCLUDE, (_line, name: string) => {
     const src = INCLUDABLE[name];
-    if (src === undefined) throw new Error(`WGSL include of unknown file '${name}' (known: ${Object.keys(INCLUDABLE).join(', ')})`);
+    if (src === undefined)
+      throw new Error(`WGSL include of unknown file '${name}' (known: ${Object.keys(INCLUDABLE).join(', ')})`);
     return src;
   });
 }

@@ -124,20 +124,27 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     for (const m of meshes) m.destroy();
     const tri = new Uint32Array(cloths[0]!.triangles());
     const n = cloths[0]!.nx() * cloths[0]!.ny();
-    meshes = MESH_COLORS.map((color) => ctx.renderer.createMesh(tri, n, { color, backColor: [color[0] * 0.6, color[1] * 0.6, color[2] * 0.6, 1] }));
+    meshes = MESH_COLORS.map((color) =>
+      ctx.renderer.createMesh(tri, n, { color, backColor: [color[0] * 0.6, color[1] * 0.6, color[2] * 0.6, 1] }),
+    );
     grabbed = null;
     debugPairs = null;
     stepMs = [0, 0];
     for (const p of plots) p.clear();
   }
 
-  const series = () => [0, 1].map((c) => ({ label: `${c === 0 ? 'left' : 'right'}: ${solverOf(c)}`, color: COLORS[c]! }));
+  const series = () =>
+    [0, 1].map((c) => ({ label: `${c === 0 ? 'left' : 'right'}: ${solverOf(c)}`, color: COLORS[c]! }));
   const plot = (title: Text, yLabel: string, logY = false) =>
     ctx.addPlot({ title, xLabel: 't [s]', yLabel, mode: 'time', window: 600, series: series(), logY });
   const plots = [
     plot({ en: 'Energy E (kinetic + gravity + elastic)', fr: 'Énergie E (cinétique + gravité + élastique)' }, 'E [J]'),
     plot({ en: 'Max structural stretch', fr: 'Étirement structurel max' }, '%'),
-    plot({ en: 'Constraint error (RMS of |x_i − x_j| − l0)', fr: 'Erreur de contrainte (RMS de |x_i − x_j| − l0)' }, 'm', true),
+    plot(
+      { en: 'Constraint error (RMS of |x_i − x_j| − l0)', fr: 'Erreur de contrainte (RMS de |x_i − x_j| − l0)' },
+      'm',
+      true,
+    ),
     plot({ en: 'Step time', fr: 'Temps de pas' }, 'ms'),
   ];
   const table = document.createElement('table');
@@ -149,9 +156,18 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   function record() {
     const m = cloths.map((c) => c.metrics());
     const t = m[0]![0]!;
-    plots[0]!.push(t, m.map((x) => x[2]!));
-    plots[1]!.push(t, m.map((x) => 100 * x[3]!));
-    plots[2]!.push(t, m.map((x) => Math.max(1e-12, x[4]!)));
+    plots[0]!.push(
+      t,
+      m.map((x) => x[2]!),
+    );
+    plots[1]!.push(
+      t,
+      m.map((x) => 100 * x[3]!),
+    );
+    plots[2]!.push(
+      t,
+      m.map((x) => Math.max(1e-12, x[4]!)),
+    );
     plots[3]!.push(t, stepMs);
   }
 
@@ -211,7 +227,12 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       if (!hit) return false;
       const d = ctx.renderer.pickRay(e.clientX, e.clientY).dir;
       const off = offsets[hit.c]! * Number(cloths[hit.c]!.param('size'));
-      grabbed = { i: hit.i, c: hit.c, point: [hit.point[0] - off, hit.point[1], hit.point[2]], normal: [-d[0], -d[1], -d[2]] };
+      grabbed = {
+        i: hit.i,
+        c: hit.c,
+        point: [hit.point[0] - off, hit.point[1], hit.point[2]],
+        normal: [-d[0], -d[1], -d[2]],
+      };
       grabAt(hit.i, grabbed.point);
       return true;
     },
@@ -268,7 +289,10 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       if (key === 'nx' || key === 'ny' || key === 'pin') rebuild();
       else if (key !== 'debug') applyParams();
       if (key === 'debug' && P.debug && !isPositionBased(0) && !isPositionBased(1)) {
-        notice('debug mode steps PBD/XPBD iterations: pick a position-based solver', 'le mode débogage avance des itérations PBD/XPBD : choisissez un solveur basé positions');
+        notice(
+          'debug mode steps PBD/XPBD iterations: pick a position-based solver',
+          'le mode débogage avance des itérations PBD/XPBD : choisissez un solveur basé positions',
+        );
       }
       readouts();
     },
@@ -285,7 +309,12 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         r.mesh(meshes[c]!);
         const off = offsets[c]! * size;
         const p = coreParams(c);
-        if (p.sphere) r.spheres(new Float32Array([p.sphere_x! + off, p.sphere_y!, p.sphere_z!]), SPHERE_R * 0.98, [0.8, 0.8, 0.85, 1]);
+        if (p.sphere)
+          r.spheres(
+            new Float32Array([p.sphere_x! + off, p.sphere_y!, p.sphere_z!]),
+            SPHERE_R * 0.98,
+            [0.8, 0.8, 0.85, 1],
+          );
         if (p.capsule) {
           r.capsules(
             new Float32Array([p.capsule_ax! + off, p.capsule_ay!, p.capsule_az!]),
@@ -308,7 +337,10 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
           for (let k = 0; k < dp.length; k++) {
             const i = debugPairs[2 * k]!;
             const j = debugPairs[2 * k + 1]!;
-            pos.set([pr[3 * i]! + off, pr[3 * i + 1]!, pr[3 * i + 2]!, pr[3 * j]! + off, pr[3 * j + 1]!, pr[3 * j + 2]!], 6 * k);
+            pos.set(
+              [pr[3 * i]! + off, pr[3 * i + 1]!, pr[3 * i + 2]!, pr[3 * j]! + off, pr[3 * j + 1]!, pr[3 * j + 2]!],
+              6 * k,
+            );
             const s = Math.sqrt(dp[k]! / max);
             col.set([s, 0.2, 1 - s, 1, s, 0.2, 1 - s, 1], 8 * k);
           }
@@ -332,7 +364,10 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       };
     },
     setState(s) {
-      for (const [c, tag] of [[0, 'A'], [1, 'B']] as const) {
+      for (const [c, tag] of [
+        [0, 'A'],
+        [1, 'B'],
+      ] as const) {
         const x = s[`positions${tag}`];
         const v = s[`velocities${tag}`];
         if (x === undefined || typeof x === 'number') continue;
@@ -400,9 +435,14 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         const k = 3 * Number(i);
         const vp = cam.viewProj(canvas.width / Math.max(1, canvas.height));
         const p = [x[k]!, x[k + 1]!, x[k + 2]!, 1];
-        const clip = [0, 1, 2, 3].map((r) => vp[r]! * p[0]! + vp[4 + r]! * p[1]! + vp[8 + r]! * p[2]! + vp[12 + r]! * p[3]!);
+        const clip = [0, 1, 2, 3].map(
+          (r) => vp[r]! * p[0]! + vp[4 + r]! * p[1]! + vp[8 + r]! * p[2]! + vp[12 + r]! * p[3]!,
+        );
         const rect = canvas.getBoundingClientRect();
-        return [rect.left + ((clip[0]! / clip[3]! + 1) / 2) * rect.width, rect.top + ((1 - clip[1]! / clip[3]!) / 2) * rect.height];
+        return [
+          rect.left + ((clip[0]! / clip[3]! + 1) / 2) * rect.width,
+          rect.top + ((1 - clip[1]! / clip[3]!) / 2) * rect.height,
+        ];
       },
     },
     dispose() {

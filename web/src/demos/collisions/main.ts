@@ -10,7 +10,13 @@ const LANES = ['penalty', 'projection', 'time of impact', 'wall: discrete', 'wal
 const LANES_FR = ['pénalité', 'projection', 'temps d’impact', 'mur : discret', 'mur : continu'];
 const COLORS = ['#ff6b6b', '#5fb3ff', '#5ad17a', '#f5a142', '#c38bff'];
 const RGBA = COLORS.map(
-  (c) => [parseInt(c.slice(1, 3), 16) / 255, parseInt(c.slice(3, 5), 16) / 255, parseInt(c.slice(5, 7), 16) / 255, 1] as [number, number, number, number],
+  (c) =>
+    [parseInt(c.slice(1, 3), 16) / 255, parseInt(c.slice(3, 5), 16) / 255, parseInt(c.slice(5, 7), 16) / 255, 1] as [
+      number,
+      number,
+      number,
+      number,
+    ],
 );
 const RADIUS = 0.08;
 const WALL_X = 1.0;
@@ -21,7 +27,20 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   const num = (k: string) => Number(P[k]);
   // in the order of the core's CollisionParams::NAMES
   const args = () =>
-    Float64Array.of(num('g'), num('dt'), num('r'), num('k_pen'), num('c_pen'), num('friction'), num('h0'), num('mass'), RADIUS, WALL_X, num('wall_w'), num('wall_u'));
+    Float64Array.of(
+      num('g'),
+      num('dt'),
+      num('r'),
+      num('k_pen'),
+      num('c_pen'),
+      num('friction'),
+      num('h0'),
+      num('mass'),
+      RADIUS,
+      WALL_X,
+      num('wall_w'),
+      num('wall_u'),
+    );
   let lab = new core.CollisionLabJs(args());
   const cam = ctx.renderer.camera;
   // from above the ground lanes, so the wall lanes (z = 2, 3) do not hide them
@@ -31,15 +50,24 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
 
   const laneNames = ctx.lang() === 'fr' ? LANES_FR : LANES; // the page is rebuilt when the language changes
   const hPlot = ctx.addPlot({
-    title: { en: 'Height y(t) of the ground lanes; dashed: r²·h', fr: 'Hauteur y(t) des voies au sol ; pointillé : r²·h' },
+    title: {
+      en: 'Height y(t) of the ground lanes; dashed: r²·h',
+      fr: 'Hauteur y(t) des voies au sol ; pointillé : r²·h',
+    },
     xLabel: 't [s]',
     yLabel: 'y [m]',
     mode: 'time',
     window: 2400,
-    series: [...laneNames.slice(0, 3).map((l, i) => ({ label: l, color: COLORS[i]! })), { label: 'r²·h', color: '#ffffff', dash: [5, 4] }],
+    series: [
+      ...laneNames.slice(0, 3).map((l, i) => ({ label: l, color: COLORS[i]! })),
+      { label: 'r²·h', color: '#ffffff', dash: [5, 4] },
+    ],
   });
   const ePlot = ctx.addPlot({
-    title: { en: 'Energy E(t) (kinetic + potential + penalty spring)', fr: 'Énergie E(t) (cinétique + potentielle + ressort de pénalité)' },
+    title: {
+      en: 'Energy E(t) (kinetic + potential + penalty spring)',
+      fr: 'Énergie E(t) (cinétique + potentielle + ressort de pénalité)',
+    },
     xLabel: 't [s]',
     yLabel: 'E [J]',
     mode: 'time',
@@ -72,7 +100,10 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   function check() {
     for (let i = 0; i < N; i++) {
       const b = lab.broken(i);
-      if (b.length) return explode(`lane ${LANES[i]} blew up at t = ${b[0]!.toFixed(3)} s (non-finite state, |v| > 1e4 m/s or energy above 100× its start)`);
+      if (b.length)
+        return explode(
+          `lane ${LANES[i]} blew up at t = ${b[0]!.toFixed(3)} s (non-finite state, |v| > 1e4 m/s or energy above 100× its start)`,
+        );
     }
     const s = lab.state();
     for (let i = 0; i < s.length; i++) {
@@ -80,7 +111,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     }
     for (let i = 0; i < N; i++) {
       const speed = Math.hypot(s[3 * N + 3 * i]!, s[3 * N + 3 * i + 1]!, s[3 * N + 3 * i + 2]!);
-      if (speed > 1e4 || Math.abs(s[3 * i + 1]!) > 1e4) return explode(`runaway state in lane ${LANES[i]} (|v| = ${speed.toExponential(2)} m/s)`);
+      if (speed > 1e4 || Math.abs(s[3 * i + 1]!) > 1e4)
+        return explode(`runaway state in lane ${LANES[i]} (|v| = ${speed.toExponential(2)} m/s)`);
     }
   }
   function explode(why: string) {
@@ -183,7 +215,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     dt: () => num('dt'),
     step(n) {
       const chunk = Math.max(1, Math.ceil(n / 200));
-      for (let done = 0; done < n; ) {
+      for (let done = 0; done < n;) {
         const k = Math.min(chunk, n - done);
         lab.step(k);
         done += k;
@@ -230,7 +262,15 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       // the launchers that send the wall particles back (x = −4 and x = wall + w + 3)
       r.box([-4.05, 1, 2.5], [0.05, 0.6, 0.9], [0.45, 0.47, 0.52, 1]);
       r.box([WALL_X + num('wall_w') + 3.05, 1, 2.5], [0.05, 0.6, 0.9], [0.45, 0.47, 0.52, 1]);
-      if (P.trails) for (let i = 0; i < N; i++) if (trails[i]!.length >= 6) r.polyline(new Float32Array(trails[i]!), [...RGBA[i]!.slice(0, 3), 0.6] as [number, number, number, number]);
+      if (P.trails)
+        for (let i = 0; i < N; i++)
+          if (trails[i]!.length >= 6)
+            r.polyline(new Float32Array(trails[i]!), [...RGBA[i]!.slice(0, 3), 0.6] as [
+              number,
+              number,
+              number,
+              number,
+            ]);
     },
     time: () => lab.state()[6 * N + N]!,
     getState(): DemoState {
@@ -247,7 +287,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     },
     setState(st) {
       const raw = st.raw;
-      if (raw === undefined || typeof raw === 'number') throw new Error('setState expects { raw: Float64Array } as returned by state().raw');
+      if (raw === undefined || typeof raw === 'number')
+        throw new Error('setState expects { raw: Float64Array } as returned by state().raw');
       lab.set_state(Float64Array.from(raw));
       clearTrails();
       record();
@@ -273,7 +314,9 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         const c = ctx.canvas;
         const m = ctx.renderer.camera.viewProj(c.clientWidth / c.clientHeight);
         const p = [s[3 * l]!, s[3 * l + 1]! + (l < 3 ? RADIUS : 0), s[3 * l + 2]!, 1];
-        const clip = [0, 1, 2, 3].map((r) => m[r]! * p[0]! + m[4 + r]! * p[1]! + m[8 + r]! * p[2]! + m[12 + r]! * p[3]!);
+        const clip = [0, 1, 2, 3].map(
+          (r) => m[r]! * p[0]! + m[4 + r]! * p[1]! + m[8 + r]! * p[2]! + m[12 + r]! * p[3]!,
+        );
         return [((clip[0]! / clip[3]! + 1) / 2) * c.clientWidth, ((1 - clip[1]! / clip[3]!) / 2) * c.clientHeight];
       },
     },

@@ -40,19 +40,35 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   }
   placeCamera();
   function build() {
-    return new core.IntegratorLabJs(systemId(), num('k'), num('m'), num('c'), num('g'), num('l'), num('x0'), num('v0'), num('dt'));
+    return new core.IntegratorLabJs(
+      systemId(),
+      num('k'),
+      num('m'),
+      num('c'),
+      num('g'),
+      num('l'),
+      num('x0'),
+      num('v0'),
+      num('dt'),
+    );
   }
 
   // plot legends in the page's language (the page is rebuilt when it changes)
   const names = ctx.lang() === 'fr' ? NAMES_FR : NAMES;
   const analyticLabel = ctx.lang() === 'fr' ? 'analytique' : 'analytic';
   const xPlot = ctx.addPlot({
-    title: { en: 'Position x(t) (θ for the pendulum); dashed: analytic', fr: 'Position x(t) (θ pour le pendule) ; pointillé : analytique' },
+    title: {
+      en: 'Position x(t) (θ for the pendulum); dashed: analytic',
+      fr: 'Position x(t) (θ pour le pendule) ; pointillé : analytique',
+    },
     xLabel: 't [s]',
     yLabel: 'x',
     mode: 'time',
     window: 1500,
-    series: [...names.map((n, i) => ({ label: n, color: COLORS[i]! })), { label: analyticLabel, color: '#ffffff', dash: [5, 4] }],
+    series: [
+      ...names.map((n, i) => ({ label: n, color: COLORS[i]! })),
+      { label: analyticLabel, color: '#ffffff', dash: [5, 4] },
+    ],
   });
   const ePlot = ctx.addPlot({
     title: { en: 'Energy E(t)/E0', fr: 'Énergie E(t)/E0' },
@@ -67,7 +83,10 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     xLabel: 'x',
     yLabel: 'v',
     mode: 'xy',
-    series: [...names.map((n, i) => ({ label: n, color: COLORS[i]! })), { label: analyticLabel, color: '#ffffff', dash: [5, 4] }],
+    series: [
+      ...names.map((n, i) => ({ label: n, color: COLORS[i]! })),
+      { label: analyticLabel, color: '#ffffff', dash: [5, 4] },
+    ],
   });
   const sweepPlot = ctx.addPlot({
     title: {
@@ -180,7 +199,9 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   }
   function fmtPct(x: number) {
     if (!Number.isFinite(x)) return '∞';
-    return Math.abs(x) >= 10 || (x !== 0 && Math.abs(x) < 1e-4) ? `${(100 * x).toExponential(1)} %` : `${(100 * x).toPrecision(3)} %`;
+    return Math.abs(x) >= 10 || (x !== 0 && Math.abs(x) < 1e-4)
+      ? `${(100 * x).toExponential(1)} %`
+      : `${(100 * x).toPrecision(3)} %`;
   }
 
   // The analytic (or reference) state at the lab's time: asked for by record(), render() and
@@ -202,7 +223,10 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     const e0 = st[3 * M + 1]!;
     const tr_ = truth();
     xPlot.push(t, [...KEYS.map((k, i) => (P[k] ? st[i]! : NaN)), tr_[0] ?? NaN]);
-    ePlot.push(t, KEYS.map((k, i) => (P[k] ? st[2 * M + i]! / e0 : NaN)));
+    ePlot.push(
+      t,
+      KEYS.map((k, i) => (P[k] ? st[2 * M + i]! / e0 : NaN)),
+    );
     for (let i = 0; i < M; i++) {
       const tl = trail[i]!;
       tl[0].push(P[KEYS[i]!] ? st[i]! : NaN);
@@ -240,7 +264,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     step(n) {
       // Record at most ~200 plot points per call, whatever n is.
       const chunk = Math.max(1, Math.ceil(n / 200));
-      for (let done = 0; done < n; ) {
+      for (let done = 0; done < n;) {
         const k = Math.min(chunk, n - done);
         lab.step(k);
         done += k;
@@ -294,7 +318,12 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
           r.spheres(new Float32Array(piv), 0.04, [0.3, 0.3, 0.35, 1]);
           r.spheres(new Float32Array(b), 0.16, RGBA[i]!);
           const ta = tr_[0] ?? NaN;
-          if (Number.isFinite(ta)) r.spheres(new Float32Array([piv[0] + L * Math.sin(ta), piv[1] - L * Math.cos(ta), 0.2]), 0.07, [1, 1, 1, 1]);
+          if (Number.isFinite(ta))
+            r.spheres(
+              new Float32Array([piv[0] + L * Math.sin(ta), piv[1] - L * Math.cos(ta), 0.2]),
+              0.07,
+              [1, 1, 1, 1],
+            );
         } else {
           const wallX = -2.5;
           const xs = Math.max(-6, Math.min(6, x)); // clamp the drawing, not the physics
@@ -311,7 +340,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
           r.polyline(new Float32Array(pts), [0.75, 0.75, 0.8, 1]);
           r.spheres(new Float32Array([mx, 0.35, z]), 0.15, RGBA[i]!);
           const ta = tr_[0] ?? NaN;
-          if (Number.isFinite(ta)) r.spheres(new Float32Array([Math.max(-6, Math.min(6, ta)), 0.62, z]), 0.06, [1, 1, 1, 1]);
+          if (Number.isFinite(ta))
+            r.spheres(new Float32Array([Math.max(-6, Math.min(6, ta)), 0.62, z]), 0.06, [1, 1, 1, 1]);
         }
       }
       if (!pend) r.box([-2.6, 0.4, 0], [0.05, 0.4, 1.8], [0.45, 0.47, 0.52, 1]);
@@ -330,7 +360,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     },
     setState(s) {
       const raw = s.raw;
-      if (raw === undefined || typeof raw === 'number') throw new Error('setState expects { raw: Float64Array } as returned by state().raw');
+      if (raw === undefined || typeof raw === 'number')
+        throw new Error('setState expects { raw: Float64Array } as returned by state().raw');
       lab.set_state(Float64Array.from(raw));
       resetTrails();
       record();
@@ -352,7 +383,17 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       lastSweep: () => lastSweep,
       /** Run sweep.wgsl on a given grid (for comparisons with the native CPU twin): returns final x, v. */
       sweepWith: async (spec: unknown) => {
-        const q = spec as { method: number; system: number; k_over_m: number; c_over_m: number; g_over_l: number; x0: number; v0: number; dt: number[]; nsteps: number[] };
+        const q = spec as {
+          method: number;
+          system: number;
+          k_over_m: number;
+          c_over_m: number;
+          g_over_l: number;
+          x0: number;
+          v0: number;
+          dt: number[];
+          nsteps: number[];
+        };
         const r = await kernel.run({
           method: q.method,
           system: q.system,

@@ -92,8 +92,10 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       return;
     }
     el('name').textContent = info.name;
-    el('meta').textContent = `${clip.joint_count()} ${f ? 'articulations' : 'joints'}, ${clip.frames()} ${f ? 'images' : 'frames'} @ ${(1 / clip.frame_time()).toFixed(3)} fps (${clip.duration().toFixed(2)} s); ${f ? 'unité' : 'unit'} ${clip.unit()}, ${clip.up()}-up, ${f ? 'taille' : 'height'} ${(clip.height() * clip.scale()).toFixed(2)} m`;
-    el('source').textContent = `${f ? 'Source' : 'Source'}: ${info.source} — ${f ? 'licence' : 'licence'}: ${info.licence}`;
+    el('meta').textContent =
+      `${clip.joint_count()} ${f ? 'articulations' : 'joints'}, ${clip.frames()} ${f ? 'images' : 'frames'} @ ${(1 / clip.frame_time()).toFixed(3)} fps (${clip.duration().toFixed(2)} s); ${f ? 'unité' : 'unit'} ${clip.unit()}, ${clip.up()}-up, ${f ? 'taille' : 'height'} ${(clip.height() * clip.scale()).toFixed(2)} m`;
+    el('source').textContent =
+      `${f ? 'Source' : 'Source'}: ${info.source} — ${f ? 'licence' : 'licence'}: ${info.licence}`;
     const w = clip.warnings();
     el('warnings').textContent = w.length ? `${f ? 'Avertissements' : 'Warnings'}: ${w.join('; ')}` : '';
     scrub.max = String(Math.max(0, clip.frames() - 1));
@@ -192,7 +194,11 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
                 next?.free(); // a newer load started meanwhile: it wins
                 done(false);
               } else if (next) {
-                setClip(next, { name, source: fr() ? 'fichier local' : 'local file', licence: fr() ? 'celle du fichier' : 'that of the file' });
+                setClip(next, {
+                  name,
+                  source: fr() ? 'fichier local' : 'local file',
+                  licence: fr() ? 'celle du fichier' : 'that of the file',
+                });
                 done(true);
               } else done(false);
             },
@@ -230,16 +236,17 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
           await pause(); // the builder's reservation (the whole motion) gets a frame of its own
           const n = m.motion.length;
           // the values, in chunks (a copy into the core's memory, checked finite there) …
-          for (let i = 0; i < n && seq === loadSeq; ) {
+          for (let i = 0; i < n && seq === loadSeq;) {
             const t0 = performance.now();
-            for (; i < n && performance.now() - t0 < BUILD_SLICE_MS; i += BUILD_COPY_VALUES) b.push_values(m.motion.subarray(i, i + BUILD_COPY_VALUES));
+            for (; i < n && performance.now() - t0 < BUILD_SLICE_MS; i += BUILD_COPY_VALUES)
+              b.push_values(m.motion.subarray(i, i + BUILD_COPY_VALUES));
             show(i / n, `${Math.round((100 * Math.min(i, n)) / n)} %`);
             await pause();
           }
           if (seq === loadSeq) b.seal();
           // … then the frames
           const total = b.frames();
-          for (let finished = false; !finished && seq === loadSeq; ) {
+          for (let finished = false; !finished && seq === loadSeq;) {
             await pause();
             const t0 = performance.now();
             while (!finished && performance.now() - t0 < BUILD_SLICE_MS) finished = b.step(BUILD_STEP_FRAMES);
@@ -255,7 +262,10 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         }
         return b.finish();
       }
-      void coreModule().then((module) => worker.postMessage({ file, module } satisfies WorkerRequest), (err: unknown) => failed(err instanceof Error ? err.message : String(err)));
+      void coreModule().then(
+        (module) => worker.postMessage({ file, module } satisfies WorkerRequest),
+        (err: unknown) => failed(err instanceof Error ? err.message : String(err)),
+      );
     });
   }
 
@@ -415,7 +425,11 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       if (P.follow) {
         // keep the character in view as root motion carries it away (x, z only; orbit and zoom stay the user's)
         const cam = r.camera;
-        cam.target = [cam.target[0] + 0.1 * (world[0]! - cam.target[0]), cam.target[1], cam.target[2] + 0.1 * (world[2]! - cam.target[2])];
+        cam.target = [
+          cam.target[0] + 0.1 * (world[0]! - cam.target[0]),
+          cam.target[1],
+          cam.target[2] + 0.1 * (world[2]! - cam.target[2]),
+        ];
       }
       const nj = clip.joint_count();
       const ne = clip.end_site_count();
@@ -424,7 +438,11 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       const a: number[] = [];
       const b: number[] = [];
       const seg = (i: number, j: number) => {
-        const d = Math.hypot(world[3 * i]! - world[3 * j]!, world[3 * i + 1]! - world[3 * j + 1]!, world[3 * i + 2]! - world[3 * j + 2]!);
+        const d = Math.hypot(
+          world[3 * i]! - world[3 * j]!,
+          world[3 * i + 1]! - world[3 * j + 1]!,
+          world[3 * i + 2]! - world[3 * j + 2]!,
+        );
         if (d < 1e-6) return; // zero-length bone (e.g. a root at the hips)
         a.push(world[3 * i]!, world[3 * i + 1]!, world[3 * i + 2]!);
         b.push(world[3 * j]!, world[3 * j + 1]!, world[3 * j + 2]!);
@@ -439,7 +457,12 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         for (let k = 0; k < 3; k++) {
           const lines = new Float32Array(6 * nj);
           for (let j = 0; j < nj; j++) {
-            const [x, y, z, w] = [world[rot0 + 4 * j]!, world[rot0 + 4 * j + 1]!, world[rot0 + 4 * j + 2]!, world[rot0 + 4 * j + 3]!];
+            const [x, y, z, w] = [
+              world[rot0 + 4 * j]!,
+              world[rot0 + 4 * j + 1]!,
+              world[rot0 + 4 * j + 2]!,
+              world[rot0 + 4 * j + 3]!,
+            ];
             // column k of the rotation matrix of q = (x, y, z, w)
             const col =
               k === 0
@@ -482,7 +505,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       /** Loads a library clip by name; resolves true when shown. */
       load: (name: unknown) => loadLibrary(String(name)),
       /** Parses BVH text on the main thread; false (and the previous clip kept) on error. */
-      loadText: (text: unknown, name: unknown = 'text') => loadText(String(text), { name: String(name), source: 'automation', licence: '—' }),
+      loadText: (text: unknown, name: unknown = 'text') =>
+        loadText(String(text), { name: String(name), source: 'automation', licence: '—' }),
       /** Parses BVH text in the worker, as a dropped file would be. */
       loadFileText: (text: unknown, name: unknown = 'file.bvh') => loadFile(new Blob([String(text)]), String(name)),
       /** The last load error ("" when none). */
@@ -521,7 +545,14 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         const dt = (performance.now() - t0) / 1000;
         return { mb_per_s: (bytes * parses) / dt / 1e6, parses };
       },
-      library: async () => (await library()).map((c) => ({ name: c.name, frames: c.frames, fps: c.fps, licence: c.licence, source: c.source })),
+      library: async () =>
+        (await library()).map((c) => ({
+          name: c.name,
+          frames: c.frames,
+          fps: c.fps,
+          licence: c.licence,
+          source: c.source,
+        })),
     },
     dispose() {
       picker.dispose();

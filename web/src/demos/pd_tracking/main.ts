@@ -64,8 +64,22 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   el('picker').replaceWith(picker.element);
 
   const series = GROUPS.map((g, i) => ({ label: g, color: COLORS[i]! }));
-  const errPlot = ctx.addPlot({ title: { en: 'Tracking error per joint group', fr: 'Erreur de suivi par groupe' }, xLabel: 't [s]', yLabel: '°', mode: 'time', window: 900, series });
-  const tauPlot = ctx.addPlot({ title: { en: 'Applied torque per joint group (mean |τ|)', fr: 'Couple appliqué par groupe (|τ| moyen)' }, xLabel: 't [s]', yLabel: 'N·m', mode: 'time', window: 900, series });
+  const errPlot = ctx.addPlot({
+    title: { en: 'Tracking error per joint group', fr: 'Erreur de suivi par groupe' },
+    xLabel: 't [s]',
+    yLabel: '°',
+    mode: 'time',
+    window: 900,
+    series,
+  });
+  const tauPlot = ctx.addPlot({
+    title: { en: 'Applied torque per joint group (mean |τ|)', fr: 'Couple appliqué par groupe (|τ| moyen)' },
+    xLabel: 't [s]',
+    yLabel: 'N·m',
+    mode: 'time',
+    window: 900,
+    series,
+  });
 
   function applyParams(t: PdTrackerJs) {
     for (const [k, v] of Object.entries(coreParams(P))) {
@@ -107,7 +121,11 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   async function loadLibrary(name: string): Promise<boolean> {
     try {
       const { entry, text } = await libraryClip(name);
-      return build(text, { name: `${entry.title} (${entry.file})`, source: entry.source, licence: entry.licence }, entry.name);
+      return build(
+        text,
+        { name: `${entry.title} (${entry.file})`, source: entry.source, licence: entry.licence },
+        entry.name,
+      );
     } catch (e) {
       fail(name, e instanceof Error ? e.message : String(e));
       return false;
@@ -119,7 +137,12 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     const seq = ++loadSeq;
     const progress = picker.progress;
     if (file.size > MAX_FILE_BYTES) {
-      fail(name, fr() ? `${(file.size / 1e6).toFixed(0)} Mo : au-delà de ${MAX_FILE_BYTES / 1e6} Mo, ouvrez-le au chapitre mocap` : `${(file.size / 1e6).toFixed(0)} MB: above ${MAX_FILE_BYTES / 1e6} MB, open it in the mocap chapter`);
+      fail(
+        name,
+        fr()
+          ? `${(file.size / 1e6).toFixed(0)} Mo : au-delà de ${MAX_FILE_BYTES / 1e6} Mo, ouvrez-le au chapitre mocap`
+          : `${(file.size / 1e6).toFixed(0)} MB: above ${MAX_FILE_BYTES / 1e6} MB, open it in the mocap chapter`,
+      );
       return false;
     }
     progress.hidden = false;
@@ -129,7 +152,15 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         if (seq === loadSeq) progress.value = total > 0 ? bytes / total : 1;
       });
       if (seq !== loadSeq) return false; // a newer load started meanwhile: it wins
-      return build(text, { name, source: fr() ? 'fichier local' : 'local file', licence: fr() ? 'celle du fichier' : 'that of the file' }, name);
+      return build(
+        text,
+        {
+          name,
+          source: fr() ? 'fichier local' : 'local file',
+          licence: fr() ? 'celle du fichier' : 'that of the file',
+        },
+        name,
+      );
     } catch (e) {
       if (seq === loadSeq) fail(name, e instanceof Error ? e.message : String(e));
       return false;
@@ -143,13 +174,27 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     el('source').textContent = about ? `Source: ${about.source} — licence: ${about.licence}` : '';
     el('status').className = lastError ? 'bad' : '';
     el('status').textContent = lastError;
-    el('gainsTitle').textContent = fr() ? 'Gains par articulation (kp, kd, τmax, I, dt max du PD explicite)' : 'Gains per joint (kp, kd, τmax, I, explicit-PD dt limit)';
+    el('gainsTitle').textContent = fr()
+      ? 'Gains par articulation (kp, kd, τmax, I, dt max du PD explicite)'
+      : 'Gains per joint (kp, kd, τmax, I, explicit-PD dt limit)';
     if (!tracker) return;
-    const rows = JSON.parse(tracker.gains_json()) as { name: string; group: string; kind: string; kp: number; kd: number; tau_max: number; inertia: number; dt_limit: number }[];
+    const rows = JSON.parse(tracker.gains_json()) as {
+      name: string;
+      group: string;
+      kind: string;
+      kp: number;
+      kd: number;
+      tau_max: number;
+      inertia: number;
+      dt_limit: number;
+    }[];
     el('gains').innerHTML =
       `<tr><th>${fr() ? 'articulation' : 'joint'}</th><th>${fr() ? 'groupe' : 'group'}</th><th>kp [N·m/rad]</th><th>kd [N·m·s/rad]</th><th>τmax [N·m]</th><th>I [kg·m²]</th><th>dt max [ms]</th></tr>` +
       rows
-        .map((r) => `<tr><td>${r.name} (${r.kind})</td><td>${r.group}</td><td>${r.kp.toFixed(1)}</td><td>${r.kd.toFixed(2)}</td><td>${r.tau_max.toFixed(0)}</td><td>${r.inertia.toFixed(4)}</td><td>${(1000 * r.dt_limit).toFixed(2)}</td></tr>`)
+        .map(
+          (r) =>
+            `<tr><td>${r.name} (${r.kind})</td><td>${r.group}</td><td>${r.kp.toFixed(1)}</td><td>${r.kd.toFixed(2)}</td><td>${r.tau_max.toFixed(0)}</td><td>${r.inertia.toFixed(4)}</td><td>${(1000 * r.dt_limit).toFixed(2)}</td></tr>`,
+        )
         .join('');
   }
 
@@ -162,8 +207,11 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     const cell = (x: number) => (Number.isFinite(x) ? x.toFixed(2) : '—');
     el('errors').innerHTML =
       `<tr><th>${fr() ? 'groupe' : 'group'}</th><th>${fr() ? 'erreur' : 'error'} [°]</th><th>${fr() ? 'moyenne' : 'mean'} [°]</th><th>|τ| [N·m]</th></tr>` +
-      GROUPS.map((g, i) => (present.includes(g) ? `<tr><td><span class="swatch" style="background:${COLORS[i]}"></span>${g}</td><td>${cell(last[i]!)}</td><td>${cell(mean[i]!)}</td><td>${cell(tq[i]!)}</td></tr>` : ''))
-        .join('') +
+      GROUPS.map((g, i) =>
+        present.includes(g)
+          ? `<tr><td><span class="swatch" style="background:${COLORS[i]}"></span>${g}</td><td>${cell(last[i]!)}</td><td>${cell(mean[i]!)}</td><td>${cell(tq[i]!)}</td></tr>`
+          : '',
+      ).join('') +
       `<tr><td><b>${fr() ? 'toutes' : 'all'}</b></td><td></td><td><b>${cell(tracker.mean_error())}</b></td><td></td></tr>` +
       `<tr><td>${fr() ? 'hauteur de la racine' : 'root height'}</td><td colspan="3">${tracker.root_height().toFixed(3)} m</td></tr>`;
   }
@@ -254,7 +302,11 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       }
       r.capsules(a, b, radius, BODY);
       const cam = r.camera;
-      cam.target = [cam.target[0] + 0.05 * (poses[0]! - cam.target[0]), cam.target[1], cam.target[2] + 0.05 * (poses[2]! + GHOST_OFFSET / 2 - cam.target[2])];
+      cam.target = [
+        cam.target[0] + 0.05 * (poses[0]! - cam.target[0]),
+        cam.target[1],
+        cam.target[2] + 0.05 * (poses[2]! + GHOST_OFFSET / 2 - cam.target[2]),
+      ];
       if (!P.ghost) return;
       const w = tracker.ghost();
       const parents = tracker.parents();
@@ -290,7 +342,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       };
     },
     setState(s) {
-      if (typeof s.t !== 'number' || !tracker) throw new Error('setState expects { t: seconds } (the ragdoll restarts on the mocap at t)');
+      if (typeof s.t !== 'number' || !tracker)
+        throw new Error('setState expects { t: seconds } (the ragdoll restarts on the mocap at t)');
       tracker.restart_at(s.t);
       errPlot.clear();
       tauPlot.clear();
@@ -308,7 +361,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       /** FNV-1a hash of the body states after every step (equal to the native CLI's). */
       hash: () => tracker?.hash() ?? '',
       /** Core parameters, ready for `pantin pd track --params`. */
-      coreParams: () => (tracker ? Object.fromEntries(core.pd_param_names().map((n: string) => [n, tracker!.param(n)])) : {}),
+      coreParams: () =>
+        tracker ? Object.fromEntries(core.pd_param_names().map((n: string) => [n, tracker!.param(n)])) : {},
       gains: () => (tracker ? JSON.parse(tracker.gains_json()) : []),
       groups: () => tracker?.groups() ?? [],
       clipText: () => clipText,

@@ -4,7 +4,14 @@ import { LIBRARY } from '../mocap/meta';
 /** PD joint groups with sliders (core names, `pantin_core::control::JointGroup`). */
 export const GROUPS = ['hips', 'knees', 'ankles', 'spine', 'neck', 'shoulders', 'elbows', 'wrists'] as const;
 const GROUP_FR: Record<string, string> = {
-  hips: 'hanches', knees: 'genoux', ankles: 'chevilles', spine: 'colonne', neck: 'cou', shoulders: 'épaules', elbows: 'coudes', wrists: 'poignets',
+  hips: 'hanches',
+  knees: 'genoux',
+  ankles: 'chevilles',
+  spine: 'colonne',
+  neck: 'cou',
+  shoulders: 'épaules',
+  elbows: 'coudes',
+  wrists: 'poignets',
 };
 
 const sim = { en: 'Simulation', fr: 'Simulation' };
@@ -13,12 +20,28 @@ const opt = (value: string, en: string, fr = en) => ({ value, label: { en, fr } 
 function groupParams(g: string): ParamSpec[] {
   const group = { en: `Gains: ${g}`, fr: `Gains : ${GROUP_FR[g] ?? g}` };
   const mult = (key: string, en: string, fr: string, help: { en: string; fr: string }): ParamSpec => ({
-    key: `${key}_${g}`, label: { en, fr }, unit: '×', kind: 'float', min: 0, max: 100, default: 1, log: false, step: 0.01, group, help,
+    key: `${key}_${g}`,
+    label: { en, fr },
+    unit: '×',
+    kind: 'float',
+    min: 0,
+    max: 100,
+    default: 1,
+    log: false,
+    step: 0.01,
+    group,
+    help,
   });
   return [
-    mult('kp', 'kp scale', 'échelle de kp', { en: 'multiplies kp = ω²·I (I: inertia of what the joint moves)', fr: 'multiplie kp = ω²·I (I : inertie de ce que l’articulation porte)' }),
+    mult('kp', 'kp scale', 'échelle de kp', {
+      en: 'multiplies kp = ω²·I (I: inertia of what the joint moves)',
+      fr: 'multiplie kp = ω²·I (I : inertie de ce que l’articulation porte)',
+    }),
     mult('kd', 'kd scale', 'échelle de kd', { en: 'multiplies kd = 2ζω·I', fr: 'multiplie kd = 2ζω·I' }),
-    mult('tau', 'torque limit scale', 'échelle du couple max', { en: 'multiplies τmax (N·m per kg of body mass × mass)', fr: 'multiplie τmax (N·m par kg de masse × masse)' }),
+    mult('tau', 'torque limit scale', 'échelle du couple max', {
+      en: 'multiplies τmax (N·m per kg of body mass × mass)',
+      fr: 'multiplie τmax (N·m par kg de masse × masse)',
+    }),
   ];
 }
 
@@ -33,19 +56,94 @@ export const meta: DemoMeta = {
   },
   status: 'ready',
   params: [
-    { key: 'clip', label: { en: 'clip', fr: 'clip' }, unit: '', kind: 'enum', default: 'walk', resets: true, group: sim,
-      options: LIBRARY.map((c) => opt(c, c.replace('_', ' '))) },
-    { key: 'mode', label: { en: 'torques', fr: 'couples' }, unit: '', kind: 'enum', default: 'explicit', group: sim,
-      options: [opt('explicit', 'explicit PD (slide 26)', 'PD explicite (diapo 26)'), opt('motors', 'rapier motors (implicit)', 'moteurs rapier (implicites)')],
-      help: { en: 'explicit: τ from the state at the start of the step; motors: the same spring and damper solved with the new velocities', fr: 'explicite : τ calculé au début du pas ; moteurs : le même ressort-amortisseur résolu avec les nouvelles vitesses' } },
-    { key: 'root', label: { en: 'root', fr: 'racine' }, unit: '', kind: 'enum', default: 'hand_of_god', group: sim,
-      options: [opt('hand_of_god', 'hand of god (virtual force)', 'main de Dieu (force virtuelle)'), opt('physical', 'physical (falls unless balanced)', 'physique (tombe sans équilibre)')] },
-    { key: 'dt', label: { en: 'time step', fr: 'pas de temps' }, unit: 's', kind: 'float', min: 1 / 8000, max: 1 / 20, log: true, default: 1 / 2000, group: sim },
-    { key: 'gravity', label: { en: 'gravity', fr: 'gravité' }, unit: 'm/s²', kind: 'float', min: 0, max: 30, step: 0.01, default: 9.81, group: sim },
-    { key: 'velocity_target', label: { en: 'damp toward θ̇d', fr: 'amortir vers θ̇d' }, unit: '', kind: 'bool', default: true, group: sim,
-      help: { en: 'on: kd·(θ̇d − θ̇); off: the slide’s −kd·θ̇', fr: 'oui : kd·(θ̇d − θ̇) ; non : le −kd·θ̇ de la diapo' } },
-    { key: 'root_omega', label: { en: 'hand-of-god ω', fr: 'ω de la main de Dieu' }, unit: 'rad/s', kind: 'float', min: 0, max: 100, step: 0.1, default: 10, group: sim },
-    { key: 'ghost', label: { en: 'show the mocap ghost', fr: 'afficher le fantôme de la capture' }, unit: '', kind: 'bool', default: true, group: sim },
+    {
+      key: 'clip',
+      label: { en: 'clip', fr: 'clip' },
+      unit: '',
+      kind: 'enum',
+      default: 'walk',
+      resets: true,
+      group: sim,
+      options: LIBRARY.map((c) => opt(c, c.replace('_', ' '))),
+    },
+    {
+      key: 'mode',
+      label: { en: 'torques', fr: 'couples' },
+      unit: '',
+      kind: 'enum',
+      default: 'explicit',
+      group: sim,
+      options: [
+        opt('explicit', 'explicit PD (slide 26)', 'PD explicite (diapo 26)'),
+        opt('motors', 'rapier motors (implicit)', 'moteurs rapier (implicites)'),
+      ],
+      help: {
+        en: 'explicit: τ from the state at the start of the step; motors: the same spring and damper solved with the new velocities',
+        fr: 'explicite : τ calculé au début du pas ; moteurs : le même ressort-amortisseur résolu avec les nouvelles vitesses',
+      },
+    },
+    {
+      key: 'root',
+      label: { en: 'root', fr: 'racine' },
+      unit: '',
+      kind: 'enum',
+      default: 'hand_of_god',
+      group: sim,
+      options: [
+        opt('hand_of_god', 'hand of god (virtual force)', 'main de Dieu (force virtuelle)'),
+        opt('physical', 'physical (falls unless balanced)', 'physique (tombe sans équilibre)'),
+      ],
+    },
+    {
+      key: 'dt',
+      label: { en: 'time step', fr: 'pas de temps' },
+      unit: 's',
+      kind: 'float',
+      min: 1 / 8000,
+      max: 1 / 20,
+      log: true,
+      default: 1 / 2000,
+      group: sim,
+    },
+    {
+      key: 'gravity',
+      label: { en: 'gravity', fr: 'gravité' },
+      unit: 'm/s²',
+      kind: 'float',
+      min: 0,
+      max: 30,
+      step: 0.01,
+      default: 9.81,
+      group: sim,
+    },
+    {
+      key: 'velocity_target',
+      label: { en: 'damp toward θ̇d', fr: 'amortir vers θ̇d' },
+      unit: '',
+      kind: 'bool',
+      default: true,
+      group: sim,
+      help: { en: 'on: kd·(θ̇d − θ̇); off: the slide’s −kd·θ̇', fr: 'oui : kd·(θ̇d − θ̇) ; non : le −kd·θ̇ de la diapo' },
+    },
+    {
+      key: 'root_omega',
+      label: { en: 'hand-of-god ω', fr: 'ω de la main de Dieu' },
+      unit: 'rad/s',
+      kind: 'float',
+      min: 0,
+      max: 100,
+      step: 0.1,
+      default: 10,
+      group: sim,
+    },
+    {
+      key: 'ghost',
+      label: { en: 'show the mocap ghost', fr: 'afficher le fantôme de la capture' },
+      unit: '',
+      kind: 'bool',
+      default: true,
+      group: sim,
+    },
     ...GROUPS.flatMap(groupParams),
   ],
   explanation: {

@@ -45,7 +45,12 @@ function fromRotVec(r: Vec3): [number, number, number, number] {
 function qmul(a: ArrayLike<number>, b: ArrayLike<number>): [number, number, number, number] {
   const [ax, ay, az, aw] = [a[0]!, a[1]!, a[2]!, a[3]!];
   const [bx, by, bz, bw] = [b[0]!, b[1]!, b[2]!, b[3]!];
-  return [aw * bx + ax * bw + ay * bz - az * by, aw * by - ax * bz + ay * bw + az * bx, aw * bz + ax * by - ay * bx + az * bw, aw * bw - ax * bx - ay * by - az * bz];
+  return [
+    aw * bx + ax * bw + ay * bz - az * by,
+    aw * by - ax * bz + ay * bw + az * bx,
+    aw * bz + ax * by - ay * bx + az * bw,
+    aw * bw - ax * bx - ay * by - az * bz,
+  ];
 }
 
 export async function create(ctx: DemoContext): Promise<DemoInstance> {
@@ -78,8 +83,23 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   const el = <T extends HTMLElement>(k: string) => box.querySelector(`[data-k="${k}"]`) as T;
 
   const plots = [
-    ctx.addPlot({ title: { en: 'Joint drift (largest anchor separation)', fr: 'Dérive des liaisons (plus grand écart des ancres)' }, xLabel: 't [s]', yLabel: 'm', mode: 'time', window: 600, logY: true, series: FORMULATIONS.map((f, i) => ({ label: f, color: COLORS[i]! })) }),
-    ctx.addPlot({ title: { en: 'Step time', fr: 'Temps de pas' }, xLabel: 't [s]', yLabel: 'ms', mode: 'time', window: 600, series: FORMULATIONS.map((f, i) => ({ label: f, color: COLORS[i]! })) }),
+    ctx.addPlot({
+      title: { en: 'Joint drift (largest anchor separation)', fr: 'Dérive des liaisons (plus grand écart des ancres)' },
+      xLabel: 't [s]',
+      yLabel: 'm',
+      mode: 'time',
+      window: 600,
+      logY: true,
+      series: FORMULATIONS.map((f, i) => ({ label: f, color: COLORS[i]! })),
+    }),
+    ctx.addPlot({
+      title: { en: 'Step time', fr: 'Temps de pas' },
+      xLabel: 't [s]',
+      yLabel: 'ms',
+      mode: 'time',
+      window: 600,
+      series: FORMULATIONS.map((f, i) => ({ label: f, color: COLORS[i]! })),
+    }),
   ];
 
   function labels() {
@@ -97,7 +117,12 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     const m = r.masses();
     const src = r.mass_sources();
     const radii = r.radii();
-    const rows = names.map((n, i) => `<tr><td>${n}</td><td>${segs[i]}</td><td>${m[i]!.toFixed(2)}</td><td>${radii[i]!.toFixed(3)}</td><td>${src[i]}</td></tr>`).join('');
+    const rows = names
+      .map(
+        (n, i) =>
+          `<tr><td>${n}</td><td>${segs[i]}</td><td>${m[i]!.toFixed(2)}</td><td>${radii[i]!.toFixed(3)}</td><td>${src[i]}</td></tr>`,
+      )
+      .join('');
     el('masses').innerHTML = `<p>${r.mass_table()}; ${fr() ? 'total' : 'total'} ${r.total_mass().toFixed(1)} kg</p>
       <table><tr><th>${fr() ? 'corps' : 'body'}</th><th>segment</th><th>kg</th><th>${fr() ? 'rayon' : 'radius'} [m]</th><th>source</th></tr>${rows}</table>`;
     const w = r.warnings();
@@ -125,7 +150,10 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       return;
     }
     const d = rags.map((x) => x.drift());
-    el('readout').textContent = FORMULATIONS.map((f, i) => `${f}: ${fr() ? 'dérive' : 'drift'} ${d[i]![0]!.toExponential(2)} m, ${stepMs[i]!.toFixed(3)} ms/${fr() ? 'pas' : 'step'}`).join(' · ');
+    el('readout').textContent = FORMULATIONS.map(
+      (f, i) =>
+        `${f}: ${fr() ? 'dérive' : 'drift'} ${d[i]![0]!.toExponential(2)} m, ${stepMs[i]!.toFixed(3)} ms/${fr() ? 'pas' : 'step'}`,
+    ).join(' · ');
   }
 
   function applyParams() {
@@ -212,15 +240,29 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       // in the mocap: select the body nearest the ray (capsule centres)
       const c = r.mocap_capsules(t);
       const centres = new Float32Array(c.length / 2);
-      for (let b = 0; b < c.length / 6; b++) for (let k = 0; k < 3; k++) centres[3 * b + k] = (c[6 * b + k]! + c[6 * b + 3 + k]!) / 2;
+      for (let b = 0; b < c.length / 6; b++)
+        for (let k = 0; k < 3; k++) centres[3 * b + k] = (c[6 * b + k]! + c[6 * b + 3 + k]!) / 2;
       const b = closestPointIndex(ray.origin, ray.dir, centres, 0.15);
       if (b >= 0) selectBody(b);
       return;
     }
     const hit = r.pick(ray.origin[0], ray.origin[1], ray.origin[2], ray.dir[0], ray.dir[1], ray.dir[2]);
-    lastPick = hit.length ? { kind: hit[0]!, body: hit[1]!, distance: hit[2]! } : { kind: 0, body: -1, distance: Infinity };
+    lastPick = hit.length
+      ? { kind: hit[0]!, body: hit[1]!, distance: hit[2]! }
+      : { kind: 0, body: -1, distance: Infinity };
     if (lastPick.kind === 1) selectBody(lastPick.body);
-    for (const x of rags) x.throw_ball(ray.origin[0], ray.origin[1], ray.origin[2], ray.dir[0], ray.dir[1], ray.dir[2], num('ball_speed'), BALL_RADIUS, num('ball_mass'));
+    for (const x of rags)
+      x.throw_ball(
+        ray.origin[0],
+        ray.origin[1],
+        ray.origin[2],
+        ray.dir[0],
+        ray.dir[1],
+        ray.dir[2],
+        num('ball_speed'),
+        BALL_RADIUS,
+        num('ball_mass'),
+      );
   }
   function selectBody(b: number) {
     // the joint whose child is body b (the root has none: its first child joint)
@@ -238,7 +280,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   function drawLimits(r: RagdollJs) {
     const f = r.joint_frames(t);
     const nj = f.length / 15;
-    const which = P.limits === 'all' ? [...Array(nj).keys()] : P.limits === 'selected' && selected >= 0 ? [selected] : [];
+    const which =
+      P.limits === 'all' ? [...Array(nj).keys()] : P.limits === 'selected' && selected >= 0 ? [selected] : [];
     const L = 0.15;
     for (const j of which) {
       const o = 15 * j;
@@ -249,9 +292,18 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       const [l0, l1, l2, l3] = [f[o + 11]!, f[o + 12]!, f[o + 13]!, f[o + 14]!];
       const at = (v: Vec3, s = L): number[] => [a[0] + s * v[0], a[1] + s * v[1], a[2] + s * v[2]];
       const axes: [Vec3, RGBA][] = [
-        [[1, 0, 0], [1, 0.3, 0.3, 1]],
-        [[0, 1, 0], [0.3, 1, 0.3, 1]],
-        [[0, 0, 1], [0.35, 0.55, 1, 1]],
+        [
+          [1, 0, 0],
+          [1, 0.3, 0.3, 1],
+        ],
+        [
+          [0, 1, 0],
+          [0.3, 1, 0.3, 1],
+        ],
+        [
+          [0, 0, 1],
+          [0.35, 0.55, 1, 1],
+        ],
       ];
       for (const [v, c] of axes) ctx.renderer.lines(new Float32Array([...a, ...at(rot(q, v), 0.6 * L)]), c);
       const pts: number[] = [];
@@ -267,11 +319,13 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         ctx.renderer.lines(new Float32Array(spokes), [1, 0.8, 0.3, 0.6]);
         // twist arc: x turned about y from lo to hi
         const arc: number[] = [];
-        for (let k = 0; k <= 24; k++) arc.push(...at(rot(qmul(q, fromRotVec([0, l2 + ((l3 - l2) * k) / 24, 0])), [1, 0, 0]), 0.8 * L));
+        for (let k = 0; k <= 24; k++)
+          arc.push(...at(rot(qmul(q, fromRotVec([0, l2 + ((l3 - l2) * k) / 24, 0])), [1, 0, 0]), 0.8 * L));
         ctx.renderer.polyline(new Float32Array(arc), [0.3, 1, 0.6, 1]);
       } else {
         // hinge: the bone axis turned about x from lo to hi
-        for (let k = 0; k <= 32; k++) pts.push(...at(rot(qmul(q, fromRotVec([l0 + ((l1 - l0) * k) / 32, 0, 0])), [0, 1, 0])));
+        for (let k = 0; k <= 32; k++)
+          pts.push(...at(rot(qmul(q, fromRotVec([l0 + ((l1 - l0) * k) / 32, 0, 0])), [0, 1, 0])));
         ctx.renderer.lines(new Float32Array([...a, ...pts.slice(0, 3), ...a, ...pts.slice(-3)]), [1, 0.8, 0.3, 0.8]);
       }
       ctx.renderer.polyline(new Float32Array(pts), [1, 0.8, 0.3, 1]);
@@ -283,7 +337,10 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     const r = rags[shown()];
     if (!r?.limp()) return;
     const time = r.time();
-    plots[0]!.push(time, rags.map((x) => Math.max(1e-9, x.drift()[0]!)));
+    plots[0]!.push(
+      time,
+      rags.map((x) => Math.max(1e-9, x.drift()[0]!)),
+    );
     plots[1]!.push(time, stepMs);
   }
 
@@ -357,7 +414,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       const r = rags[shown()];
       if (!r) return;
       const b = r.boxes();
-      for (let k = 0; k < b.length; k += 6) rd.box([b[k]!, b[k + 1]!, b[k + 2]!], [b[k + 3]!, b[k + 4]!, b[k + 5]!], BOX);
+      for (let k = 0; k < b.length; k += 6)
+        rd.box([b[k]!, b[k + 1]!, b[k + 2]!], [b[k + 3]!, b[k + 4]!, b[k + 5]!], BOX);
       const caps = r.limp() ? r.capsules() : r.mocap_capsules(t);
       const n = caps.length / 6;
       if (n > 0) {
@@ -413,7 +471,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         return true;
       },
       /** FNV-1a hash of a formulation's world ('impulse' | 'multibody', default: the shown one). */
-      hash: (f: unknown) => rags[f === undefined ? shown() : FORMULATIONS.indexOf(String(f) as 'impulse')]?.hash() ?? '',
+      hash: (f: unknown) =>
+        rags[f === undefined ? shown() : FORMULATIONS.indexOf(String(f) as 'impulse')]?.hash() ?? '',
       /** The scene of `pantin ragdoll run --limp-at T --steps N --formulation F` with the page's parameters; returns its hash. */
       runScene: (limpAt: unknown, steps: unknown, f: unknown) => {
         const i = FORMULATIONS.indexOf(String(f ?? P.formulation) as 'impulse');
@@ -431,20 +490,43 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         const i = 13 * Number(b);
         const p = [st[i]!, st[i + 1]!, st[i + 2]!, 1];
         const m = ctx.renderer.camera.viewProj(canvas.width / Math.max(1, canvas.height));
-        const clip = [0, 1, 2, 3].map((row) => m[row]! * p[0]! + m[4 + row]! * p[1]! + m[8 + row]! * p[2]! + m[12 + row]! * p[3]!);
+        const clip = [0, 1, 2, 3].map(
+          (row) => m[row]! * p[0]! + m[4 + row]! * p[1]! + m[8 + row]! * p[2]! + m[12 + row]! * p[3]!,
+        );
         const rect = canvas.getBoundingClientRect();
-        return { x: rect.left + ((clip[0]! / clip[3]! + 1) / 2) * rect.width, y: rect.top + ((1 - clip[1]! / clip[3]!) / 2) * rect.height };
+        return {
+          x: rect.left + ((clip[0]! / clip[3]! + 1) / 2) * rect.width,
+          y: rect.top + ((1 - clip[1]! / clip[3]!) / 2) * rect.height,
+        };
       },
       /** What the last click's ray hit: kind 1 a ragdoll body, 2 the scenery, 0 nothing. */
       lastPick: () => lastPick,
       /** Bodies: names, segments, masses, radii, mass table. */
       info: () => {
         const r = rags[0]!;
-        return { clip: clipName, names: r.names(), segments: r.segments(), masses: Array.from(r.masses()), radii: Array.from(r.radii()), massTable: r.mass_table(), totalMass: r.total_mass(), warnings: r.warnings(), joints: r.joint_count(), selected };
+        return {
+          clip: clipName,
+          names: r.names(),
+          segments: r.segments(),
+          masses: Array.from(r.masses()),
+          radii: Array.from(r.radii()),
+          massTable: r.mass_table(),
+          totalMass: r.total_mass(),
+          warnings: r.warnings(),
+          joints: r.joint_count(),
+          selected,
+        };
       },
       /** Step time in the page, rendering off: the grid scene of `pantin ragdoll bench`. */
       bench: async (opts: unknown) => {
-        const o = (opts ?? {}) as { count?: number; seconds?: number; formulation?: string; iterations?: number; dt?: number; clip?: string };
+        const o = (opts ?? {}) as {
+          count?: number;
+          seconds?: number;
+          formulation?: string;
+          iterations?: number;
+          dt?: number;
+          clip?: string;
+        };
         const count = Math.round(o.count ?? 1);
         const seconds = o.seconds ?? 2;
         const formulation = o.formulation === 'multibody' ? 'multibody' : 'impulse';

@@ -4,7 +4,17 @@ import { pointerDrag } from '../../app/pointer';
 import type { DemoContext, DemoInstance, DemoState, ParamValue } from '../../app/types';
 import type { HeightField } from '../../gpu';
 import { PRESETS, SIDE, presetFields, type Preset } from './presets';
-import { FIELD_NAMES, WaterSim, copyBandwidth, fieldLength, maxGrid, type FieldName, type Fields, type SimParams, type Stats } from './sim';
+import {
+  FIELD_NAMES,
+  WaterSim,
+  copyBandwidth,
+  fieldLength,
+  maxGrid,
+  type FieldName,
+  type Fields,
+  type SimParams,
+  type Stats,
+} from './sim';
 
 /** A state is "runaway" past these: |v| (m/s) and depth (m) far beyond any preset. */
 const V_RUNAWAY = 200;
@@ -150,7 +160,10 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
 
   function checkExplosion(s: Stats) {
     if (s.nonFinite > 0 || s.vmax > V_RUNAWAY || s.hmax > H_RUNAWAY) {
-      const what = s.nonFinite > 0 ? `${s.nonFinite} non-finite values (NaN or inf)` : `|v|max = ${s.vmax.toPrecision(3)} m/s, hmax = ${s.hmax.toPrecision(3)} m`;
+      const what =
+        s.nonFinite > 0
+          ? `${s.nonFinite} non-finite values (NaN or inf)`
+          : `|v|max = ${s.vmax.toPrecision(3)} m/s, hmax = ${s.hmax.toPrecision(3)} m`;
       ctx.explode({
         en: `The water state blew up (${what}) at t = ${time.toFixed(3)} s. The step is too large for the waves (CFL = ${s.cfl.toFixed(2)}; keep it below about 1, or switch auto dt on), or the course scheme lost positivity on dry terrain. Reset to start again.`,
         fr: `L’état de l’eau a divergé (${what}) à t = ${time.toFixed(3)} s. Le pas est trop grand pour les ondes (CFL = ${s.cfl.toFixed(2)} ; restez sous 1 environ, ou activez le dt auto), ou le schéma du cours a perdu la positivité sur terrain sec. Réinitialisez.`,
@@ -165,14 +178,23 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     const bytes = WaterSim.bytesPerCellStep(sim.simParams.scheme, sim.simParams.autoDt);
     const row = (k: string, v: string) => `<tr><td>${k}</td><td>${v}</td></tr>`;
     table.innerHTML =
-      row(fr ? 'grille' : 'grid', `${sim.nx} × ${sim.ny}, dx = ${sim.dx.toPrecision(3)} m${scenarioMode ? (fr ? ' (scénario)' : ' (scenario)') : ''}`) +
+      row(
+        fr ? 'grille' : 'grid',
+        `${sim.nx} × ${sim.ny}, dx = ${sim.dx.toPrecision(3)} m${scenarioMode ? (fr ? ' (scénario)' : ' (scenario)') : ''}`,
+      ) +
       row(fr ? 'limite de l’adaptateur' : 'adapter limit', `${limit.n}² (${limit.why})`) +
       (s
-        ? row('volume', `${s.volume.toPrecision(7)} m³ (${v0 > 0 ? ((s.volume / v0 - 1) * 100).toExponential(2) : '0'} %)`) +
+        ? row(
+            'volume',
+            `${s.volume.toPrecision(7)} m³ (${v0 > 0 ? ((s.volume / v0 - 1) * 100).toExponential(2) : '0'} %)`,
+          ) +
           row('|v|max', `${s.vmax.toPrecision(4)} m/s`) +
           row(fr ? 'profondeur max' : 'max depth', `${s.hmax.toPrecision(4)} m`) +
           row('CFL', s.cfl.toFixed(3)) +
-          row('dt', `${(sim.simParams.autoDt ? s.dtAuto : num('dt')).toPrecision(3)} s${sim.simParams.autoDt ? ' (auto)' : ''}`)
+          row(
+            'dt',
+            `${(sim.simParams.autoDt ? s.dtAuto : num('dt')).toPrecision(3)} s${sim.simParams.autoDt ? ' (auto)' : ''}`,
+          )
         : '') +
       row(fr ? 'octets/cellule/pas' : 'bytes/cell/step', `${bytes}`) +
       row(fr ? 'pas GPU' : 'GPU step', `${gpuMsPerStep.toPrecision(3)} ms`);
@@ -260,7 +282,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       loadPreset();
     },
     paramChanged(key: string, _v: ParamValue) {
-      if (['scheme', 'boundary', 'auto_dt', 'dt', 'cfl', 'gravity', 'damping'].includes(key)) sim.setParams(simParams());
+      if (['scheme', 'boundary', 'auto_dt', 'dt', 'cfl', 'gravity', 'damping'].includes(key))
+        sim.setParams(simParams());
       else if (key === 'grid' || key === 'preset') loadPreset();
       readouts();
     },
@@ -293,8 +316,10 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     setState(s) {
       const fields: Partial<Record<FieldName, ArrayLike<number>>> = {};
       for (const [k, v] of Object.entries(s)) {
-        if (!FIELD_NAMES.includes(k as FieldName)) throw new Error(`setState: unknown key ${k} (expected eta, g, v1, v2)`);
-        if (typeof v === 'number') throw new Error(`setState: ${k} must be an array of ${fieldLength(k as FieldName, sim.nx, sim.ny)} values`);
+        if (!FIELD_NAMES.includes(k as FieldName))
+          throw new Error(`setState: unknown key ${k} (expected eta, g, v1, v2)`);
+        if (typeof v === 'number')
+          throw new Error(`setState: ${k} must be an array of ${fieldLength(k as FieldName, sim.nx, sim.ny)} values`);
         fields[k as FieldName] = v;
       }
       sim.upload(fields);
@@ -305,7 +330,14 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       /** All four fields, read back from the GPU: { eta, g, v1, v2 } as plain arrays. */
       fields: async () => {
         const f = await sim.read();
-        return { nx: sim.nx, ny: sim.ny, eta: Array.from(f.eta), g: Array.from(f.g), v1: Array.from(f.v1), v2: Array.from(f.v2) };
+        return {
+          nx: sim.nx,
+          ny: sim.ny,
+          eta: Array.from(f.eta),
+          g: Array.from(f.g),
+          v1: Array.from(f.v1),
+          v2: Array.from(f.v2),
+        };
       },
       /** The GPU reductions of the current state. */
       stats: async () => {
@@ -316,13 +348,22 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       /** Any grid and fields (README "Scenario files"): the browser runner of the format. */
       loadScenario: (raw: unknown) => {
         const s = raw as ScenarioInput;
-        if (!s || typeof s !== 'object' || !s.fields) throw new Error('loadScenario: expected { nx, ny, dx, dt, fields: { eta, g?, v1?, v2? }, ... }');
+        if (!s || typeof s !== 'object' || !s.fields)
+          throw new Error('loadScenario: expected { nx, ny, dx, dt, fields: { eta, g?, v1?, v2? }, ... }');
         for (const k of ['nx', 'ny'] as const) {
-          if (!Number.isInteger(s[k]) || s[k] < 2) throw new Error(`loadScenario: ${k} = ${String(s[k])} must be an integer ≥ 2`);
-          if (s[k] > limit.n) throw new Error(`loadScenario: ${k} = ${s[k]} exceeds this adapter (${limit.why}, at most ${limit.n})`);
+          if (!Number.isInteger(s[k]) || s[k] < 2)
+            throw new Error(`loadScenario: ${k} = ${String(s[k])} must be an integer ≥ 2`);
+          if (s[k] > limit.n)
+            throw new Error(`loadScenario: ${k} = ${s[k]} exceeds this adapter (${limit.why}, at most ${limit.n})`);
         }
-        for (const k of ['dx', 'dt'] as const) if (!(Number(s[k]) > 0)) throw new Error(`loadScenario: ${k} = ${String(s[k])} must be > 0`);
-        const scheme = s.scheme === 'course' || s.scheme === 0 ? 0 : s.scheme === 'conservative' || s.scheme === 1 || s.scheme === undefined ? 1 : -1;
+        for (const k of ['dx', 'dt'] as const)
+          if (!(Number(s[k]) > 0)) throw new Error(`loadScenario: ${k} = ${String(s[k])} must be > 0`);
+        const scheme =
+          s.scheme === 'course' || s.scheme === 0
+            ? 0
+            : s.scheme === 'conservative' || s.scheme === 1 || s.scheme === undefined
+              ? 1
+              : -1;
         if (scheme < 0) throw new Error(`loadScenario: scheme = ${String(s.scheme)} is not course or conservative`);
         const boundary = s.boundary === undefined || s.boundary === 'walls' ? 0 : s.boundary === 'open' ? 1 : -1;
         if (boundary < 0) throw new Error(`loadScenario: boundary = ${String(s.boundary)} is not walls or open`);

@@ -12,7 +12,8 @@ export function presetFields(preset: Preset, n: number): Fields {
   const dx = SIDE / n;
   const eta = new Float32Array(n * n);
   const g = new Float32Array(n * n);
-  const gauss = (x: number, y: number, cx: number, cy: number, r2: number) => Math.exp(-((x - cx) ** 2 + (y - cy) ** 2) / r2);
+  const gauss = (x: number, y: number, cx: number, cy: number, r2: number) =>
+    Math.exp(-((x - cx) ** 2 + (y - cy) ** 2) / r2);
   for (let j = 0; j < n; j++) {
     for (let i = 0; i < n; i++) {
       const k = j * n + i;
@@ -39,7 +40,7 @@ export function presetFields(preset: Preset, n: number): Fields {
           break;
         }
         case 'flood': // a reservoir above a dry valley that slopes down along x
-          gk = 0.6 * (1 - x / SIDE) + 0.5 * Math.abs(y - SIDE / 2) / (SIDE / 2) + 0.8 * gauss(x, y, 5.5, 4, 0.3);
+          gk = 0.6 * (1 - x / SIDE) + (0.5 * Math.abs(y - SIDE / 2)) / (SIDE / 2) + 0.8 * gauss(x, y, 5.5, 4, 0.3);
           surface = x < 1.8 ? 1.3 : 0;
           break;
         case 'bowl': // a paraboloid bowl holding a tilted lake that sloshes

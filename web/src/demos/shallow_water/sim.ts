@@ -84,7 +84,11 @@ export const WG_X = 16;
 export const WG_Y = 16;
 /** ROWS of water.wgsl: the strip kernels handle ROWS rows per invocation. */
 export const ROWS = 4;
-const STRIP_ENTRIES: ReadonlySet<WaterEntry> = new Set(['height_velocity_course', 'height_conservative', 'velocity_conservative']);
+const STRIP_ENTRIES: ReadonlySet<WaterEntry> = new Set([
+  'height_velocity_course',
+  'height_conservative',
+  'velocity_conservative',
+]);
 export class WaterSim {
   readonly nx: number;
   readonly ny: number;
@@ -102,7 +106,8 @@ export class WaterSim {
   private p: SimParams;
 
   constructor(device: GPUDevice, nx: number, ny: number, dx: number, p: SimParams) {
-    if (!Number.isInteger(nx) || !Number.isInteger(ny) || nx < 2 || ny < 2) throw new Error(`grid ${nx}×${ny}: need integers ≥ 2`);
+    if (!Number.isInteger(nx) || !Number.isInteger(ny) || nx < 2 || ny < 2)
+      throw new Error(`grid ${nx}×${ny}: need integers ≥ 2`);
     if (!(dx > 0)) throw new Error(`dx = ${dx}: must be > 0`);
     this.device = device;
     this.nx = nx;
@@ -121,7 +126,11 @@ export class WaterSim {
       v1b: mk('v1b', L('v1')),
       v2b: mk('v2b', L('v2')),
     };
-    this.uniform = device.createBuffer({ label: 'water params', size: 64, usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST });
+    this.uniform = device.createBuffer({
+      label: 'water params',
+      size: 64,
+      usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST,
+    });
     this.stats = mk('stats', 8);
     this.partial = mk('partial', STATS_MAX_THREADS * 5);
 
@@ -133,31 +142,57 @@ export class WaterSim {
     // Explicit layouts: every entry point of a file takes the same bind group.
     const waterLayout = device.createBindGroupLayout({
       label: 'water.wgsl',
-      entries: [entry(0, 'uniform'), ...[1, 2, 3, 4, 5, 6, 7].map((b) => entry(b, 'storage')), entry(8, 'read-only-storage')],
+      entries: [
+        entry(0, 'uniform'),
+        ...[1, 2, 3, 4, 5, 6, 7].map((b) => entry(b, 'storage')),
+        entry(8, 'read-only-storage'),
+      ],
     });
     const statsLayout = device.createBindGroupLayout({
       label: 'stats.wgsl',
-      entries: [entry(0, 'uniform'), entry(1, 'read-only-storage'), entry(2, 'read-only-storage'), entry(3, 'read-only-storage'), entry(4, 'storage'), entry(5, 'storage')],
+      entries: [
+        entry(0, 'uniform'),
+        entry(1, 'read-only-storage'),
+        entry(2, 'read-only-storage'),
+        entry(3, 'read-only-storage'),
+        entry(4, 'storage'),
+        entry(5, 'storage'),
+      ],
     });
     const wm = device.createShaderModule({ code: waterSrc, label: 'water.wgsl' });
     const sm = device.createShaderModule({ code: statsSrc, label: 'stats.wgsl' });
     const wl = device.createPipelineLayout({ bindGroupLayouts: [waterLayout] });
     const sl = device.createPipelineLayout({ bindGroupLayouts: [statsLayout] });
     const pipes = {} as Record<WaterEntry, GPUComputePipeline>;
-    for (const e of WATER_ENTRIES) pipes[e] = device.createComputePipeline({ label: e, layout: wl, compute: { module: wm, entryPoint: e } });
+    for (const e of WATER_ENTRIES)
+      pipes[e] = device.createComputePipeline({ label: e, layout: wl, compute: { module: wm, entryPoint: e } });
     this.pipes = pipes;
     this.statPipes = [
-      device.createComputePipeline({ label: 'stats_partial', layout: sl, compute: { module: sm, entryPoint: 'stats_partial' } }),
-      device.createComputePipeline({ label: 'stats_final', layout: sl, compute: { module: sm, entryPoint: 'stats_final' } }),
+      device.createComputePipeline({
+        label: 'stats_partial',
+        layout: sl,
+        compute: { module: sm, entryPoint: 'stats_partial' },
+      }),
+      device.createComputePipeline({
+        label: 'stats_final',
+        layout: sl,
+        compute: { module: sm, entryPoint: 'stats_final' },
+      }),
     ];
     const b = this.buffers;
     this.group = device.createBindGroup({
       layout: waterLayout,
-      entries: [this.uniform, b.g, b.eta, b.v1, b.v2, b.eta2, b.v1b, b.v2b, this.stats].map((buffer, binding) => ({ binding, resource: { buffer } })),
+      entries: [this.uniform, b.g, b.eta, b.v1, b.v2, b.eta2, b.v1b, b.v2b, this.stats].map((buffer, binding) => ({
+        binding,
+        resource: { buffer },
+      })),
     });
     this.statsGroup = device.createBindGroup({
       layout: statsLayout,
-      entries: [this.uniform, b.eta, b.v1, b.v2, this.partial, this.stats].map((buffer, binding) => ({ binding, resource: { buffer } })),
+      entries: [this.uniform, b.eta, b.v1, b.v2, this.partial, this.stats].map((buffer, binding) => ({
+        binding,
+        resource: { buffer },
+      })),
     });
     this.writeParams();
   }
@@ -204,7 +239,8 @@ export class WaterSim {
       const a = fields[name];
       if (a === undefined) continue;
       const n = fieldLength(name, this.nx, this.ny);
-      if (a.length !== n) throw new Error(`setState: ${name} has ${a.length} values, expected ${n} for a ${this.nx}×${this.ny} grid`);
+      if (a.length !== n)
+        throw new Error(`setState: ${name} has ${a.length} values, expected ${n} for a ${this.nx}×${this.ny} grid`);
       const data = Float32Array.from(a);
       for (let k = 0; k < n; k++) {
         if (!Number.isFinite(data[k]!)) throw new Error(`setState: ${name}[${k}] = ${data[k]} is not finite`);
@@ -255,7 +291,9 @@ export class WaterSim {
   /** Adds amount·max(0, 1 − d²/r²) around (x, y) (m, grid frame) to η (mode 0) or g (mode 1). */
   brush(mode: number, x: number, y: number, r: number, amount: number): void {
     if (!(r > 0) || ![x, y, amount].every(Number.isFinite) || (mode !== 0 && mode !== 1)) {
-      throw new Error(`brush: mode ${mode}, (${x}, ${y}), r ${r}, amount ${amount}: need mode 0|1, r > 0, finite values`);
+      throw new Error(
+        `brush: mode ${mode}, (${x}, ${y}), r ${r}, amount ${amount}: need mode 0|1, r > 0, finite values`,
+      );
     }
     this.writeParams({ mode, x, y, r, amount });
     this.single('brush');
@@ -326,8 +364,14 @@ export async function copyBandwidth(device: GPUDevice, bytes: number, reps = 5):
   const S = GPUBufferUsage.STORAGE | GPUBufferUsage.COPY_DST;
   const src = device.createBuffer({ size: 16 * n, usage: S });
   const dst = device.createBuffer({ size: 16 * n, usage: S });
-  const pipe = device.createComputePipeline({ layout: 'auto', compute: { module: device.createShaderModule({ code: copySrc }), entryPoint: 'copy' } });
-  const group = device.createBindGroup({ layout: pipe.getBindGroupLayout(0), entries: [src, dst].map((buffer, binding) => ({ binding, resource: { buffer } })) });
+  const pipe = device.createComputePipeline({
+    layout: 'auto',
+    compute: { module: device.createShaderModule({ code: copySrc }), entryPoint: 'copy' },
+  });
+  const group = device.createBindGroup({
+    layout: pipe.getBindGroupLayout(0),
+    entries: [src, dst].map((buffer, binding) => ({ binding, resource: { buffer } })),
+  });
   const groups = Math.ceil(n / 256);
   const gx = Math.min(groups, 65535);
   const gy = Math.ceil(groups / gx);
