@@ -113,13 +113,11 @@ test('a local file parses in the worker; a malformed one shows its line and keep
   expect(i.frames).toBe(343);
 
   // the file picker path, with a file that has a warning (one extra data line)
-  await page
-    .locator('.mocap-panel input[type=file]')
-    .setInputFiles({
-      name: 'boxing.bvh',
-      mimeType: 'text/plain',
-      buffer: Buffer.from(corpus('assimp_Boxing_Toes_fall.bvh')),
-    });
+  await page.locator('.mocap-panel input[type=file]').setInputFiles({
+    name: 'boxing.bvh',
+    mimeType: 'text/plain',
+    buffer: Buffer.from(corpus('assimp_Boxing_Toes_fall.bvh')),
+  });
   await expect.poll(async () => (await info(page)).frames).toBe(3069);
   i = await info(page);
   expect(i.warnings.join(' ')).toContain('ignored');

@@ -59,6 +59,8 @@ export function renderIndex(
     list.appendChild(li);
   }
   page.querySelector('[data-act=lang]')!.addEventListener('click', () => {
-    window.pantin?.lang(lang() === 'en' ? 'fr' : 'en') ?? setLang(lang() === 'en' ? 'fr' : 'en');
+    const other = lang() === 'en' ? 'fr' : 'en';
+    if (window.pantin) window.pantin.lang(other);
+    else setLang(other);
   });
 }
