@@ -12,7 +12,7 @@ ROOT = Path(__file__).resolve().parent.parent
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from validation import cl as vcl  # noqa: E402
+from validation.common import cl as vcl  # noqa: E402
 
 _REPORT = pytest.StashKey[list]()
 

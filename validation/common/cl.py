@@ -13,7 +13,7 @@ from functools import cache
 from pathlib import Path
 
 #: Root of the OpenCL C ports (``kernels-cl/<demo_id>/*.cl``).
-KERNELS_CL = Path(__file__).resolve().parent.parent / "kernels-cl"
+KERNELS_CL = Path(__file__).resolve().parents[2] / "kernels-cl"
 
 #: Build options of every oracle kernel: IEEE division and square root (OpenCL allows
 #: 2.5 ulp by default), no fast math.
@@ -104,9 +104,7 @@ def find_pocl():
             devices = []
         if devices:
             return platform, devices[0]
-    raise PoclNotFound(
-        f"no PoCL CPU device among the OpenCL platforms {seen}{detail}: {INSTALL_HINT}"
-    )
+    raise PoclNotFound(f"no PoCL CPU device among the OpenCL platforms {seen}{detail}: {INSTALL_HINT}")
 
 
 @cache

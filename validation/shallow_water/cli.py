@@ -1,17 +1,29 @@
-"""``python -m validation water``: a scenario through the OpenCL oracle (or numpy), written in
-the layout of ``pantin water`` (DIR/step_<n>/{eta,g,v1,v2}.npy and DIR/result.json)."""
+"""``python -m validation shallow_water`` (old name ``water``): a scenario through the OpenCL
+oracle (or numpy), written in the layout of ``pantin water`` (DIR/step_<n>/{eta,g,v1,v2}.npy and
+DIR/result.json)."""
 
 from __future__ import annotations
 
+import argparse
 import json
 from dataclasses import replace
 from pathlib import Path
 
-from . import cl as vcl
+from ..common import cl as vcl
 from . import water as W
 
 
-def main_water(args) -> int:
+def add_arguments(wa: argparse.ArgumentParser) -> None:
+    wa.add_argument("--scenario", required=True, help="scenario JSON file (README: Scenario files)")
+    wa.add_argument("--steps", type=int, help="steps (default: the file's; replaces its checkpoints)")
+    wa.add_argument("--checkpoints", help="comma-separated step counts at which to write the fields")
+    wa.add_argument("--scheme", help="course or conservative (default: the file's)")
+    wa.add_argument("--boundary", choices=["walls", "open"], help="walls or open (default: the file's)")
+    wa.add_argument("--numpy", action="store_true", help="run the numpy reference instead of OpenCL")
+    wa.add_argument("--out", required=True, help="output folder: step_<n>/{eta,g,v1,v2}.npy, result.json")
+
+
+def main(args) -> int:
     s = W.load_scenario(args.scenario)
     if args.scheme:
         s = s.with_scheme(args.scheme)

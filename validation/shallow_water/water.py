@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import cl as vcl
+from ..common import cl as vcl
 
 #: Scheme codes (``Params.scheme``), indexed by code.
 SCHEMES = ("course", "conservative")
@@ -106,7 +106,7 @@ class Scenario:
     def fields(self) -> dict[str, np.ndarray]:
         return {"eta": self.eta, "g": self.g, "v1": self.v1, "v2": self.v2}
 
-    def with_scheme(self, scheme: str | int) -> "Scenario":
+    def with_scheme(self, scheme: str | int) -> Scenario:
         return replace(self, scheme=scheme_code(scheme))
 
 
@@ -201,7 +201,7 @@ def parse_scenario(d: dict, base: Path, name: str = "scenario") -> Scenario:
         raise ScenarioError(f"auto_dt: {auto!r} must be true or false")
     boundary = d.get("boundary", "walls")
     if boundary not in BOUNDARIES:
-        raise ScenarioError(f"boundary: {boundary!r} must be \"walls\" or \"open\"")
+        raise ScenarioError(f'boundary: {boundary!r} must be "walls" or "open"')
     files = d.get("fields")
     if not isinstance(files, dict):
         raise ScenarioError("fields: missing or not an object of name → .npy file")
@@ -301,7 +301,16 @@ def stats_numpy(p: np.ndarray, eta, v1, v2) -> np.ndarray:
     used = dt if p["auto_dt"][0] else dt_max
     bad = (eta.size - e.size) + (v1.size - u1.size) + (v2.size - u2.size)
     return np.array(
-        [float(e.astype(np.float64).sum()) * float(dx) ** 2, vmax, hmax, used * speed / dx, dt, bad, e.min(initial=3e38), 0],
+        [
+            float(e.astype(np.float64).sum()) * float(dx) ** 2,
+            vmax,
+            hmax,
+            used * speed / dx,
+            dt,
+            bad,
+            e.min(initial=3e38),
+            0,
+        ],
         np.float32,
     )
 
@@ -335,7 +344,10 @@ def step_numpy(p: np.ndarray, g, eta, v1, v2):
     else:
         eta2 = eta.copy()
         out_speed = (
-            np.maximum(v1b[:, 1:], F(0)) + np.maximum(-v1b[:, :-1], F(0)) + np.maximum(v2b[1:, :], F(0)) + np.maximum(-v2b[:-1, :], F(0))
+            np.maximum(v1b[:, 1:], F(0))
+            + np.maximum(-v1b[:, :-1], F(0))
+            + np.maximum(v2b[1:, :], F(0))
+            + np.maximum(-v2b[:-1, :], F(0))
         )
         o = s * out_speed
         with np.errstate(divide="ignore"):
@@ -352,8 +364,12 @@ def step_numpy(p: np.ndarray, g, eta, v1, v2):
         fy[1:ny, :] = w * eta2[upy, cols] * beta[upy, cols]
         if open_sides:
             # the upwind cell of a side's face is the cell inside (the one outside equals it)
-            for f, k, c in ((fx, (slice(None), 0), (slice(None), 0)), (fx, (slice(None), nx), (slice(None), nx - 1)),
-                            (fy, (0, slice(None)), (0, slice(None))), (fy, (ny, slice(None)), (ny - 1, slice(None)))):
+            for f, k, c in (
+                (fx, (slice(None), 0), (slice(None), 0)),
+                (fx, (slice(None), nx), (slice(None), nx - 1)),
+                (fy, (0, slice(None)), (0, slice(None))),
+                (fy, (ny, slice(None)), (ny - 1, slice(None))),
+            ):
                 f[k] = (v1b if f is fx else v2b)[k] * eta2[c] * beta[c]
         net = (fx[:, 1:] - fx[:, :-1]) + (fy[1:, :] - fy[:-1, :])
         eta_new = np.maximum(eta2 - s * net, F(0))
@@ -453,7 +469,9 @@ class ClWater:
 
     def set_params(self, p: np.ndarray) -> None:
         self.p = p
-        self.P = self.cl.Buffer(self.dev.context, self.cl.mem_flags.READ_ONLY | self.cl.mem_flags.COPY_HOST_PTR, hostbuf=p)
+        self.P = self.cl.Buffer(
+            self.dev.context, self.cl.mem_flags.READ_ONLY | self.cl.mem_flags.COPY_HOST_PTR, hostbuf=p
+        )
 
     def _grid(self, kernel, *args):
         return kernel(self.dev.queue, self.gsize, (WG2, WG2), self.P, *args)
@@ -539,7 +557,12 @@ def write_checkpoints(out_dir: Path, results: dict, meta: dict) -> None:
         d.mkdir(exist_ok=True)
         for k in ("eta", "g", "v1", "v2"):
             np.save(d / f"{k}.npy", f[k])
-        cps.append({"step": n, "time": f["time"], "volume": float(f["eta"].astype(np.float64).sum() * meta["dx"] ** 2), "dir": f"step_{n}"})
+        cps.append(
+            {
+                "step": n,
+                "time": f["time"],
+                "volume": float(f["eta"].astype(np.float64).sum() * meta["dx"] ** 2),
+                "dir": f"step_{n}",
+            }
+        )
     (out_dir / "result.json").write_text(json.dumps(meta | {"checkpoints": cps}, indent=2) + "\n", encoding="utf-8")
-
-

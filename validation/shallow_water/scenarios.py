@@ -1,10 +1,11 @@
 """The committed shallow-water scenarios and their golden results.
 
-``python -m validation.water_scenarios`` rewrites ``validation/scenarios/*.json`` (+ .npy
-fields) and the golden fields ``validation/scenarios/golden/<name>/<scheme>/step_<n>/`` that
+``python -m validation.shallow_water.scenarios`` rewrites
+``validation/shallow_water/scenarios/*.json`` (+ .npy fields) and the golden fields
+``validation/shallow_water/scenarios/golden/<name>/<scheme>/step_<n>/`` that
 the OpenCL oracle produces for each scheme after each checkpoint (1, 10, 200 steps).
 ``core-rs/tests/water_oracle.rs`` (native wgpu) and ``tests/shallow_water.spec.ts`` (browser
-WGSL) compare against these files; ``validation/tests/test_water.py`` checks that the oracle
+WGSL) compare against these files; ``validation/shallow_water/test_water.py`` checks that the oracle
 still reproduces them, so they cannot go stale silently.
 """
 
@@ -15,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import cl as vcl
+from ..common import cl as vcl
 from . import water as W
 
 SCENARIOS = Path(__file__).resolve().parent / "scenarios"
@@ -45,8 +46,16 @@ def scenarios() -> dict[str, W.Scenario]:
     v1[:, 0] = v1[:, -1] = 0
     v2 = 0.05 * rng.standard_normal((ny + 1, nx))
     v2[0, :] = v2[-1, :] = 0
-    out["dam_break"] = W.Scenario(nx=nx, ny=ny, dx=dx, dt=0.008, eta=eta.astype(np.float32), g=np.zeros((ny, nx), np.float32),
-                                  v1=v1.astype(np.float32), v2=v2.astype(np.float32))
+    out["dam_break"] = W.Scenario(
+        nx=nx,
+        ny=ny,
+        dx=dx,
+        dt=0.008,
+        eta=eta.astype(np.float32),
+        g=np.zeros((ny, nx), np.float32),
+        v1=v1.astype(np.float32),
+        v2=v2.astype(np.float32),
+    )
     # a high lake floods a dry valley with an island
     nx, ny, dx = 32, 32, 0.1
     x, y = _grid(nx, ny, dx)
@@ -62,8 +71,17 @@ def scenarios() -> dict[str, W.Scenario]:
     rng = np.random.default_rng(5)
     v1 = 0.05 * rng.standard_normal((ny, nx + 1))
     v2 = 0.05 * rng.standard_normal((ny + 1, nx))
-    out["wave_open"] = W.Scenario(nx=nx, ny=ny, dx=dx, dt=0.01, boundary=1, eta=eta.astype(np.float32), g=g.astype(np.float32),
-                                  v1=v1.astype(np.float32), v2=v2.astype(np.float32))
+    out["wave_open"] = W.Scenario(
+        nx=nx,
+        ny=ny,
+        dx=dx,
+        dt=0.01,
+        boundary=1,
+        eta=eta.astype(np.float32),
+        g=g.astype(np.float32),
+        v1=v1.astype(np.float32),
+        v2=v2.astype(np.float32),
+    )
     for s in out.values():
         s.steps = CHECKPOINTS[-1]
         s.checkpoints = CHECKPOINTS

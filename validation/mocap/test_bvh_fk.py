@@ -1,5 +1,5 @@
 """FK of the BVH corpus: the Rust core (`pantin mocap fk`) against the independent numpy
-reader and FK of validation/bvh_fk.py, to 1e-4 × skeleton height, every file of
+reader and FK of validation/mocap/bvh_fk.py, to 1e-4 × skeleton height, every file of
 ``$PANTIN_SHARED/data/mocap`` (default ``../shared``) except the malformed one, which the
 core must reject with a line number."""
 
@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from validation import bvh_fk
-from validation.tests.helpers import pantin_cli
+from validation.common.pantin import pantin_cli
+from validation.mocap import bvh_fk
 
 ROOT = Path(__file__).resolve().parents[2]
 MALFORMED = "alderson_kick_singleline_TESTONLY.bvh"
@@ -34,7 +34,9 @@ def corpus_dir() -> Path:
 cli = pantin_cli
 
 
-FILES = sorted(p.name for p in (Path(os.environ.get("PANTIN_SHARED", ROOT.parent / "shared")) / "data" / "mocap").glob("*.bvh"))
+FILES = sorted(
+    p.name for p in (Path(os.environ.get("PANTIN_SHARED", ROOT.parent / "shared")) / "data" / "mocap").glob("*.bvh")
+)
 
 
 def test_corpus_is_there():
@@ -47,7 +49,9 @@ def test_core_fk_matches_numpy(name, report):
     ref = bvh_fk.read(path.read_text())
     n = ref.values.shape[0]
     stride = max(1, n // SAMPLES)
-    out = subprocess.run([cli(), "mocap", "fk", str(path), "--stride", str(stride)], capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [cli(), "mocap", "fk", str(path), "--stride", str(stride)], capture_output=True, text=True, check=True
+    )
     got = json.loads(out.stdout)
     frames = np.array(got["frames"])
     assert frames.tolist() == list(range(0, n, stride))
@@ -58,7 +62,10 @@ def test_core_fk_matches_numpy(name, report):
     body = [i for i, j in enumerate(ref.joints) if j.parent >= 0] + list(range(len(ref.joints), npts))
     h = bvh_fk.height(want[:, body if len(body) > 1 else slice(None)])
     err = float(np.abs(core - want).max())
-    report(f"bvh fk {name:<42} {len(frames):>4} frames × {npts:>3} points, max |core − numpy| {err:.2e} (height {h:.3g}, tol {TOL * h:.2e})")
+    report(
+        f"bvh fk {name:<42} {len(frames):>4} frames × {npts:>3} points, max |core − numpy| {err:.2e} "
+        f"(height {h:.3g}, tol {TOL * h:.2e})"
+    )
     assert err <= TOL * h, f"{name}: max FK difference {err} > {TOL} × height {h}"
 
 

@@ -32,24 +32,36 @@ def build_colours(nx: int, ny: int, size: float):
     d = s * np.sqrt(2.0)
     cols = []
     for par in (0, 1):  # structural along rows, by the parity of c
-        cols.append([(idx(r, c), idx(r, c + 1), s, STRUCTURAL) for r in range(ny) for c in range(nx - 1) if c % 2 == par])
+        cols.append(
+            [(idx(r, c), idx(r, c + 1), s, STRUCTURAL) for r in range(ny) for c in range(nx - 1) if c % 2 == par]
+        )
     for par in (0, 1):  # structural along columns, by the parity of r
-        cols.append([(idx(r, c), idx(r + 1, c), s, STRUCTURAL) for r in range(ny - 1) if r % 2 == par for c in range(nx)])
+        cols.append(
+            [(idx(r, c), idx(r + 1, c), s, STRUCTURAL) for r in range(ny - 1) if r % 2 == par for c in range(nx)]
+        )
     for par in (0, 1):  # shear "\"
-        cols.append([(idx(r, c), idx(r + 1, c + 1), d, SHEAR) for r in range(ny - 1) if r % 2 == par for c in range(nx - 1)])
+        cols.append(
+            [(idx(r, c), idx(r + 1, c + 1), d, SHEAR) for r in range(ny - 1) if r % 2 == par for c in range(nx - 1)]
+        )
     for par in (0, 1):  # shear "/"
-        cols.append([(idx(r, c + 1), idx(r + 1, c), d, SHEAR) for r in range(ny - 1) if r % 2 == par for c in range(nx - 1)])
+        cols.append(
+            [(idx(r, c + 1), idx(r + 1, c), d, SHEAR) for r in range(ny - 1) if r % 2 == par for c in range(nx - 1)]
+        )
     for q in ((0, 1), (2, 3)):  # bending along rows, by c mod 4
-        cols.append([(idx(r, c), idx(r, c + 2), 2 * s, BENDING) for r in range(ny) for c in range(nx - 2) if c % 4 in q])
+        cols.append(
+            [(idx(r, c), idx(r, c + 2), 2 * s, BENDING) for r in range(ny) for c in range(nx - 2) if c % 4 in q]
+        )
     for q in ((0, 1), (2, 3)):  # bending along columns, by r mod 4
-        cols.append([(idx(r, c), idx(r + 2, c), 2 * s, BENDING) for r in range(ny - 2) if r % 4 in q for c in range(nx)])
+        cols.append(
+            [(idx(r, c), idx(r + 2, c), 2 * s, BENDING) for r in range(ny - 2) if r % 4 in q for c in range(nx)]
+        )
     return [c for c in cols if c]
 
 
 def build_links(nx: int, ny: int, size: float):
     """(i, j, rest, kind) arrays of every link, in the solver order (the colours, one after the other)."""
     out = [link for col in build_colours(nx, ny, size) for link in col]
-    i, j, rest, kind = (np.array(a) for a in zip(*out))
+    i, j, rest, kind = (np.array(a) for a in zip(*out, strict=True))
     return i.astype(int), j.astype(int), rest.astype(float), kind.astype(int)
 
 
@@ -70,10 +82,10 @@ def spring_forces(p: dict, links, x: np.ndarray, v: np.ndarray) -> np.ndarray:
     k = np.where(kind == BENDING, p["k"] * p["bending"], p["k"])
     nu = np.where(kind == BENDING, p["nu"] * p["bending"], p["nu"])
     d = x[j] - x[i]
-    l = np.linalg.norm(d, axis=1)
-    n12 = d / l[:, None]
+    length = np.linalg.norm(d, axis=1)
+    n12 = d / length[:, None]
     vrel = np.einsum("ij,ij->i", v[j] - v[i], n12)
-    f1 = (k * (l - rest) / rest + nu * vrel)[:, None] * n12
+    f1 = (k * (length - rest) / rest + nu * vrel)[:, None] * n12
     f = np.zeros_like(x)
     np.add.at(f, i, f1)
     np.add.at(f, j, -f1)
@@ -89,8 +101,8 @@ def damp_velocities(x, v, w, kd):
     vc = v[free].mean(axis=0)
     r = x[free] - xc
     L = np.cross(r, v[free]).sum(axis=0)
-    I = sum(np.dot(ri, ri) * np.eye(3) - np.outer(ri, ri) for ri in r)
-    omega = np.linalg.solve(I, L)
+    inertia = sum(np.dot(ri, ri) * np.eye(3) - np.outer(ri, ri) for ri in r)
+    omega = np.linalg.solve(inertia, L)
     v = v.copy()
     v[free] += kd * (vc + np.cross(omega, r) - v[free])
     return v
@@ -143,11 +155,11 @@ def pbd_step(p: dict, links, x, v):
             a, b = i_[c], j_[c]
             ws = w[a] + w[b]
             d = pr[a] - pr[b]
-            l = np.linalg.norm(d)
-            if ws == 0 or l == 0:
+            length = np.linalg.norm(d)
+            if ws == 0 or length == 0:
                 continue
             # Δp1 = −k w1/(w1+w2) (|p1−p2| − d) n,  Δp2 = +k w2/(w1+w2) (...) n
-            s = ks[c] * (l - rest[c]) / (ws * l)
+            s = ks[c] * (length - rest[c]) / (ws * length)
             pr[a] -= w[a] * s * d
             pr[b] += w[b] * s * d
         for i, _ in contacts:
@@ -175,15 +187,15 @@ def xpbd_step(p: dict, links, x, v):
                 a, b = i_[c], j_[c]
                 ws = w[a] + w[b] + alpha
                 d = pr[a] - pr[b]
-                l = np.linalg.norm(d)
-                if ws == 0 or l == 0:
+                length = np.linalg.norm(d)
+                if ws == 0 or length == 0:
                     continue
-                C = l - rest[c]
+                C = length - rest[c]
                 # Δλ = (−C − α̃ λ)/(w1 + w2 + α̃);  Δp = ±w Δλ ∇C
                 dl = (-C - alpha * lam[c]) / ws
                 lam[c] += dl
-                pr[a] += w[a] * dl * d / l
-                pr[b] -= w[b] * dl * d / l
+                pr[a] += w[a] * dl * d / length
+                pr[b] -= w[b] * dl * d / length
             for i, _ in contacts:
                 pr[i, 1] = max(pr[i, 1], 0.0)
         x, v = _finish(p, x, pr, w, h, contacts)

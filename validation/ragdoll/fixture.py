@@ -1,5 +1,5 @@
 """A ragdoll description in the format of ``pantin ragdoll describe`` (contract 2 of the ragdoll
-work), made here from a BVH with the numpy reader of validation/bvh_fk.py, so that the pybullet
+work), made here from a BVH with the numpy reader of validation/mocap/bvh_fk.py, so that the pybullet
 builder is tested on its own. It is a test fixture, not the core's ragdoll: one capsule per joint
 from the joint to the mean of its children (or its end site), radius 0.05 m (0.09 m for the
 root), density 1000 kg/m³, hinges where the BVH joint has one rotation channel (axis = that
@@ -11,8 +11,8 @@ import math
 
 import numpy as np
 
-from validation import bvh_fk
-from validation.ragdoll_pybullet import qaxis, qinv, qmul, qrot
+from ..mocap import bvh_fk
+from .bullet import qaxis, qinv, qmul, qrot
 
 DENSITY = 1000.0
 
@@ -114,7 +114,14 @@ def describe(text: str, name: str, frame: int = 0) -> dict:
             hinge = len(rots) == 1
             w = qj
             if hinge:  # joint-frame x = the channel's axis (in the joint's frame)
-                w = qmul(qj, {"x": np.array([0, 0, 0, 1.0]), "y": qaxis([0, 0, 1], math.pi / 2), "z": qaxis([0, 1, 0], -math.pi / 2)}[rots[0][0]])
+                w = qmul(
+                    qj,
+                    {
+                        "x": np.array([0, 0, 0, 1.0]),
+                        "y": qaxis([0, 0, 1], math.pi / 2),
+                        "z": qaxis([0, 1, 0], -math.pi / 2),
+                    }[rots[0][0]],
+                )
             pp = bodies[j.parent]
             anchor = pos[i]
             joints.append(

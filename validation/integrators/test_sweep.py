@@ -1,7 +1,7 @@
 """kernels-cl/integrators/sweep.cl against the numpy reference, all methods × both systems.
 
 Tolerance and the well-/ill-conditioned split are documented in
-``validation.integrators.Comparison`` (the same design as core-rs/tests/wgpu_sweep.rs).
+``validation.integrators.sweep.Comparison`` (the same design as core-rs/tests/wgpu_sweep.rs).
 """
 
 import re
@@ -10,7 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from validation import integrators as integ
+from validation.common.sources import rust_struct_body
+from validation.integrators import sweep as integ
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -31,6 +32,7 @@ SMALL_STEP = 0.05
 def cl_sweep(pocl):
     return integ.ClSweep(pocl)
 
+
 @pytest.mark.parametrize("method", integ.METHODS)
 @pytest.mark.parametrize("system", SYSTEMS)
 def test_opencl_sweep_matches_numpy(cl_sweep, system, method, report):
@@ -50,6 +52,7 @@ def test_opencl_sweep_matches_numpy(cl_sweep, system, method, report):
     assert cmp.well.sum() * 4 >= n * 3, f"only {cmp.well.sum()} of {n} runs well-conditioned"
     assert cmp.well[cmp.omega_dt <= SMALL_STEP].all(), f"a run with ω dt ≤ {SMALL_STEP} is ill-conditioned"
 
+
 def test_unstable_runs_stop_at_their_last_bounded_state(cl_sweep):
     # symplectic Euler on the spring blows up for ω dt > 2; give it far more steps than needed
     p = integ.SweepParams(1, 0, k_over_m=4.0)
@@ -63,6 +66,7 @@ def test_unstable_runs_stop_at_their_last_bounded_state(cl_sweep):
     np.testing.assert_array_equal(x, xr)
     np.testing.assert_array_equal(v, vr)
 
+
 def test_bad_input_is_a_value_error():
     p = integ.SweepParams(4, 0, k_over_m=1.0)
     one = np.ones(1)
@@ -75,13 +79,13 @@ def test_bad_input_is_a_value_error():
     with pytest.raises(ValueError, match="integers"):
         integ.sweep_numpy(p, [0.1], [1.5], one, one)
 
+
 def test_params_layout_is_the_same_in_wgsl_cl_rust_and_numpy():
     wgsl = (ROOT / "web/src/demos/integrators/sweep.wgsl").read_text()
     cl = (ROOT / "kernels-cl/integrators/sweep.cl").read_text()
-    rust = (ROOT / "core-rs/src/sweep.rs").read_text()
     wgsl_fields = re.findall(r"^\s*(\w+)\s*:", re.search(r"struct SweepParams \{(.*?)\}", wgsl, re.S).group(1), re.M)
     cl_fields = re.findall(r"(\w+)\s*;", re.search(r"typedef struct \{(.*?)\} SweepParams;", cl, re.S).group(1))
-    rust_fields = re.findall(r"pub (\w+):", re.search(r"pub struct SweepParams \{(.*?)\n\}", rust, re.S).group(1))
+    rust_fields = re.findall(r"pub (\w+):", rust_struct_body("SweepParams"))
     assert wgsl_fields == list(integ.PARAMS_DTYPE.names)
     assert cl_fields == wgsl_fields
     assert rust_fields == wgsl_fields

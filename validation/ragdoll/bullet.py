@@ -2,7 +2,7 @@
 the ragdoll work) rebuilt in pybullet 3.2.7 (Bullet, the engine of the course's practical), dropped
 and stepped like ``pantin ragdoll bench``.
 
-``python -m validation ragdoll-bench --describe ragdoll.json --count N --seconds S
+``python -m validation ragdoll bench --describe ragdoll.json --count N --seconds S
 [--formulation multibody|maximal] [--iterations K] [--dt 1/60] [--friction 0.8] [--damping 0.5]`` prints one JSON
 object with the fields of ``pantin ragdoll bench`` (``ms_per_step, count, bodies, formulation,
 iterations, steps, hash``) plus ``engine`` and ``min_height``.
@@ -122,10 +122,10 @@ class Frame:
     p: np.ndarray
     q: np.ndarray
 
-    def __mul__(self, o: "Frame") -> "Frame":
+    def __mul__(self, o: Frame) -> Frame:
         return Frame(self.p + qrot(self.q, o.p), qmul(self.q, o.q))
 
-    def inv(self) -> "Frame":
+    def inv(self) -> Frame:
         qi = qinv(self.q)
         return Frame(-qrot(qi, self.p), qi)
 
@@ -164,7 +164,9 @@ def check_description(desc: dict) -> None:
         raise ValueError("ragdoll description: every non-root body needs exactly one joint to its parent")
     for j in joints:
         if bodies[j["child"]]["parent"] != j["parent"]:
-            raise ValueError(f"ragdoll description: joint {j['name']} joins {j['parent']}–{j['child']}, not the child's parent")
+            raise ValueError(
+                f"ragdoll description: joint {j['name']} joins {j['parent']}–{j['child']}, not the child's parent"
+            )
         if j["kind"] not in ("ball", "hinge"):
             raise ValueError(f"ragdoll description: joint {j['name']} has unknown kind {j['kind']!r}")
 
@@ -212,12 +214,17 @@ class Ragdolls:
         # in the link frame (the joint frame on the child side, C), i.e. at C⁻¹
         jc = _joint_by_child(desc)
         self.shapes = [self._capsule(b) for b in desc["bodies"]]
-        self.link_shapes = [self._capsule(b, _f(jc[i]["anchor_child"], jc[i]["frame_child"]).inv()) if i in jc else self.shapes[i] for i, b in enumerate(desc["bodies"])]
+        self.link_shapes = [
+            self._capsule(b, _f(jc[i]["anchor_child"], jc[i]["frame_child"]).inv()) if i in jc else self.shapes[i]
+            for i, b in enumerate(desc["bodies"])
+        ]
         side = max(1, math.ceil(math.sqrt(count)))
         self.units: list[list[tuple[int, int]]] = []  # per ragdoll: (body id, link index) per description body
         for k in range(count):
             gx, gz = k % side, k // side
-            offset = np.array([(gx - (side - 1) / 2) * GRID_SPACING_M, DROP_HEIGHT_M, (gz - (side - 1) / 2) * GRID_SPACING_M])
+            offset = np.array(
+                [(gx - (side - 1) / 2) * GRID_SPACING_M, DROP_HEIGHT_M, (gz - (side - 1) / 2) * GRID_SPACING_M]
+            )
             self.units.append(self._multibody(offset) if formulation == "multibody" else self._maximal(offset))
         # every body where the description puts it (this also catches a link numbering that
         # differs from the one assumed)
@@ -225,7 +232,10 @@ class Ragdolls:
         for r, pose in enumerate(self.poses()):
             d = pose[:, :3] - ref
             if not np.allclose(d, d[0], atol=1e-6):
-                raise RuntimeError(f"pybullet ragdoll {r}: bodies not where the description puts them (max error {np.abs(d - d[0]).max():.3g} m)")
+                raise RuntimeError(
+                    f"pybullet ragdoll {r}: bodies not where the description puts them "
+                    f"(max error {np.abs(d - d[0]).max():.3g} m)"
+                )
 
     def _capsule(self, b: dict, at: Frame | None = None) -> int:
         at = at or _f([0, 0, 0])
@@ -304,9 +314,14 @@ class Ragdolls:
             self._dynamics(uid, link, bodies[i])
             j = jc[i]
             # initial joint configuration: the child's joint frame relative to the parent's
-            q = qmul(qinv((world[j["parent"]] * _f(j["anchor_parent"], j["frame_parent"])).q), (world[i] * _f(j["anchor_child"], j["frame_child"])).q)
+            q = qmul(
+                qinv((world[j["parent"]] * _f(j["anchor_parent"], j["frame_parent"])).q),
+                (world[i] * _f(j["anchor_child"], j["frame_child"])).q,
+            )
             if j["kind"] == "ball":
-                p.resetJointStateMultiDof(uid, link, targetValue=(q / np.linalg.norm(q)).tolist(), targetVelocity=[0.0, 0.0, 0.0])
+                p.resetJointStateMultiDof(
+                    uid, link, targetValue=(q / np.linalg.norm(q)).tolist(), targetVelocity=[0.0, 0.0, 0.0]
+                )
                 # passive as it is: a spherical joint has no motor until setJointMotorControlMultiDof
                 # makes one, and one with zero gains and zero force still blew the ragdoll up here
             else:
@@ -453,7 +468,9 @@ def bench(
 
 def describe_from_cli(cli: Path, bvh: Path, frame: int = 0) -> dict:
     """``pantin ragdoll describe --bvh FILE --frame F`` parsed."""
-    out = subprocess.run([str(cli), "ragdoll", "describe", "--bvh", str(bvh), "--frame", str(frame)], capture_output=True, text=True)
+    out = subprocess.run(
+        [str(cli), "ragdoll", "describe", "--bvh", str(bvh), "--frame", str(frame)], capture_output=True, text=True
+    )
     if out.returncode != 0:
         raise RuntimeError(f"pantin ragdoll describe failed: {out.stderr.strip()}")
     return json.loads(out.stdout)

@@ -1,7 +1,7 @@
-"""Shallow-water benchmark of the oracle side: ``python -m validation.water_bench --n N
-[--numpy] [--seconds S]`` prints JSON with steps/s, Mcell-steps/s, bytes/cell/step and the
-fraction of a copy's bandwidth on the same device (copy.cl on PoCL, ``np.copyto`` for numpy).
-The scenario is the drop in a pool of ``pantin water --bench`` (course scheme, fixed dt)."""
+"""Shallow-water benchmark of the oracle side: ``python -m validation.shallow_water.bench
+--n N [--numpy] [--seconds S]`` prints JSON with steps/s, Mcell-steps/s, bytes/cell/step and
+the fraction of a copy's bandwidth on the same device (copy.cl on PoCL, ``np.copyto`` for
+numpy). The scenario is the drop in a pool of ``pantin water --bench`` (course scheme, fixed dt)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import time
 
 import numpy as np
 
-from . import cl as vcl
+from ..common import cl as vcl
 from . import water as W
 
 #: Bytes per cell per step counted from the kernels (core-rs water::runner::bytes_per_cell_step).
@@ -24,7 +24,17 @@ def drop_in_pool(n: int, scheme: int) -> W.Scenario:
     x, y = (ii + 0.5) * dx - 4, (jj + 0.5) * dx - 4
     eta = (1 + 0.1 * np.exp(-(x * x + y * y) / 0.3)).astype(np.float32)
     z = lambda s: np.zeros(s, np.float32)  # noqa: E731
-    return W.Scenario(nx=n, ny=n, dx=dx, dt=0.2 * dx / np.sqrt(9.81 * 1.1), scheme=scheme, eta=eta, g=z((n, n)), v1=z((n, n + 1)), v2=z((n + 1, n)))
+    return W.Scenario(
+        nx=n,
+        ny=n,
+        dx=dx,
+        dt=0.2 * dx / np.sqrt(9.81 * 1.1),
+        scheme=scheme,
+        eta=eta,
+        g=z((n, n)),
+        v1=z((n, n + 1)),
+        v2=z((n + 1, n)),
+    )
 
 
 def timed(fn, seconds: float) -> tuple[int, float]:
@@ -39,7 +49,7 @@ def timed(fn, seconds: float) -> tuple[int, float]:
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m validation.water_bench")
+    ap = argparse.ArgumentParser(prog="python -m validation.shallow_water.bench")
     ap.add_argument("--n", type=int, default=256)
     ap.add_argument("--scheme", default="course")
     ap.add_argument("--seconds", type=float, default=2.0)
@@ -88,12 +98,25 @@ def main(argv=None) -> int:
         finite = bool(np.isfinite(r.read()["eta"]).all())
     sps = steps / secs
     copy_bw = 2 * 4 * copy_n / best
-    print(json.dumps({
-        "runner": runner, "device": device, "n": a.n, "scheme": W.SCHEMES[scheme], "steps": steps, "seconds": secs,
-        "steps_per_s": sps, "mcell_steps_per_s": sps * cells / 1e6, "bytes_per_cell_step": nbytes,
-        "bandwidth_bytes_per_s": sps * cells * nbytes, "copy_bandwidth_bytes_per_s": copy_bw,
-        "fraction_of_copy": sps * cells * nbytes / copy_bw, "finite": finite,
-    }))
+    print(
+        json.dumps(
+            {
+                "runner": runner,
+                "device": device,
+                "n": a.n,
+                "scheme": W.SCHEMES[scheme],
+                "steps": steps,
+                "seconds": secs,
+                "steps_per_s": sps,
+                "mcell_steps_per_s": sps * cells / 1e6,
+                "bytes_per_cell_step": nbytes,
+                "bandwidth_bytes_per_s": sps * cells * nbytes,
+                "copy_bandwidth_bytes_per_s": copy_bw,
+                "fraction_of_copy": sps * cells * nbytes / copy_bw,
+                "finite": finite,
+            }
+        )
+    )
     return 0
 
 

@@ -2,7 +2,7 @@
 
 import pytest
 
-from validation import cl as vcl
+from validation.common import cl as vcl
 
 
 def test_pocl_cpu_device_is_found(pocl, report):

@@ -16,8 +16,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from validation import water as W
-from validation import water_scenarios as WS
+from validation.common.sources import rust_struct_body
+from validation.shallow_water import scenarios as WS
+from validation.shallow_water import water as W
 
 ROOT = Path(__file__).resolve().parents[2]
 NAMES = list(WS.scenarios())
@@ -27,7 +28,9 @@ TOL = 1e-6
 def scaled_diffs(a: dict, b: dict, gravity: float) -> dict:
     hmax = max(float(b["eta"].max()), 1e-6)
     c = (gravity * hmax) ** 0.5
-    return {k: float(np.abs(a[k].astype(np.float64) - b[k]).max()) / s for k, s in (("eta", hmax), ("v1", c), ("v2", c))}
+    return {
+        k: float(np.abs(a[k].astype(np.float64) - b[k]).max()) / s for k, s in (("eta", hmax), ("v1", c), ("v2", c))
+    }
 
 
 @pytest.mark.parametrize("scheme", W.SCHEMES)
@@ -122,23 +125,45 @@ def test_params_layout_is_the_same_in_wgsl_cl_rust_and_numpy():
         src = (ROOT / "kernels-cl/shallow_water" / f).read_text()
         body = re.search(r"typedef struct \{(.*?)\} Params;", src, re.S).group(1)
         assert re.findall(r"(\w+)\s*;", body) == names, f
-    rust = (ROOT / "core-rs/src/water/runner.rs").read_text()
-    body = re.search(r"pub struct Params \{(.*?)\n\}", rust, re.S).group(1)
-    assert re.findall(r"pub (\w+):", body) == names
+    assert re.findall(r"pub (\w+):", rust_struct_body("Params")) == names
 
 
 def test_cli_writes_the_shared_output_layout(tmp_path):
     out = tmp_path / "o"
     r = subprocess.run(
-        [sys.executable, "-m", "validation", "water", "--scenario", str(WS.SCENARIOS / "drop_bump.json"), "--checkpoints", "1,3", "--out", str(out)],
-        cwd=ROOT, capture_output=True, text=True,
+        [
+            sys.executable,
+            "-m",
+            "validation",
+            "shallow_water",
+            "--scenario",
+            str(WS.SCENARIOS / "drop_bump.json"),
+            "--checkpoints",
+            "1,3",
+            "--out",
+            str(out),
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
     )
     assert r.returncode == 0, r.stderr
     res = json.loads((out / "result.json").read_text())
     assert [c["step"] for c in res["checkpoints"]] == [1, 3]
     assert np.load(out / "step_3" / "v1.npy").shape == (24, 33)
     bad = subprocess.run(
-        [sys.executable, "-m", "validation", "water", "--scenario", str(tmp_path / "missing.json"), "--out", str(out)],
-        cwd=ROOT, capture_output=True, text=True,
+        [
+            sys.executable,
+            "-m",
+            "validation",
+            "shallow_water",
+            "--scenario",
+            str(tmp_path / "missing.json"),
+            "--out",
+            str(out),
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
     )
     assert bad.returncode == 1 and "cannot read" in bad.stderr

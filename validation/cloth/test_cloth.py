@@ -1,4 +1,4 @@
-"""Cloth: the numpy reference (validation/cloth.py) against the Rust core through
+"""Cloth: the numpy reference (validation/cloth/reference.py) against the Rust core through
 `pantin cloth step`, to 1e-5: spring forces, one PBD step, one XPBD step."""
 
 from __future__ import annotations
@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from validation import cloth as ref
-from validation.tests.helpers import pantin_cli
+from validation.cloth import reference as ref
+from validation.common.pantin import pantin_cli
 
 ROOT = Path(__file__).resolve().parents[2]
 TOL = 1e-5
@@ -21,11 +21,34 @@ cli = pantin_cli
 
 
 BASE = {
-    "nx": 7, "ny": 5, "size": 0.6, "height": 0.02, "pin": 1, "mass": 0.35, "g": 9.81,
-    "k": 30.0, "nu": 0.07, "bending": 0.3, "air": 0.4, "wind_x": 1.5, "wind_y": 0.0, "wind_z": -0.5,
-    "dt": 1 / 120, "iterations": 6, "stiffness": 0.8, "stiffness_correction": 1,
-    "compliance": 1e-4, "substeps": 3, "damping": 0.1, "ground": 1, "response": 1,
-    "restitution": 0.4, "friction": 0.3, "sphere": 0, "capsule": 0, "self_collision": 0,
+    "nx": 7,
+    "ny": 5,
+    "size": 0.6,
+    "height": 0.02,
+    "pin": 1,
+    "mass": 0.35,
+    "g": 9.81,
+    "k": 30.0,
+    "nu": 0.07,
+    "bending": 0.3,
+    "air": 0.4,
+    "wind_x": 1.5,
+    "wind_y": 0.0,
+    "wind_z": -0.5,
+    "dt": 1 / 120,
+    "iterations": 6,
+    "stiffness": 0.8,
+    "stiffness_correction": 1,
+    "compliance": 1e-4,
+    "substeps": 3,
+    "damping": 0.1,
+    "ground": 1,
+    "response": 1,
+    "restitution": 0.4,
+    "friction": 0.3,
+    "sphere": 0,
+    "capsule": 0,
+    "self_collision": 0,
 }
 
 
@@ -40,7 +63,9 @@ def state(seed: int):
     v = 0.5 * rng.standard_normal(x.shape)
     v[:, 1] -= 1.0
     w = ref.inverse_masses(BASE)
-    x[w == 0] = np.stack([(c - (nx - 1) / 2) * s, np.full(nx * ny, BASE["height"]), (r - (ny - 1) / 2) * s], axis=1)[w == 0]
+    x[w == 0] = np.stack([(c - (nx - 1) / 2) * s, np.full(nx * ny, BASE["height"]), (r - (ny - 1) / 2) * s], axis=1)[
+        w == 0
+    ]
     v[w == 0] = 0.0
     # what the core will hold: f32
     return x.astype(np.float32).astype(float), v.astype(np.float32).astype(float)
@@ -50,8 +75,9 @@ def run_cli(tmp_path: Path, solver: str, x, v, extra=None) -> dict:
     params = dict(BASE, **(extra or {}))
     f = tmp_path / f"state_{solver}.json"
     f.write_text(json.dumps({"params": params, "x": x.ravel().tolist(), "v": v.ravel().tolist()}))
-    out = subprocess.run([str(cli()), "cloth", "step", "--state", str(f), "--solver", solver],
-                         capture_output=True, text=True, check=True)
+    out = subprocess.run(
+        [str(cli()), "cloth", "step", "--state", str(f), "--solver", solver], capture_output=True, text=True, check=True
+    )
     return json.loads(out.stdout)
 
 
@@ -75,8 +101,7 @@ def test_colours_are_independent_and_cover_every_link(nx, ny):
         assert len(ends) == len(set(ends))
     links = {(i, j) for col in cols for (i, j, _, _) in col}
     assert len(links) == sum(len(c) for c in cols)
-    want = (ny * (nx - 1) + (ny - 1) * nx + 2 * (nx - 1) * (ny - 1)
-            + ny * max(0, nx - 2) + max(0, ny - 2) * nx)
+    want = ny * (nx - 1) + (ny - 1) * nx + 2 * (nx - 1) * (ny - 1) + ny * max(0, nx - 2) + max(0, ny - 2) * nx
     assert len(links) == want
 
 

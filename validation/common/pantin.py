@@ -1,4 +1,4 @@
-"""Helpers shared by the oracle's tests."""
+"""The native CLI (`pantin`) that the chapters' tests run, shared by the oracle's tests."""
 
 from __future__ import annotations
 

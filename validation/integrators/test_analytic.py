@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from validation import integrators as integ
+from validation.integrators import sweep as integ
 
 OMEGA = 2.0  # rad/s, spring k/m = ω²
 X0, V0 = 1.0, 0.5
@@ -84,4 +84,7 @@ def test_convergence_order_on_the_spring(cl_sweep, method, order, steps, report)
     err = np.hypot(x - xe, (v - ve) / OMEGA)
     measured = math.log2(err[0] / err[1])
     assert abs(measured - order) <= 0.25, f"{integ.METHODS[method]}: order {measured:.2f}, errors {err}"
-    report(f"{integ.METHODS[method]:<17} convergence order {measured:.2f} (expected {order}), errors {err[0]:.2e} → {err[1]:.2e}")
+    report(
+        f"{integ.METHODS[method]:<17} convergence order {measured:.2f} (expected {order}), "
+        f"errors {err[0]:.2e} → {err[1]:.2e}"
+    )

@@ -1,7 +1,7 @@
-"""The pybullet side of the ragdoll benchmark (validation/ragdoll_pybullet.py): the ragdoll it
+"""The pybullet side of the ragdoll benchmark (validation/ragdoll/bullet.py): the ragdoll it
 builds from a description in the format of `pantin ragdoll describe` has the description's bodies,
 masses, inertias and poses, and a dropped ragdoll comes to rest on the ground, finite and above the
-plane, in both formulations. The description is the fixture of ragdoll_fixture.py, made from the
+plane, in both formulations. The description is the fixture of validation/ragdoll/fixture.py, made from the
 DeepMimic walk (web/public/motions, built by `node scripts/motion-library.mjs`)."""
 
 from __future__ import annotations
@@ -15,8 +15,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from validation import ragdoll_pybullet as rp
-from validation.tests import ragdoll_fixture
+from validation.ragdoll import bullet as rp
+from validation.ragdoll import fixture as ragdoll_fixture
 
 ROOT = Path(__file__).resolve().parents[2]
 WALK = ROOT / "web" / "public" / "motions" / "walk.bvh"
@@ -54,7 +54,7 @@ def test_builder_matches_the_description(desc, formulation):
         masses = [[p.getDynamicsInfo(u, link)[0] for u, link in unit] for unit in rag.units]
         assert sum(masses[0]) == pytest.approx(rp.total_mass(desc), rel=1e-12)
         for unit in rag.units:
-            for (u, link), b in zip(unit, desc["bodies"]):
+            for (u, link), b in zip(unit, desc["bodies"], strict=True):
                 info = p.getDynamicsInfo(u, link)
                 assert info[0] == pytest.approx(b["mass"], rel=1e-12)
                 assert np.allclose(info[2], b["inertia"], rtol=1e-9)
@@ -72,7 +72,10 @@ def test_builder_matches_the_description(desc, formulation):
                 q = np.asarray(b["rotation"])
                 assert min(np.abs(poses[r, i, 3:] - q).max(), np.abs(poses[r, i, 3:] + q).max()) < 1e-9
         # the capsules lie along the bodies' +Y: the lowest point of the first ragdoll
-        lowest = min(b["position"][1] - abs(rp.qrot(b["rotation"], [0, 1, 0])[1]) * b["half_height"] - b["radius"] for b in desc["bodies"])
+        lowest = min(
+            b["position"][1] - abs(rp.qrot(b["rotation"], [0, 1, 0])[1]) * b["half_height"] - b["radius"]
+            for b in desc["bodies"]
+        )
         aabb_low = min(p.getAABB(u, link)[0][1] for u, link in rag.units[0])
         assert aabb_low == pytest.approx(lowest + rp.DROP_HEIGHT_M, abs=0.05)  # Bullet's AABB margins
     finally:
@@ -102,7 +105,10 @@ def test_a_dropped_ragdoll_comes_to_rest_on_the_ground(desc, formulation, report
                     lo, hi = j["limits"]["hinge"]
                     a = p.getJointState(rag.units[0][0][0], rag.units[0][j["child"]][1])[0]
                     worst = max(worst, lo - a, a - hi)
-        report(f"pybullet {formulation}: DeepMimic walk ragdoll at rest after 6 s, lowest point {low * 1e3:.1f} mm, max speed {max(speeds):.4f} m/s, worst hinge limit violation {worst:.2f} rad")
+        report(
+            f"pybullet {formulation}: DeepMimic walk ragdoll at rest after 6 s, lowest point {low * 1e3:.1f} mm, "
+            f"max speed {max(speeds):.4f} m/s, worst hinge limit violation {worst:.2f} rad"
+        )
     finally:
         p.disconnect()
 
@@ -111,7 +117,21 @@ def test_cli_prints_the_bench_fields(desc, tmp_path):
     f = tmp_path / "walk.json"
     f.write_text(json.dumps(desc), encoding="utf-8")
     out = subprocess.run(
-        [sys.executable, "-m", "validation", "ragdoll-bench", "--describe", str(f), "--count", "2", "--seconds", "0.5", "--formulation", "impulse"],
+        [
+            sys.executable,
+            "-m",
+            "validation",
+            "ragdoll",
+            "bench",
+            "--describe",
+            str(f),
+            "--count",
+            "2",
+            "--seconds",
+            "0.5",
+            "--formulation",
+            "impulse",
+        ],
         cwd=ROOT,
         capture_output=True,
         text=True,
@@ -153,6 +173,8 @@ def test_bodies_in_any_order(desc, formulation):
         for r in range(2):
             off = poses[r, :, :3] - ref
             assert np.allclose(off, off[0], atol=1e-9)
-        assert sum(p.getDynamicsInfo(u, link)[0] for u, link in rag.units[0]) == pytest.approx(rp.total_mass(desc), rel=1e-12)
+        assert sum(p.getDynamicsInfo(u, link)[0] for u, link in rag.units[0]) == pytest.approx(
+            rp.total_mass(desc), rel=1e-12
+        )
     finally:
         p.disconnect()

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import cl as vcl
+from ..common import cl as vcl
 
 #: Method codes (``SweepParams.method``), indexed by code.
 METHODS = ("explicit_euler", "symplectic_euler", "verlet", "rk2_midpoint", "rk4")
@@ -314,7 +314,9 @@ class Comparison:
         for i in np.flatnonzero(~self.inside_guard):
             out.append(f"{self.name} ω dt = {self.omega_dt[i]:.4f}: state outside the guard")
         for i in np.flatnonzero(self.well & (self.diff > self.tol)):
-            out.append(f"{self.name} ω dt = {self.omega_dt[i]:.4f}: scaled difference {self.diff[i]:.2e} > {self.tol:.1e}")
+            out.append(
+                f"{self.name} ω dt = {self.omega_dt[i]:.4f}: scaled difference {self.diff[i]:.2e} > {self.tol:.1e}"
+            )
         for i in np.flatnonzero(~self.well & self.blown_settled & (self.blown_got != self.blown_ref)):
             out.append(f"{self.name} ω dt = {self.omega_dt[i]:.4f}: disagrees with numpy on blowing up")
         return out
