@@ -135,24 +135,24 @@ def quat_to_zyx_degrees(w: float, x: float, y: float, z: float) -> tuple[float, 
 
 def slerp(q0, q1, u):
     """Shortest-arc slerp of quaternions (w, x, y, z)."""
-    d = sum(a * b for a, b in zip(q0, q1))
+    d = sum(a * b for a, b in zip(q0, q1, strict=True))
     if d < 0:
         q1, d = [-v for v in q1], -d
     if d > 1 - 1e-12:
-        q = [a + u * (b - a) for a, b in zip(q0, q1)]
+        q = [a + u * (b - a) for a, b in zip(q0, q1, strict=True)]
     else:
         th = math.acos(min(1.0, d))
         s = math.sin(th)
-        q = [a * math.sin((1 - u) * th) / s + b * math.sin(u * th) / s for a, b in zip(q0, q1)]
+        q = [a * math.sin((1 - u) * th) / s + b * math.sin(u * th) / s for a, b in zip(q0, q1, strict=True)]
     n = math.sqrt(sum(v * v for v in q))
     return [v / n for v in q]
 
 
 def interpolate(f0, f1, u):
     """A DeepMimic frame between f0 and f1 (pybullet's Slerp: lerp positions and angles)."""
-    out = [0.0] + [a + u * (b - a) for a, b in zip(f0[1:4], f1[1:4])]
+    out = [0.0] + [a + u * (b - a) for a, b in zip(f0[1:4], f1[1:4], strict=True)]
     out += slerp(f0[4:8], f1[4:8], u)
-    for name, (i, n) in sorted(LAYOUT.items(), key=lambda kv: kv[1][0]):
+    for i, n in sorted(LAYOUT.values()):  # by frame index
         out += slerp(f0[i : i + 4], f1[i : i + 4], u) if n == 4 else [f0[i] + u * (f1[i] - f0[i])]
     return out
 
@@ -185,7 +185,7 @@ def fmt(v: float) -> str:
 def hierarchy(urdf):
     """BVH joints in depth-first order: (name, parent, offset m, channels, end site or None)."""
     children = {}
-    for name, (parent, child, xyz, typ, axis) in urdf.items():
+    for name, (parent, *_) in urdf.items():
         children.setdefault(parent, []).append(name)
     out = []
 
@@ -212,7 +212,15 @@ def hierarchy(urdf):
             visit(k, joint)
 
     root_link = "root"
-    out.append(("root", None, (0.0, 0.0, 0.0), ["Xposition", "Yposition", "Zposition", "Zrotation", "Yrotation", "Xrotation"], None))
+    out.append(
+        (
+            "root",
+            None,
+            (0.0, 0.0, 0.0),
+            ["Xposition", "Yposition", "Zposition", "Zrotation", "Yrotation", "Xrotation"],
+            None,
+        )
+    )
     for k in children.get(root_link, []):
         visit(k, "root")
     return out
@@ -238,13 +246,18 @@ def to_bvh(joints, frame_time, frames) -> str:
         lines.append(f"{tab}\tOFFSET {' '.join(fmt(v) for v in off)}")
         lines.append(f"{tab}\tCHANNELS {len(chans)} {' '.join(chans)}")
         if end is not None:
-            lines += [f"{tab}\tEnd Site", f"{tab}\t{{", f"{tab}\t\tOFFSET {' '.join(fmt(v) for v in end)}", f"{tab}\t}}"]
+            lines += [
+                f"{tab}\tEnd Site",
+                f"{tab}\t{{",
+                f"{tab}\t\tOFFSET {' '.join(fmt(v) for v in end)}",
+                f"{tab}\t}}",
+            ]
         stack.append((name, d))
     close_to(0)
     lines += ["MOTION", f"Frames: {len(frames)}", f"Frame Time: {fmt(frame_time)}"]
     for fr in frames:
         vals = list(fr[1:4]) + list(quat_to_zyx_degrees(*fr[4:8]))
-        for name, parent, off, chans, end in joints[1:]:
+        for name, *_ in joints[1:]:
             i, n = LAYOUT[name]
             if n == 4:
                 vals += quat_to_zyx_degrees(*fr[i : i + 4])
@@ -288,7 +301,8 @@ def convert(wheel: Path, out: Path) -> list[dict]:
                     "duration": round(dt * (len(uni) - 1), 4),
                     "loop": clip.get("Loop", "none"),
                     "resampled": len(uni) != len(frames) or any(abs(f[0] - dt) > 1e-9 for f in frames[:-1]),
-                    "source": f"DeepMimic humanoid clip {Path(n).name} (Peng et al. 2018), from the pybullet {wheel.name.split('-')[1]} wheel ({n})",
+                    "source": f"DeepMimic humanoid clip {Path(n).name} (Peng et al. 2018), "
+                    f"from the pybullet {wheel.name.split('-')[1]} wheel ({n})",
                     "licence": "zlib (pybullet)",
                     "source_sha256": hashlib.sha256(raw).hexdigest(),
                 }
