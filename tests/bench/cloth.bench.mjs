@@ -1,8 +1,8 @@
 // Cloth step time (issue 4): 32², 64², 128², 256², for mass-spring RK2 (dt = 1e-5 s) and XPBD
 // (60 Hz frame, 10 substeps × 1 iteration = 10 constraint sweeps), as WASM in Chromium, natively (release CLI) and, for XPBD, as the plain-JS baseline
-// (tests/bench/cloth-xpbd.mjs, run in Node's V8).
+// (tests/bench/cloth.xpbd-baseline.mjs, run in Node's V8).
 // Targets: WASM ≥ 0.6 × native; WASM ≥ 2 × the JS baseline; 128² XPBD ≤ 4 ms per step in WASM.
-import { makeCloth } from './cloth-xpbd.mjs';
+import { makeCloth } from './cloth.xpbd-baseline.mjs';
 
 export const name = 'cloth';
 export const description = 'Cloth ms/step, 10 iterations: WASM in Chromium vs native vs plain JS (XPBD)';

@@ -1,7 +1,7 @@
 // `npm run bench`: named benchmarks, run natively and in headless Chromium in one run, side by
 // side. Each figure is reported as a ratio against its baseline measured in the same run.
 // Writes docs/benchmarks.json and the table in docs/benchmarks.md (with the machine).
-//   node tests/bench/run.mjs [--only integrators] [--seconds 3]
+//   node tests/bench/run.mjs [--only integrators,shallow_water] [--seconds 3]
 import { spawn, spawnSync } from 'node:child_process';
 import { readdirSync, readFileSync, writeFileSync, existsSync } from 'node:fs';
 import { cpus, totalmem, release } from 'node:os';
@@ -15,7 +15,12 @@ const opt = (k, d) => {
   const i = argv.indexOf(`--${k}`);
   return i >= 0 ? argv[i + 1] : d;
 };
-const only = opt('only', null)?.split(',');
+// Benches are named by chapter id (tests/bench/<id>.bench.mjs); the names they had before the
+// chapter-id layout still select them, so the commands recorded in docs/benchmarks.md still work.
+const FORMER_NAMES = { water: 'shallow_water', bvh: 'mocap' };
+const only = opt('only', null)
+  ?.split(',')
+  .map((k) => FORMER_NAMES[k] ?? k);
 const seconds = Number(opt('seconds', '3'));
 
 function sh(cmd, args) {
@@ -61,6 +66,12 @@ try {
   for (const f of files) {
     const mod = await import(pathToFileURL(join(REPO_ROOT, 'tests', 'bench', f)).href);
     if (only && !only.includes(mod.name)) continue;
+    if (f !== `${mod.name}.bench.mjs`) {
+      // --only, the results and docs/benchmarks.md name a bench by its chapter id, as its file does
+      console.error(`[bench ${mod.name}] FAILED: tests/bench/${f} must export name '${f.replace('.bench.mjs', '')}'`);
+      failures.push(`${f}: exports name '${mod.name}', not its file's chapter id`);
+      continue;
+    }
     console.log(`\n[bench ${mod.name}] ${mod.description}`);
     let rows;
     try {

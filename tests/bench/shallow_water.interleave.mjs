@@ -4,7 +4,7 @@
 // (/proc/<pid>/stat, 10 ms ticks) per step. Then, with NUMPY=1, the numpy step of the same grid
 // (drop in a pool, wall and process CPU time). Used for docs/benchmarks.md "Shallow water".
 //   N=256 REPS=40 ROUNDS=6 V=98317fd:1,new:1/4 [SCHEME=0|1] [PASS=entry] [NUMPY=1] \
-//     node tests/bench/water-interleave.mjs
+//     node tests/bench/shallow_water.interleave.mjs
 // V: name:rows per pass (1 = one row per invocation, 4 = the strip kernels); "new" is the working
 // tree's water.wgsl, an absolute path a WGSL file, any other name a git revision whose water.wgsl
 // is read with `git show`.
@@ -40,7 +40,7 @@ const passes =
     : ['advect_conservative', 'height_conservative', 'velocity_conservative'];
 const only = process.env.PASS ? [process.env.PASS] : passes;
 const PORT = process.env.PANTIN_BENCH_PORT ?? '4332';
-const www = mkdtempSync(join(tmpdir(), 'water-interleave-'));
+const www = mkdtempSync(join(tmpdir(), 'shallow_water-interleave-'));
 writeFileSync(join(www, 'index.html'), '<!doctype html><title>water</title>');
 const server = spawn('python3', ['-m', 'http.server', PORT, '--bind', '127.0.0.1', '--directory', www], {
   stdio: 'ignore',
@@ -173,8 +173,8 @@ try {
 }
 if (process.env.NUMPY) {
   const py = `import time
-from validation import water as W
-from validation.water_bench import drop_in_pool
+from validation.shallow_water import water as W
+from validation.shallow_water.bench import drop_in_pool
 n, scheme = ${N}, ${SCHEME}
 s = drop_in_pool(n, scheme); p = s.params(); e, a, b = s.eta, s.v1, s.v2
 k = max(1, int(2e6 // (n * n))); e, a, b, _ = W.step_numpy(p, s.g, e, a, b)

@@ -8,7 +8,7 @@
 import { spawnSync } from 'node:child_process';
 import { join } from 'node:path';
 
-export const name = 'water';
+export const name = 'shallow_water';
 export const description =
   'shallow water (course scheme) steps/s: WGSL in Chromium, native wgpu, OpenCL (PoCL), numpy; fraction of copy bandwidth';
 
@@ -21,10 +21,10 @@ const fastest = (runs) => runs.reduce((a, b) => (b.steps_per_s > a.steps_per_s ?
 
 function oracle(ctx, n, numpy) {
   const py = join(ctx.root, '.venv', 'bin', 'python');
-  const args = ['-m', 'validation.water_bench', '--n', String(n), '--seconds', String(ctx.seconds)];
+  const args = ['-m', 'validation.shallow_water.bench', '--n', String(n), '--seconds', String(ctx.seconds)];
   if (numpy) args.push('--numpy');
   const r = spawnSync(py, args, { cwd: ctx.root, encoding: 'utf8' });
-  if (r.status !== 0) throw new Error(`validation.water_bench ${args.join(' ')}: ${r.stderr}`);
+  if (r.status !== 0) throw new Error(`validation.shallow_water.bench ${args.join(' ')}: ${r.stderr}`);
   return JSON.parse(r.stdout);
 }
 
@@ -65,7 +65,7 @@ export async function run(ctx) {
     for (let k = 0; k < ROUNDS; k++) {
       runs.np.push(oracle(ctx, n, true));
       runs.cl.push(oracle(ctx, n, false));
-      runs.nat.push(ctx.native(['water', '--bench', '--n', String(n), '--seconds', String(ctx.seconds)]));
+      runs.nat.push(ctx.native(['shallow_water', '--bench', '--n', String(n), '--seconds', String(ctx.seconds)]));
       runs.web.push(await browser(ctx, n));
     }
     const [np_, cl, nat, web] = [fastest(runs.np), fastest(runs.cl), fastest(runs.nat), fastest(runs.web)];

@@ -6,7 +6,7 @@ import { spawnSync } from 'node:child_process';
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 
-export const name = 'bvh';
+export const name = 'mocap';
 export const description = 'BVH parse throughput (MB/s): native core, WASM in Chromium, Python bvh==0.3 peer';
 
 const FILES = ['bvhtools_test3_blender_style.bvh', 'cmu_01_01_forward_jumps.bvh'];
