@@ -1,7 +1,10 @@
 // Coverage of the demos themselves (after three.js' check-coverage): every ready demo in the
 // registry opens and draws a non-blank canvas without errors (one test per chapter); a ready
-// demo without its own spec file, or a WGSL compute kernel without its kernels-cl port, fails.
-import { existsSync, readdirSync, readFileSync } from 'node:fs';
+// chapter missing a piece of the chapter layout (LAYOUT below: page, Rust module and test,
+// oracle, spec, bench, OpenCL ports, CLI), or a WGSL compute kernel without its kernels-cl port,
+// fails.
+import { spawnSync } from 'node:child_process';
+import { existsSync, readdirSync, readFileSync, statSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { test, expect, load, noErrors } from './fixtures';
@@ -49,13 +52,57 @@ for (const id of READY) {
   });
 }
 
-test('every ready demo has a spec, every WGSL compute kernel has its OpenCL port', async ({ page }) => {
+/** The demo folder has a WGSL file with a @compute entry point. */
+function hasComputeWgsl(id: string): boolean {
+  const dir = join(DEMO_DIR, id);
+  if (!existsSync(dir)) return false;
+  return readdirSync(dir).some((f) => f.endsWith('.wgsl') && readFileSync(join(dir, f), 'utf8').includes('@compute'));
+}
+
+/**
+ * The chapter layout: what every ready chapter <id> must have. A path ending in '/' is a
+ * directory; `when` limits a piece to the chapters it applies to.
+ */
+const LAYOUT: { piece: string; path: (id: string) => string; when?: (id: string) => boolean }[] = [
+  { piece: 'page metadata', path: (id) => `web/src/demos/${id}/meta.ts` },
+  { piece: 'page', path: (id) => `web/src/demos/${id}/main.ts` },
+  { piece: 'Rust module', path: (id) => `core-rs/src/${id}/mod.rs` },
+  { piece: 'Rust integration test', path: (id) => `core-rs/tests/${id}.rs` },
+  { piece: 'Python oracle', path: (id) => `validation/${id}/` },
+  { piece: 'Playwright spec', path: (id) => `tests/${id}.spec.ts` },
+  { piece: 'benchmark', path: (id) => `tests/bench/${id}.bench.mjs` },
+  { piece: 'OpenCL ports (the demo has WGSL compute)', path: (id) => `kernels-cl/${id}/`, when: hasComputeWgsl },
+];
+
+/** `target/debug/pantin <id> --help` (built by test-all's cli layer) exits 0; else why not. */
+function cliHelpProblem(id: string): string | null {
+  const exe = join(ROOT, 'target', 'debug', 'pantin');
+  if (!existsSync(exe)) return 'target/debug/pantin is not built (cargo build --bin pantin)';
+  const r = spawnSync(exe, [id, '--help'], { encoding: 'utf8', timeout: 60_000 });
+  if (r.status === 0) return null;
+  return `\`pantin ${id} --help\` exited ${r.status ?? r.signal ?? r.error}: ${(r.stderr ?? '').trim().split('\n')[0]}`;
+}
+
+test('every ready chapter has every piece of the chapter layout, and its CLI', async ({ page }) => {
   await load(page, './');
-  const metas = await page.evaluate(() => window.pantin.demos());
-  const specs = readdirSync(join(ROOT, 'tests'));
-  for (const d of metas.filter((m) => m.status === 'ready')) {
-    expect(specs, `tests/${d.id}.spec.ts`).toContain(`${d.id}.spec.ts`);
+  const ready = (await page.evaluate(() => window.pantin.demos())).filter((d) => d.status === 'ready');
+  expect(ready.length).toBeGreaterThanOrEqual(2);
+  const missing: string[] = [];
+  for (const { id } of ready) {
+    for (const { piece, path, when } of LAYOUT) {
+      if (when && !when(id)) continue;
+      const rel = path(id);
+      const abs = join(ROOT, rel);
+      const found = rel.endsWith('/') ? existsSync(abs) && statSync(abs).isDirectory() : existsSync(abs);
+      if (!found) missing.push(`${id}: ${piece} (${rel})`);
+    }
+    const cli = cliHelpProblem(id);
+    if (cli) missing.push(`${id}: CLI (${cli})`);
   }
+  expect(missing, 'pieces missing from ready chapters').toEqual([]);
+});
+
+test('every WGSL compute kernel has its OpenCL port', async () => {
   // every *.wgsl with a @compute entry point in a demo folder has kernels-cl/<id>/<stem>.cl
   let kernels = 0;
   for (const id of readdirSync(DEMO_DIR)) {
