@@ -1,13 +1,14 @@
 // Chapter shallow_water in the browser: it renders; a brush stroke adds the expected volume; a
 // preset link reproduces its state; the browser's WGSL matches the OpenCL oracle's golden
-// fields (validation/scenarios/golden, written by `python -m validation.water_scenarios`).
+// fields (validation/shallow_water/scenarios/golden, written by
+// `python -m validation.shallow_water.scenarios`).
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { test, expect, load, openPaused, noErrors } from './fixtures';
 
 const ROOT = fileURLToPath(new URL('..', import.meta.url));
-const SCEN = join(ROOT, 'validation', 'scenarios');
+const SCEN = join(ROOT, 'validation', 'shallow_water', 'scenarios');
 
 /** A little-endian float32/float64 C-order .npy file as a flat number array. */
 function readNpy(path: string): { shape: number[]; data: number[] } {

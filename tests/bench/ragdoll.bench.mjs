@@ -3,7 +3,7 @@
 // rapier's two joint formulations: natively (`pantin ragdoll bench`, release), as WASM in Chromium
 // (`pantin.call('bench', …)` in the ragdoll chapter, rendering off) and in pybullet 3.2.7 (Bullet,
 // the engine of the course's practical) with the same ragdoll rebuilt from `pantin ragdoll
-// describe` (validation/ragdoll_pybullet.py: multibody ↔ rapier's multibody joints, maximal ↔
+// describe` (validation/ragdoll/bullet.py: multibody ↔ rapier's multibody joints, maximal ↔
 // rapier's impulse joints; what differs is listed there).
 // Each run simulates the same 2 s (120 steps: fall, impact, rest), so every runner does the same work.
 // Runs of 1 and 10 ragdolls are short (0.1–0.7 s), so one scheduler hiccup moves them by tens of
@@ -88,7 +88,8 @@ export async function run(ctx) {
           [
             '-m',
             'validation',
-            'ragdoll-bench',
+            'ragdoll',
+            'bench',
             '--bvh',
             bvh,
             '--pantin',
