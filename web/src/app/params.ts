@@ -28,6 +28,10 @@ export function coerce(spec: ParamSpec, raw: unknown): Coerced {
       const s = String(raw);
       const opts = spec.options ?? [];
       if (opts.some((o) => o.value === s)) return { value: s, notice: null };
+      const to = spec.aliases && Object.hasOwn(spec.aliases, s) ? spec.aliases[s] : undefined;
+      if (to !== undefined && opts.some((o) => o.value === to)) {
+        return { value: to, notice: `${spec.key}=${s} is now ${spec.key}=${to}` };
+      }
       return {
         value: def,
         notice: `${spec.key}=${s} is not one of ${opts.map((o) => o.value).join(', ')}; using ${String(def)}`,

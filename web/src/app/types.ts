@@ -26,6 +26,9 @@ export interface ParamSpec {
   log?: boolean;
   default: ParamValue;
   options?: { value: string; label: Text }[];
+  /** Enum only: old values still accepted (old → current option value), so shared links keep
+   * working; taking one gives a notice naming the new value. */
+  aliases?: Record<string, string>;
   /** Changing it rebuilds the simulation (reset) instead of a live update. */
   resets?: boolean;
   help?: Text;
