@@ -120,7 +120,7 @@ test('a preset link reproduces its state', async ({ page, watch }) => {
   await openPaused(page, 'shallow_water', {
     preset: 'dam_break',
     grid: 64,
-    scheme: 'course',
+    scheme: 'slides',
     auto_dt: false,
     dt: 0.01,
     gravity: 5,
@@ -128,7 +128,7 @@ test('a preset link reproduces its state', async ({ page, watch }) => {
   await page.evaluate(() => window.pantin.step(30));
   const a = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
   const url = await page.evaluate(() => window.pantin.url());
-  for (const p of ['preset=dam_break', 'grid=64', 'scheme=course', 'gravity=5']) expect(url).toContain(p);
+  for (const p of ['preset=dam_break', 'grid=64', 'scheme=slides', 'gravity=5']) expect(url).toContain(p);
   await load(page, url);
   await page.evaluate(() => {
     window.pantin.pause();
@@ -137,15 +137,29 @@ test('a preset link reproduces its state', async ({ page, watch }) => {
   expect(await page.evaluate(() => window.pantin.params())).toMatchObject({
     preset: 'dam_break',
     grid: 64,
-    scheme: 'course',
+    scheme: 'slides',
     gravity: 5,
   });
   await page.evaluate(() => window.pantin.step(30));
   const b = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
   expect(b.eta).toEqual(a.eta);
   expect(b.v1).toEqual(a.v1);
-  // the dam broke: water moved into the low side, and the volume is conserved? (course: not exactly)
+  // the dam broke: water moved into the low side, and the volume is conserved? (slides: not exactly)
   expect(Math.max(...a.v1.map(Math.abs))).toBeGreaterThan(0.1);
+  noErrors(watch);
+});
+
+test('an old link with scheme=course opens the slides scheme, says so, and shares scheme=slides', async ({
+  page,
+  watch,
+}) => {
+  await load(page, './?demo=shallow_water&scheme=course&grid=64');
+  expect((await page.evaluate(() => window.pantin.params())).scheme).toBe('slides');
+  expect((await page.evaluate(() => window.pantin.notices())).join(' ')).toMatch(/scheme=course is now scheme=slides/);
+  await expect(page.locator('#pantin-notices')).toContainText('scheme=course');
+  const url = await page.evaluate(() => window.pantin.url());
+  expect(url).toContain('scheme=slides');
+  expect(url).not.toContain('scheme=course');
   noErrors(watch);
 });
 
@@ -250,7 +264,7 @@ for (const name of ['drop_bump', 'dam_break', 'flood_island', 'wave_open']) {
     const s = scenario(name);
     await load(page, './?demo=shallow_water');
     await openPaused(page, 'shallow_water', { grid: 64 });
-    for (const scheme of ['course', 'conservative']) {
+    for (const scheme of ['slides', 'conservative']) {
       await page.evaluate((sc) => window.pantin.call('loadScenario', sc), { ...s, scheme });
       let done = 0;
       for (const n of s.checkpoints as number[]) {

@@ -8,8 +8,8 @@
 // Layout: eta, g [j*nx + i]; v1 [j*(nx+1) + i] on x-faces; v2 [j*nx + i] on y-faces.
 // Launch the grid kernels on a 2-D range covering (nx+1) x (ny+1) work items, the strip kernels
 // (see ROWS) on (nx+1) x ceil((ny+1)/ROWS). A step is
-// advect_<scheme>, height_<scheme>, velocity_<scheme> (the walls are set by velocity_*); for the course
-// scheme advect_course, height_velocity_course (the last two fused).
+// advect_<scheme>, height_<scheme>, velocity_<scheme> (the walls are set by velocity_*); for the slides
+// scheme advect_slides, height_velocity_slides (the last two fused).
 // See the WGSL file for the slide line each kernel implements; the expressions are the same,
 // in the same order.
 
@@ -19,7 +19,7 @@
 typedef struct {
     uint nx;           // cells along x
     uint ny;           // cells along y
-    uint scheme;       // 0 course, 1 conservative
+    uint scheme;       // 0 slides, 1 conservative
     uint auto_dt;      // 1: dt = stats[S_DT], 0: dt = P->dt
     float dx;          // cell size (m)
     float dt;          // time step (s); with auto_dt, the largest step allowed
@@ -37,7 +37,7 @@ typedef struct {
 
 #define S_DT 4
 #define DRY 1e-4f
-// Rows per work item of the strip kernels (height_velocity_course, height_conservative,
+// Rows per work item of the strip kernels (height_velocity_slides, height_conservative,
 // velocity_conservative): work item (i, t) handles rows j = ROWS*t .. ROWS*t + ROWS - 1 (ROWS of
 // the WGSL; launch them on (nx+1) x ceil((ny+1)/ROWS) work items, the others on (nx+1) x (ny+1)).
 #define ROWS 4u
@@ -150,9 +150,9 @@ static void store_advected_faces(PP P, F v1, F v2, F v1b, F v2b, Stencil q, uint
     if (i < P->nx && j <= P->ny) v2b[j * P->nx + i] = advect_v2(P, v2, q, i, j, s, d);
 }
 
-// advect_course - slide "advect(eta), advect(v1), advect(v2)": q_b(x) = q(x - dt v(x)),
+// advect_slides - slide "advect(eta), advect(v1), advect(v2)": q_b(x) = q(x - dt v(x)),
 // bilinear, all three fields in one pass.
-__kernel void advect_course(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
+__kernel void advect_slides(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
     const uint i = get_global_id(0), j = get_global_id(1);
     const float s = step_dt(P, stats) / P->dx;
     const Stencil q = stencil(P, v1, v2, i, j);
@@ -252,10 +252,10 @@ static void store_faces(PP P, F v1, F v2, uint i, uint j, float u, float w, floa
         v2[j * P->nx + i] = (j > 0u && j < P->ny) ? face_velocity(P, w, hy, h, ey, e, dt, keep, wet_dry) : (open ? ow : 0.0f);
 }
 
-// eta after the course height update of a cell with advected depth e2 and advected face
+// eta after the slides height update of a cell with advected depth e2 and advected face
 // velocities l, r (left, right) and b, t (below, above) - slide "eta <- eta - eta div(v) dt",
 // div(v) = (r - l + t - b) / dx.
-static float course_eta(PP P, float e2, float l, float r, float b, float t, float dt) {
+static float slides_eta(PP P, float e2, float l, float r, float b, float t, float dt) {
     const float div = ((r - l) + (t - b)) / P->dx;
     return e2 - e2 * div * dt;
 }
@@ -265,17 +265,17 @@ static float course_eta(PP P, float e2, float l, float r, float b, float t, floa
 // of (ir, jr) (lo).
 typedef struct { float e, h, t, tx, lo; } Row;
 
-// Row j of height_velocity_course given the row below p (hv_course_row of the WGSL: the new eta
+// Row j of height_velocity_slides given the row below p (hv_slides_row of the WGSL: the new eta
 // of cell (ir, jr), written, and of (ix, jr); then the thread's two faces and the walls).
-static Row hv_course_row(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, Row p, uint i, uint j, float dt, float keep) {
+static Row hv_slides_row(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, Row p, uint i, uint j, float dt, float keep) {
     const uint nx = P->nx, w = nx + 1u;
     const uint ir = min(i, nx - 1u), ix = max(ir, 1u) - 1u, jr = min(j, P->ny - 1u);
     const uint c = jr * nx + ir, cx = jr * nx + ix;
     const float u0 = v1b[jr * w + ix], u1 = v1b[jr * w + ir], u2 = v1b[jr * w + ir + 1u];
     const float t = v2b[(jr + 1u) * nx + ir], tx = v2b[(jr + 1u) * nx + ix];
     const float e2 = eta2[c];
-    const float e = course_eta(P, e2, u1, u2, p.t, t, dt);
-    const float ex = course_eta(P, eta2[cx], u0, u1, p.tx, tx, dt);
+    const float e = slides_eta(P, e2, u1, u2, p.t, t, dt);
+    const float ex = slides_eta(P, eta2[cx], u0, u1, p.tx, tx, dt);
     const float h = e + g[c];
     if (i < nx && j < P->ny) eta[c] = e;
     // open sides: own face and the face inside it; depth eta2 of cell (ir, jr)
@@ -287,11 +287,11 @@ static Row hv_course_row(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, Row
     return next;
 }
 
-// height_velocity_course - the course height and velocity updates fused in one pass, up the
+// height_velocity_slides - the slides height and velocity updates fused in one pass, up the
 // work item's strip of ROWS rows: per row the new eta of its cell (written) and of the cell
 // behind it in x, the cell below being the previous row's (the first row computes it), then
 // slide "v1 += -dt a dh/dx, v2 += -dt a dh/dy" on its faces and the reflecting walls.
-__kernel void height_velocity_course(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
+__kernel void height_velocity_slides(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
     const uint i = get_global_id(0), j = get_global_id(1) * ROWS;
     const float dt = step_dt(P, stats);
     const float keep = fmax(0.0f, 1.0f - P->damping * dt);
@@ -299,10 +299,10 @@ __kernel void height_velocity_course(PP P, F g, F eta, F v1, F v2, F eta2, F v1b
     const uint ir = min(i, nx - 1u), ix = max(ir, 1u) - 1u;
     const uint jr = min(j, P->ny - 1u), jy = max(jr, 1u) - 1u;
     const uint cy = jy * nx + ir;
-    const float ey = course_eta(P, eta2[cy], v1b[jy * w + ir], v1b[jy * w + ir + 1u], v2b[jy * nx + ir], v2b[(jy + 1u) * nx + ir], dt);
+    const float ey = slides_eta(P, eta2[cy], v1b[jy * w + ir], v1b[jy * w + ir + 1u], v2b[jy * nx + ir], v2b[(jy + 1u) * nx + ir], dt);
     const float b = v2b[jr * nx + ir];
     Row r = {ey, ey + g[cy], b, v2b[jr * nx + ix], b};
-    for (uint k = 0u; k < ROWS; k++) r = hv_course_row(P, g, eta, v1, v2, eta2, v1b, v2b, r, i, j + k, dt, keep);
+    for (uint k = 0u; k < ROWS; k++) r = hv_slides_row(P, g, eta, v1, v2, eta2, v1b, v2b, r, i, j + k, dt, keep);
 }
 
 // velocity_conservative - slide "v1 += -dt a dh/dx, v2 += -dt a dh/dy" on the interior faces

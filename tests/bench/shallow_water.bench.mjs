@@ -1,7 +1,7 @@
-// Shallow water, course scheme, drop in a pool, fixed dt: steps/s and Mcell-steps/s of WGSL in
+// Shallow water, slides scheme, drop in a pool, fixed dt: steps/s and Mcell-steps/s of WGSL in
 // Chromium, native wgpu, OpenCL on PoCL and vectorised numpy, side by side at 128²..1024², each
 // also as a fraction of a copy kernel's bandwidth on its own device (bytes/cell/step counted from
-// the kernels: 52 B for the course scheme — advect 24, fused height + velocity with the walls
+// the kernels: 52 B for the slides scheme — advect 24, fused height + velocity with the walls
 // 28 — see core-rs water::runner::bytes_per_cell_step).
 // Targets (issue 3): WGSL in the browser faster than numpy from 256² up; ≥ 50 % of copy
 // bandwidth at 1024² on a GPU (not measured here: no GPU was lent; SwiftShader and lavapipe are CPUs).
@@ -10,7 +10,7 @@ import { join } from 'node:path';
 
 export const name = 'shallow_water';
 export const description =
-  'shallow water (course scheme) steps/s: WGSL in Chromium, native wgpu, OpenCL (PoCL), numpy; fraction of copy bandwidth';
+  'shallow water (slides scheme) steps/s: WGSL in Chromium, native wgpu, OpenCL (PoCL), numpy; fraction of copy bandwidth';
 
 const SIZES = [128, 256, 512, 1024];
 // SwiftShader and numpy share the 2 cores with the OS: back-to-back runs of the same runner on a
@@ -30,7 +30,7 @@ function oracle(ctx, n, numpy) {
 
 async function browser(ctx, n) {
   await ctx.page.goto(
-    `${ctx.base}?demo=shallow_water&preset=drop&grid=${n}&scheme=course&auto_dt=0&dt=${(0.2 * (8 / n)) / Math.sqrt(9.81 * 1.1)}`,
+    `${ctx.base}?demo=shallow_water&preset=drop&grid=${n}&scheme=slides&auto_dt=0&dt=${(0.2 * (8 / n)) / Math.sqrt(9.81 * 1.1)}`,
   );
   await ctx.page.waitForFunction(() => typeof window.pantin !== 'undefined');
   return ctx.page.evaluate(

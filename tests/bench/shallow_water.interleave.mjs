@@ -36,7 +36,7 @@ const vars = (process.env.V ?? 'old:1,new:4').split(',').map((v) => {
 });
 const passes =
   SCHEME === 0
-    ? ['advect_course', 'height_velocity_course']
+    ? ['advect_slides', 'height_velocity_slides']
     : ['advect_conservative', 'height_conservative', 'velocity_conservative'];
 const only = process.env.PASS ? [process.env.PASS] : passes;
 const PORT = process.env.PANTIN_BENCH_PORT ?? '4332';

@@ -1,7 +1,7 @@
 """Shallow-water benchmark of the oracle side: ``python -m validation.shallow_water.bench
 --n N [--numpy] [--seconds S]`` prints JSON with steps/s, Mcell-steps/s, bytes/cell/step and
 the fraction of a copy's bandwidth on the same device (copy.cl on PoCL, ``np.copyto`` for
-numpy). The scenario is the drop in a pool of ``pantin water --bench`` (course scheme, fixed dt)."""
+numpy). The scenario is the drop in a pool of ``pantin water --bench`` (slides scheme, fixed dt)."""
 
 from __future__ import annotations
 
@@ -51,7 +51,7 @@ def timed(fn, seconds: float) -> tuple[int, float]:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m validation.shallow_water.bench")
     ap.add_argument("--n", type=int, default=256)
-    ap.add_argument("--scheme", default="course")
+    ap.add_argument("--scheme", default="slides", help="slides or conservative (course: old name of slides)")
     ap.add_argument("--seconds", type=float, default=2.0)
     ap.add_argument("--numpy", action="store_true")
     a = ap.parse_args(argv)

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from validation.common.pantin import pantin_cli
 from validation.common.sources import rust_struct_body
 from validation.shallow_water import scenarios as WS
 from validation.shallow_water import water as W
@@ -167,3 +168,29 @@ def test_cli_writes_the_shared_output_layout(tmp_path):
         text=True,
     )
     assert bad.returncode == 1 and "cannot read" in bad.stderr
+
+
+def test_old_scheme_name_course_still_means_slides(tmp_path):
+    # "course" was the slides' scheme's name until it was renamed: scenario files and both
+    # command lines still take it, and report the new name
+    assert W.scheme_code("course") == W.scheme_code("slides") == 0
+    d = json.loads((WS.SCENARIOS / "drop_bump.json").read_text())
+    d["scheme"] = "course"
+    d["fields"] = {k: str(WS.SCENARIOS / f) for k, f in d["fields"].items()}
+    (tmp_path / "old.json").write_text(json.dumps(d))
+    assert W.load_scenario(tmp_path / "old.json").scheme == 0
+    scen = str(WS.SCENARIOS / "drop_bump.json")
+    runs = {
+        "oracle": [sys.executable, "-m", "validation", "shallow_water", "--numpy"],
+        "native": [str(pantin_cli()), "shallow_water"],
+    }
+    for who, cmd in runs.items():
+        got = {}
+        for scheme in ("course", "slides"):
+            out = tmp_path / f"{who}_{scheme}"
+            args = ["--scenario", scen, "--scheme", scheme, "--steps", "3", "--out", str(out)]
+            r = subprocess.run([*cmd, *args], cwd=ROOT, capture_output=True, text=True)
+            assert r.returncode == 0, f"{who} --scheme {scheme}: {r.stderr}"
+            assert json.loads((out / "result.json").read_text())["scheme"] == "slides", who
+            got[scheme] = np.load(out / "step_3" / "eta.npy")
+        assert np.array_equal(got["course"], got["slides"]), who

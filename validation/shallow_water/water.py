@@ -25,7 +25,10 @@ import numpy as np
 from ..common import cl as vcl
 
 #: Scheme codes (``Params.scheme``), indexed by code.
-SCHEMES = ("course", "conservative")
+SCHEMES = ("slides", "conservative")
+#: Old scheme names still accepted by :func:`scheme_code` (old → current): "course" was the
+#: slides' scheme until it was renamed (it read as "coarse").
+SCHEME_ALIASES = {"course": "slides"}
 #: Boundary codes (``Params.boundary``): reflecting walls (default) or open (absorbing).
 BOUNDARIES = ("walls", "open")
 #: Format tag of a scenario file.
@@ -36,7 +39,7 @@ DRY = np.float32(1e-4)
 WG2 = 16
 WG = 256
 #: Rows per work item of the strip kernels (``ROWS`` in water.wgsl / water.cl):
-#: height_velocity_course, height_conservative, velocity_conservative.
+#: height_velocity_slides, height_conservative, velocity_conservative.
 ROWS = 4
 # MAXT of stats.wgsl / stats.cl: the most work items of stats_partial, one record of 5 each
 STATS_MAXT = 16384
@@ -113,6 +116,7 @@ class Scenario:
 def scheme_code(s: str | int) -> int:
     if isinstance(s, (int, np.integer)) and 0 <= int(s) < len(SCHEMES):
         return int(s)
+    s = SCHEME_ALIASES.get(s, s) if isinstance(s, str) else s
     if s in SCHEMES:
         return SCHEMES.index(s)
     raise ScenarioError(f"scheme: {s!r} is not one of {', '.join(SCHEMES)}")
@@ -222,7 +226,7 @@ def parse_scenario(d: dict, base: Path, name: str = "scenario") -> Scenario:
         ny=ny,
         dx=dx,
         dt=dt,
-        scheme=scheme_code(d.get("scheme", "course")),
+        scheme=scheme_code(d.get("scheme", "slides")),
         boundary=BOUNDARIES.index(boundary),
         gravity=_number(d, "gravity", 9.81, positive=True),
         damping=_number(d, "damping", 0.0, lo=0.0),
@@ -392,7 +396,7 @@ def step_numpy(p: np.ndarray, g, eta, v1, v2):
     v2n[1:ny, :] = vy
     # boundary (set by velocity_* in the kernels) — reflecting walls, or open sides: Sommerfeld
     # radiation v_b ← (v_b − r·(v_b − v_in))·keep, r = min(1, √(a·d)·Δt/dx), d the depth of the
-    # cell inside (course: η2, conservative: the new η, dry ⇒ 0), v_in the next face inwards
+    # cell inside (slides: η2, conservative: the new η, dry ⇒ 0), v_in the next face inwards
     v1n[:, 0] = v1n[:, nx] = 0
     v2n[0, :] = v2n[ny, :] = 0
     if open_sides:
@@ -455,11 +459,11 @@ class ClWater:
         self.gsize = (-(-(s.nx + 1) // WG2) * WG2, -(-(s.ny + 1) // WG2) * WG2)
         self.gsize_strip = (self.gsize[0], -(-(s.ny + 1) // (WG2 * ROWS)) * WG2)
         k = self.prog
-        # a step (see water.wgsl): course advect_course, height_velocity_course (fused);
+        # a step (see water.wgsl): slides advect_slides, height_velocity_slides (fused);
         # conservative advect_conservative, height_conservative, velocity_conservative
         name = SCHEMES[s.scheme]
         self.k_advect = getattr(k, f"advect_{name}")
-        self.k_hv = k.height_velocity_course if s.scheme == 0 else None
+        self.k_hv = k.height_velocity_slides if s.scheme == 0 else None
         self.k_height = k.height_conservative
         self.k_velocity = k.velocity_conservative
         self.k_brush = k.brush

@@ -42,7 +42,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   const limit = maxGrid(device.limits);
 
   const simParams = (): SimParams => ({
-    scheme: P.scheme === 'course' ? 0 : 1,
+    scheme: P.scheme === 'slides' ? 0 : 1,
     boundary: P.boundary === 'open' ? 1 : 0,
     autoDt: Boolean(P.auto_dt),
     dt: num('dt'),
@@ -165,8 +165,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
           ? `${s.nonFinite} non-finite values (NaN or inf)`
           : `|v|max = ${s.vmax.toPrecision(3)} m/s, hmax = ${s.hmax.toPrecision(3)} m`;
       ctx.explode({
-        en: `The water state blew up (${what}) at t = ${time.toFixed(3)} s. The step is too large for the waves (CFL = ${s.cfl.toFixed(2)}; keep it below about 1, or switch auto dt on), or the course scheme lost positivity on dry terrain. Reset to start again.`,
-        fr: `L’état de l’eau a divergé (${what}) à t = ${time.toFixed(3)} s. Le pas est trop grand pour les ondes (CFL = ${s.cfl.toFixed(2)} ; restez sous 1 environ, ou activez le dt auto), ou le schéma du cours a perdu la positivité sur terrain sec. Réinitialisez.`,
+        en: `The water state blew up (${what}) at t = ${time.toFixed(3)} s. The step is too large for the waves (CFL = ${s.cfl.toFixed(2)}; keep it below about 1, or switch auto dt on), or the slides scheme lost positivity on dry terrain. Reset to start again.`,
+        fr: `L’état de l’eau a divergé (${what}) à t = ${time.toFixed(3)} s. Le pas est trop grand pour les ondes (CFL = ${s.cfl.toFixed(2)} ; restez sous 1 environ, ou activez le dt auto), ou le schéma des diapos a perdu la positivité sur terrain sec. Réinitialisez.`,
       });
     }
   }
@@ -359,12 +359,12 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         for (const k of ['dx', 'dt'] as const)
           if (!(Number(s[k]) > 0)) throw new Error(`loadScenario: ${k} = ${String(s[k])} must be > 0`);
         const scheme =
-          s.scheme === 'course' || s.scheme === 0
+          s.scheme === 'slides' || s.scheme === 'course' || s.scheme === 0
             ? 0
             : s.scheme === 'conservative' || s.scheme === 1 || s.scheme === undefined
               ? 1
               : -1;
-        if (scheme < 0) throw new Error(`loadScenario: scheme = ${String(s.scheme)} is not course or conservative`);
+        if (scheme < 0) throw new Error(`loadScenario: scheme = ${String(s.scheme)} is not slides or conservative`);
         const boundary = s.boundary === undefined || s.boundary === 'walls' ? 0 : s.boundary === 'open' ? 1 : -1;
         if (boundary < 0) throw new Error(`loadScenario: boundary = ${String(s.boundary)} is not walls or open`);
         if (!s.fields.eta) throw new Error('loadScenario: fields.eta is missing (the depth field is required)');
