@@ -56,6 +56,7 @@ for (const sys of ['spring', 'pendulum'] as const) {
     const omega = sys === 'spring' ? Math.sqrt(k / m) : Math.sqrt(g / l);
     for (let mi = 0; mi < 5; mi++) {
       const cpu = pantinCli([
+        'integrators',
         'sweep',
         '--system',
         sys,

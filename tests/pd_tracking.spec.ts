@@ -72,7 +72,7 @@ for (const [mode, root] of [
       };
     });
     const native = pantinCli([
-      'pd',
+      'pd_tracking',
       'track',
       '--bvh',
       WALK,
@@ -150,7 +150,7 @@ test('a local BVH from the file picker is tracked; a malformed one names its lin
     };
   });
   const native = pantinCli([
-    'pd',
+    'pd_tracking',
     'track',
     '--bvh',
     RUN,

@@ -10,9 +10,9 @@
 //! ragdoll still faster than 0.5 m/s or faster than 15 m/s during the fall, and per
 //! formulation the joints out, the worst violation and the unsettled ragdolls.
 
+use pantin_core::common::skeleton::Clip;
 use pantin_core::ragdoll::settle::settle;
 use pantin_core::ragdoll::{build, BuildOptions, Formulation, WorldParams};
-use pantin_core::skeleton::Clip;
 
 fn main() {
     let mut drop = 0.2;
@@ -39,7 +39,7 @@ fn main() {
     let mut sum = [(0usize, 0usize, 0.0f64, 0usize); 2];
     for path in &files {
         let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path}: {e}"));
-        let bvh = pantin_core::bvh::parse(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
+        let bvh = pantin_core::common::bvh::parse(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
         let clip = Clip::from_bvh(&bvh);
         let name = std::path::Path::new(path)
             .file_name()

@@ -1,17 +1,18 @@
 //! Pantin core: plain Rust simulation code shared by the WASM build and the native CLI.
-pub mod bvh;
-pub mod cli;
+//!
+//! One module per chapter of the course, named by the chapter's id (the same id names the
+//! demo folder `web/src/demos/<id>/`, the tests `tests/<id>.rs`, the oracle `validation/<id>/`
+//! and the command `pantin <id>`); what several chapters share lives in [`common`].
+pub mod chapters;
+pub mod common;
+
 pub mod cloth;
 pub mod collisions;
-pub mod control;
-#[cfg(not(target_arch = "wasm32"))]
-pub mod gpu;
-pub mod hash;
 pub mod integrators;
+pub mod mocap;
+pub mod pd_tracking;
 pub mod ragdoll;
-pub mod skeleton;
-pub mod sweep;
+pub mod shallow_water;
+
 #[cfg(feature = "wasm")]
 pub mod wasm;
-#[cfg(not(target_arch = "wasm32"))]
-pub mod water;

@@ -178,7 +178,7 @@ fn collisions_json_and_out_file() {
 
 #[test]
 fn bench_prints_a_rate() {
-    let j = json_of(&["bench", "integrators", "--steps", "20000"]);
+    let j = json_of(&["integrators", "bench", "--steps", "20000"]);
     assert_eq!(j["name"], "integrators");
     assert_eq!(j["steps"], 20000);
     let rate = j["steps_per_s"].as_f64().unwrap();
@@ -191,7 +191,16 @@ fn cpu_sweep_finds_the_stability_limits() {
     // 512 dts in (0, 3.5]: the measured limit (E/E0 ≤ 100 after 1000 steps) sits at the
     // analytic one for symplectic Euler (bounded orbits reach E0/(1 − ω dt/2) = 100 E0 at
     // 0.99 of it), Verlet and RK4; f32 and the finite run blur it by a few grid steps
-    let j = json_of(&["sweep", "--backend", "cpu", "--n", "512", "--steps", "1000"]);
+    let j = json_of(&[
+        "integrators",
+        "sweep",
+        "--backend",
+        "cpu",
+        "--n",
+        "512",
+        "--steps",
+        "1000",
+    ]);
     let results = j["results"].as_array().unwrap();
     assert_eq!(results.len(), 5);
     for r in results {
@@ -233,11 +242,18 @@ fn bad_usage_exits_with_code_2_and_a_message() {
         (&["bench"], "bench needs a target"),
         (&["bench", "cloth"], "unknown bench target"),
         (
-            &["sweep", "--method", "leapfrog", "--backend", "cpu"],
+            &[
+                "integrators",
+                "sweep",
+                "--method",
+                "leapfrog",
+                "--backend",
+                "cpu",
+            ],
             "--method",
         ),
-        (&["sweep", "--backend", "tpu"], "--backend"),
-        // the subcommands share one option parser (core-rs/src/cli.rs)
+        (&["integrators", "sweep", "--backend", "tpu"], "--backend"),
+        // the subcommands share one option parser (core-rs/src/common/cli.rs)
         (
             &["mocap", "info", "x.bvh", "--frob", "1"],
             "unknown option --frob for this mocap command",
@@ -248,11 +264,11 @@ fn bad_usage_exits_with_code_2_and_a_message() {
             "given twice",
         ),
         (
-            &["pd", "track", "--gainz", "1"],
-            "unknown option --gainz for pd track",
+            &["pd_tracking", "track", "--gainz", "1"],
+            "unknown option --gainz for pd_tracking track",
         ),
-        (&["water", "stray"], "unexpected argument"),
-        (&["water", "--n", "1", "--n", "2"], "given twice"),
+        (&["shallow_water", "stray"], "unexpected argument"),
+        (&["shallow_water", "--n", "1", "--n", "2"], "given twice"),
         (
             &["cloth", "bench", "--foo", "1"],
             "unknown option --foo for cloth",
@@ -280,13 +296,85 @@ fn bad_usage_exits_with_code_2_and_a_message() {
     }
 }
 
+/// The chapters with a command line, by id (the layout test of tests/demos.spec.ts checks
+/// the same list against the ready demos).
+const CHAPTERS: [&str; 7] = [
+    "integrators",
+    "collisions",
+    "cloth",
+    "shallow_water",
+    "mocap",
+    "ragdoll",
+    "pd_tracking",
+];
+
 #[test]
 fn help_lists_every_command() {
     let out = pantin(&["help"]);
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
-    for cmd in ["integrators", "collisions", "bench", "sweep", "help"] {
+    for cmd in CHAPTERS
+        .iter()
+        .chain(&["integrators sweep", "integrators bench", "help"])
+    {
         assert!(text.contains(&format!("pantin {cmd}")), "help lacks {cmd}");
+    }
+}
+
+#[test]
+fn every_chapter_has_its_help() {
+    for id in CHAPTERS {
+        let out = pantin(&[id, "--help"]);
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success(),
+            "pantin {id} --help: exit {:?}",
+            out.status
+        );
+        assert!(
+            text.contains(&format!("pantin {id}")),
+            "pantin {id} --help: {text}"
+        );
+    }
+}
+
+#[test]
+fn old_spellings_still_work_with_a_notice() {
+    // shared links and notes used these before the commands were named by chapter id
+    let a = json_of(&["sweep", "--backend", "cpu", "--n", "64", "--steps", "100"]);
+    let b = json_of(&[
+        "integrators",
+        "sweep",
+        "--backend",
+        "cpu",
+        "--n",
+        "64",
+        "--steps",
+        "100",
+    ]);
+    let same = |r: &Value| (r["method"].clone(), r["x"].clone(), r["v"].clone());
+    let (ra, rb) = (
+        a["results"].as_array().unwrap(),
+        b["results"].as_array().unwrap(),
+    );
+    assert_eq!(
+        ra.iter().map(same).collect::<Vec<_>>(),
+        rb.iter().map(same).collect::<Vec<_>>()
+    );
+    let j = json_of(&["bench", "collisions", "--steps", "1000"]);
+    assert_eq!(j["name"], "collisions");
+    for (old, new) in [
+        (&["water", "--help"][..], "shallow_water"),
+        (&["pd", "--help"][..], "pd_tracking"),
+        (&["sweep", "--help"][..], "integrators sweep"),
+    ] {
+        let out = pantin(old);
+        assert!(out.status.success(), "pantin {old:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains(&format!("is now `pantin {new}`")),
+            "pantin {old:?}: {err}"
+        );
     }
 }
 

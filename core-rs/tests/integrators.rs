@@ -1,6 +1,11 @@
 //! Integrators chapter: convergence orders, energy behaviour, amplification factors and
 //! stability limits, exact solutions (damped spring, elliptic pendulum), the lab's breakage
 //! detection, state I/O and determinism.
+//!
+//! The stability sweep on the GPU against its CPU twin: [`gpu_sweep`].
+
+#[path = "integrators/gpu_sweep.rs"]
+mod gpu_sweep;
 
 use pantin_core::integrators::{
     analytic, elliptic_k, energy, jacobi_sn_cn_dn, reference, stability_limit, step, IntegratorLab,

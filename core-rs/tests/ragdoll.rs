@@ -6,11 +6,11 @@
 use std::path::PathBuf;
 
 use glam::DVec3;
-use pantin_core::ragdoll::mocap::{placement, poses_at, state_at};
+use pantin_core::common::physics::clip_pose::{placement, poses_at, state_at};
+use pantin_core::common::skeleton::Clip;
 use pantin_core::ragdoll::{
     build, BuildOptions, Formulation, RagdollDesc, RagdollWorld, WorldParams, MAX_JOINTS,
 };
-use pantin_core::skeleton::Clip;
 
 const MALFORMED: &str = "alderson_kick_singleline_TESTONLY.bvh";
 
@@ -59,7 +59,8 @@ fn corpus() -> Vec<PathBuf> {
 
 fn load(p: &std::path::Path) -> Clip {
     let text = std::fs::read_to_string(p).unwrap();
-    let b = pantin_core::bvh::parse(&text).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
+    let b =
+        pantin_core::common::bvh::parse(&text).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
     Clip::from_bvh(&b)
 }
 
@@ -336,7 +337,8 @@ fn deterministic_hash() {
     let clip = load(&p);
     let desc = build("walk", &clip, &BuildOptions::default()).unwrap();
     let run = |f| {
-        let mut w = pantin_core::ragdoll::mocap::grid_world(&desc, &clip, 2, params(f)).unwrap();
+        let mut w = pantin_core::common::physics::clip_pose::grid_world(&desc, &clip, 2, params(f))
+            .unwrap();
         for _ in 0..30 {
             w.step();
         }
@@ -375,7 +377,7 @@ fn synthetic(joints: usize, zero_every: usize) -> String {
 #[test]
 fn bad_input_zero_length_bones_and_too_many_joints() {
     // zero-length bones: merged with a warning, and the ragdoll still simulates
-    let b = pantin_core::bvh::parse(&synthetic(12, 3)).unwrap();
+    let b = pantin_core::common::bvh::parse(&synthetic(12, 3)).unwrap();
     let clip = Clip::from_bvh(&b);
     let d = build("zero", &clip, &BuildOptions::default()).unwrap();
     assert!(
@@ -396,7 +398,7 @@ fn bad_input_zero_length_bones_and_too_many_joints() {
     }
     assert!(w.explosion().is_none());
     // more than MAX_JOINTS: a clear refusal
-    let b = pantin_core::bvh::parse(&synthetic(MAX_JOINTS + 1, 0)).unwrap();
+    let b = pantin_core::common::bvh::parse(&synthetic(MAX_JOINTS + 1, 0)).unwrap();
     let err = build("big", &Clip::from_bvh(&b), &BuildOptions::default()).unwrap_err();
     assert!(err.contains("at most 200"), "{err}");
     // bad options and parameters

@@ -4,7 +4,7 @@ export const name = 'integrators';
 export const description = 'IntegratorLab steps/s (5 methods, spring, dt = 1e-3): WASM in Chromium vs native';
 
 export async function run(ctx) {
-  const native = ctx.native(['bench', 'integrators', '--seconds', String(ctx.seconds)]);
+  const native = ctx.native(['integrators', 'bench', '--seconds', String(ctx.seconds)]);
   await ctx.page.goto(`${ctx.base}?demo=integrators&dt=0.001`);
   await ctx.page.waitForFunction(() => typeof window.pantin !== 'undefined');
   const web = await ctx.page.evaluate(async (seconds) => {

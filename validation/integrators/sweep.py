@@ -25,7 +25,7 @@ SYSTEMS = ("spring", "pendulum")
 
 #: A run stops when |x| or |v| would exceed this (``X_MAX`` in the kernel).
 X_MAX = np.float32(1e30)
-#: Most steps one oscillator may take (``MAX_STEPS`` in core-rs/src/sweep.rs).
+#: Most steps one oscillator may take (``MAX_STEPS`` in core-rs/src/integrators/sweep.rs).
 MAX_STEPS = 10_000_000
 #: Workgroup size of ``sweep_step``.
 WORKGROUP_SIZE = 64

@@ -1,12 +1,12 @@
 //! libFuzzer target: any bytes as BVH text (UTF-8, invalid sequences replaced as a file reader
 //! would) must never make the parser panic, and must keep the invariants of the property test
-//! (tests/common/bvh_invariants.rs): one-shot and streamed parses agree, an accepted file is
+//! (tests/mocap/bvh_invariants.rs): one-shot and streamed parses agree, an accepted file is
 //! consistent and round-trips, a rejected one names a line and column inside the text.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
 
-#[path = "../../tests/common/bvh_invariants.rs"]
+#[path = "../../tests/mocap/bvh_invariants.rs"]
 mod bvh_invariants;
 
 fuzz_target!(|data: &[u8]| {

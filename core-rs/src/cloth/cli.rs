@@ -16,7 +16,7 @@ use std::time::Instant;
 use serde_json::{json, Map, Value};
 
 use super::{spring_forces, Cloth, ClothParams, Solver, PARAM_NAMES};
-use crate::cli::{options, usage, CliError, Options};
+use crate::common::cli::{options, usage, CliError, Options};
 
 /// Usage text of `pantin cloth`.
 pub const HELP: &str = "\
@@ -34,7 +34,7 @@ pub const HELP: &str = "\
 /// A failure of `pantin cloth`: (exit code, message); 2 = bad usage, 1 = run-time failure.
 pub type CliFailure = CliError;
 
-/// The options of one cloth command (the shared parser, `crate::cli`), with the cloth's
+/// The options of one cloth command (the shared parser, `crate::common::cli`), with the cloth's
 /// number rule.
 struct Opts(Options);
 

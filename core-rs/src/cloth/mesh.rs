@@ -7,7 +7,7 @@
 //! (the one the top-edge preset pins).
 //!
 //! Links come in twelve *colours* (graph colouring: no two links of one colour share a
-//! particle), in a fixed order which the Gauss–Seidel solvers follow and `validation/cloth.py`
+//! particle), in a fixed order which the Gauss–Seidel solvers follow and `validation/cloth/reference.py`
 //! rebuilds independently. Within a colour, links are listed row-major (by the row of their
 //! first particle, then by column):
 //!

@@ -32,6 +32,7 @@ pub use hash_grid::HashGrid;
 pub use integrate::{step_ode, OdeScratch};
 pub use mass_spring::{spring_forces, spring_forces_runs, SpringScratch};
 pub use mesh::{Colour, Grid, LinkKind, Links, Pattern, Pin, Run, GRID_MAX, GRID_MIN};
+pub use params::PARAMS;
 pub use params::{ClothParams, Solver, PARAM_NAMES};
 pub use pbd::{
     correct_stiffness, damp_velocities, project_distance, project_links as pbd_project_links,

@@ -3,6 +3,7 @@
 
 use super::mesh::{Pin, GRID_MAX, GRID_MIN};
 use crate::collisions::Response;
+use crate::common::params::{find, ParamDef};
 use crate::integrators::Method;
 
 /// Which solver advances the cloth.
@@ -90,9 +91,9 @@ pub struct ClothParams {
     pub air: f32,
     /// Wind velocity (m/s), felt through the air drag. Default 0.
     pub wind: [f32; 3],
-    /// Time step Δt (s), in (0, 0.1]. Default 1/1000.
+    /// Time step Δt (s) (range in [`PARAMS`]). Default 1/1000.
     pub dt: f32,
-    /// PBD/XPBD solver iterations ns, in 1..=1000. Default 10.
+    /// PBD/XPBD solver iterations ns (range in [`PARAMS`]). Default 10.
     pub iterations: u32,
     /// PBD stiffness k in [0, 1] of the distance constraints. Default 1.
     pub stiffness: f32,
@@ -101,7 +102,7 @@ pub struct ClothParams {
     /// XPBD compliance α (m/N) of the distance constraints (inverse stiffness), ≥ 0; 0 is
     /// inextensible. Default 1e-6.
     pub compliance: f32,
-    /// XPBD substeps per step, in 1..=1000. Default 1.
+    /// XPBD substeps per step (range in [`PARAMS`]). Default 1.
     pub substeps: u32,
     /// PBD/XPBD velocity damping k_damping in [0, 1] of the paper's §3.5 (per step; XPBD spreads
     /// it over its substeps). Default 0.
@@ -230,6 +231,27 @@ pub const PARAM_NAMES: [&str; 43] = [
     "thickness",
 ];
 
+/// The numeric names that the core shares with the page's table [`PARAMS`]: their range is
+/// the table's. (nx and ny are clamped to the table's range with a notice; the enums are codes
+/// here and names in the table.)
+const TABLE_CHECKED: [&str; 15] = [
+    "dt",
+    "mass",
+    "bending",
+    "air",
+    "g",
+    "k",
+    "nu",
+    "iterations",
+    "stiffness",
+    "compliance",
+    "substeps",
+    "damping",
+    "restitution",
+    "friction",
+    "k_pen",
+];
+
 /// Names whose change rebuilds the mesh.
 pub const REBUILD_PARAMS: [&str; 5] = ["nx", "ny", "size", "height", "pin"];
 
@@ -285,8 +307,16 @@ impl ClothParams {
     /// Sets parameter `name` to `value`. Grid sizes out of 2..=256 are clamped and the notice
     /// is returned as `Ok(Some(text))`; anything else out of range is an error and leaves the
     /// parameters unchanged.
+    ///
+    /// A name of the chapter's table [`PARAMS`] (dt, mass, k, iterations, ...) is checked
+    /// against its range there, the one the page's slider and URL use; the names only the
+    /// core has (size, sphere_x, thickness, ...) are checked here.
     pub fn set(&mut self, name: &str, value: f64) -> Result<Option<String>, String> {
         let mut notice = None;
+        let x = match find(PARAMS, name) {
+            Some(def) if TABLE_CHECKED.contains(&name) => def.check("cloth", value)?,
+            _ => value,
+        };
         match name {
             "solver" => {
                 let c = code(name, value)?;
@@ -317,36 +347,22 @@ impl ClothParams {
                     format!("cloth parameter pin must be 0 (none), 1 (two corners) or 2 (top edge), got {c}")
                 })?;
             }
-            "mass" => self.mass = positive(name, value, 1e6, " kg")?,
-            "g" => self.g = in_range(name, value, 0.0, 1000.0, " m/s²")?,
-            "k" => self.k = positive(name, value, 1e9, " N")?,
-            "nu" => self.nu = in_range(name, value, 0.0, 1e6, " N·s/m")?,
-            "bending" => self.bending = in_range(name, value, 0.0, 1.0, "")?,
-            "air" => self.air = in_range(name, value, 0.0, 1e4, " 1/s")?,
+            "mass" => self.mass = x as f32,
+            "g" => self.g = x as f32,
+            "k" => self.k = x as f32,
+            "nu" => self.nu = x as f32,
+            "bending" => self.bending = x as f32,
+            "air" => self.air = x as f32,
             "wind_x" => self.wind[0] = in_range(name, value, -1e3, 1e3, " m/s")?,
             "wind_y" => self.wind[1] = in_range(name, value, -1e3, 1e3, " m/s")?,
             "wind_z" => self.wind[2] = in_range(name, value, -1e3, 1e3, " m/s")?,
-            "dt" => self.dt = positive(name, value, 0.1, " s")?,
-            "iterations" => {
-                self.iterations = in_range(name, value, 1.0, 1000.0, "")? as u32;
-                if value.fract() != 0.0 {
-                    return Err(format!(
-                        "cloth parameter iterations must be an integer, got {value}"
-                    ));
-                }
-            }
-            "stiffness" => self.stiffness = in_range(name, value, 0.0, 1.0, "")?,
+            "dt" => self.dt = x as f32,
+            "iterations" => self.iterations = x as u32,
+            "stiffness" => self.stiffness = x as f32,
             "stiffness_correction" => self.stiffness_correction = flag(name, value)?,
-            "compliance" => self.compliance = in_range(name, value, 0.0, 1e3, " m/N")?,
-            "substeps" => {
-                self.substeps = in_range(name, value, 1.0, 1000.0, "")? as u32;
-                if value.fract() != 0.0 {
-                    return Err(format!(
-                        "cloth parameter substeps must be an integer, got {value}"
-                    ));
-                }
-            }
-            "damping" => self.damping = in_range(name, value, 0.0, 1.0, "")?,
+            "compliance" => self.compliance = x as f32,
+            "substeps" => self.substeps = x as u32,
+            "damping" => self.damping = x as f32,
             "ground" => self.ground = flag(name, value)?,
             "response" => {
                 let c = code(name, value)?;
@@ -359,10 +375,10 @@ impl ClothParams {
                     }
                 };
             }
-            "k_pen" => self.k_pen = positive(name, value, 1e9, " N/m")?,
+            "k_pen" => self.k_pen = x as f32,
             "c_pen" => self.c_pen = in_range(name, value, 0.0, 1e6, " N·s/m")?,
-            "restitution" => self.restitution = in_range(name, value, 0.0, 1.0, "")?,
-            "friction" => self.friction = in_range(name, value, 0.0, 1.0, "")?,
+            "restitution" => self.restitution = x as f32,
+            "friction" => self.friction = x as f32,
             "sphere" => self.sphere = flag(name, value)?,
             "sphere_x" => self.sphere_c[0] = in_range(name, value, -100.0, 100.0, " m")?,
             "sphere_y" => self.sphere_c[1] = in_range(name, value, -100.0, 100.0, " m")?,
@@ -445,3 +461,51 @@ impl ClothParams {
         REBUILD_PARAMS.contains(&name)
     }
 }
+
+const SOLVER_OPTIONS: [&str; 7] = [
+    "ms_explicit_euler",
+    "ms_symplectic_euler",
+    "ms_verlet",
+    "ms_rk2",
+    "ms_rk4",
+    "pbd",
+    "xpbd",
+];
+const PIN_OPTIONS: [&str; 3] = ["none", "corners", "top_edge"];
+const RESPONSE_OPTIONS: [&str; 2] = ["penalty", "projection"];
+const OBSTACLES_OPTIONS: [&str; 4] = ["none", "sphere", "capsule", "both"];
+
+/// The cloth chapter's parameters, as the page's panel and the URL show them (the only
+/// definition of their names, units, ranges and defaults; labels are in
+/// `web/src/demos/cloth/meta.ts`).
+pub const PARAMS: &[ParamDef] = &[
+    ParamDef::choice("solver_a", &SOLVER_OPTIONS, "ms_rk2", "Left solver"),
+    ParamDef::choice("solver_b", &SOLVER_OPTIONS, "xpbd", "Right solver"),
+    ParamDef::log("dt", "s", 1e-05, 0.05, 0.0005, "Dt: explicit mass-spring integrators need dt well below √(m/k)"),
+    ParamDef::flag("debug", false, "Debug: one iteration per step: Step advances the PBD/XPBD cloths by one solver iteration and colours each link by its projection |Δp|"),
+    ParamDef::int("nx", "", GRID_MIN as i64, GRID_MAX as i64, 24, "N (columns)").resetting(),
+    ParamDef::int("ny", "", GRID_MIN as i64, GRID_MAX as i64, 24, "M (rows)").resetting(),
+    ParamDef::choice("pin", &PIN_OPTIONS, "corners", "Pinning").resetting(),
+    ParamDef::log("mass", "kg", 0.01, 100.0, 1.0, "Total mass"),
+    ParamDef::float("bending", "", 0.0, 1.0, 0.01, 0.1, "Bending factor"),
+    ParamDef::float("wind", "m/s", -20.0, 20.0, 0.1, 0.0, "Wind (x)"),
+    ParamDef::float("air", "1/s", 0.0, 10.0, 0.01, 0.2, "Air damping"),
+    ParamDef::float("g", "m/s²", 0.0, 30.0, 0.01, 9.81, "Gravity g"),
+    ParamDef::log("k", "N", 0.1, 100000.0, 20.0, "Stiffness k: spring force k·(l − l0)/l0: one spring is k/l0 N/m"),
+    ParamDef::float("nu", "N·s/m", 0.0, 5.0, 0.001, 0.05, "Viscosity ν"),
+    ParamDef::int("iterations", "", 1, 100, 10, "Iterations ns"),
+    ParamDef::float("stiffness", "", 0.0, 1.0, 0.001, 1.0, "PBD stiffness k"),
+    ParamDef::flag("correction", true, "K′ = 1 − (1 − k)^(1/ns)"),
+    ParamDef::log("compliance", "m/N", 1e-10, 1.0, 1e-06, "XPBD compliance α"),
+    ParamDef::int("substeps", "", 1, 50, 1, "XPBD substeps"),
+    ParamDef::float("damping", "", 0.0, 1.0, 0.001, 0.0, "Damping k_damping (§3.5)"),
+    ParamDef::choice("response", &RESPONSE_OPTIONS, "projection", "Contact response"),
+    ParamDef::float("restitution", "", 0.0, 1.0, 0.01, 0.0, "Restitution r"),
+    ParamDef::float("friction", "", 0.0, 1.0, 0.01, 0.3, "Friction μ"),
+    ParamDef::log("k_pen", "N/m", 1.0, 1000000.0, 1000.0, "Penalty stiffness"),
+    ParamDef::choice("obstacles", &OBSTACLES_OPTIONS, "sphere", "Obstacles"),
+    ParamDef::float("obstacle_x", "m", -1.0, 1.0, 0.01, 0.0, "Obstacle x"),
+    ParamDef::float("obstacle_y", "m", 0.0, 1.5, 0.01, 0.6, "Obstacle y"),
+    ParamDef::float("obstacle_z", "m", -1.0, 1.0, 0.01, 0.0, "Obstacle z"),
+    ParamDef::flag("self_collision", true, "Self-collision (spatial hash): on by default up to 64² particles; larger grids turn it off"),
+];

@@ -15,7 +15,7 @@ use super::pbd::{correct_stiffness, damp_velocities, project_distance, project_l
 use super::sweep::{any_longer, lengths, sweep, to_flat, to_soa, Pbd, Points, Soa, Xpbd};
 use super::xpbd;
 use crate::collisions::Response;
-use crate::hash::Fnv64;
+use crate::common::hash::Fnv64;
 use crate::integrators::Method;
 
 /// A link stretched to more than this many times its rest length means the state exploded.

@@ -131,7 +131,7 @@ fn distance_pair(
 ///
 /// Δp1 = −k w1/(w1 + w2) C (p1 − p2)/|p1 − p2|,  Δp2 = +k w2/(w1 + w2) C (p1 − p2)/|p1 − p2|,
 ///
-/// i.e. [`distance_pair`] with α̃ = λ = 0. Returns (p1 + Δp1, p2 + Δp2, C). Nothing moves
+/// i.e. `distance_pair` with α̃ = λ = 0. Returns (p1 + Δp1, p2 + Δp2, C). Nothing moves
 /// (Δp = 0) when w1 + w2 = 0 or the particles coincide.
 #[inline(always)]
 pub fn pbd_pair(
@@ -152,7 +152,7 @@ pub fn pbd_pair(
 /// Δλ = (−C − α̃ λ) / (w1 + w2 + α̃),  p1 += w1 Δλ ∇C1,  p2 −= w2 Δλ ∇C1,  λ += Δλ,
 /// ∇C1 = (p1 − p2)/|p1 − p2|.
 ///
-/// Computed by [`distance_pair`] with k = 1 as s = Δλ/|p1 − p2|, Δλ = s |p1 − p2|. Returns
+/// Computed by `distance_pair` with k = 1 as s = Δλ/|p1 − p2|, Δλ = s |p1 − p2|. Returns
 /// (p1', p2', λ'). Nothing moves (Δλ = 0) when w1 + w2 + α̃ = 0 or the particles coincide.
 #[inline(always)]
 pub fn xpbd_pair(

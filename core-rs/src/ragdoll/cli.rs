@@ -6,11 +6,11 @@ use std::time::Instant;
 use serde_json::{json, Value};
 
 use super::build::{build, BuildOptions, JointKind, Limits, RagdollDesc};
-use super::mocap::{grid_world, run_world, RunSpec};
+use super::clip_pose::{grid_world, run_world, RunSpec};
 use super::world::{Formulation, WorldParams};
-use crate::bvh;
-use crate::cli::{options, usage, CliResult, Options};
-use crate::skeleton::Clip;
+use crate::common::bvh;
+use crate::common::cli::{options, usage, CliResult, Options};
+use crate::common::skeleton::Clip;
 
 /// Help text of the subcommand (included in `pantin help`).
 pub const HELP: &str = "\

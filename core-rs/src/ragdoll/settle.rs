@@ -6,9 +6,9 @@
 use glam::DVec3;
 
 use super::build::RagdollDesc;
-use super::mocap::{placement, poses_at};
+use super::clip_pose::{placement, poses_at};
 use super::world::{RagdollWorld, WorldParams};
-use crate::skeleton::Clip;
+use crate::common::skeleton::Clip;
 
 /// What a settle did.
 #[derive(Clone, Debug)]

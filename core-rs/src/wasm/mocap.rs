@@ -1,13 +1,13 @@
-//! JS wrappers of [`crate::bvh`] and [`crate::skeleton`]: a streaming BVH parser (for a Web
+//! JS wrappers of [`crate::common::bvh`] and [`crate::common::skeleton`]: a streaming BVH parser (for a Web
 //! Worker) and a clip with FK sampling, unit/axis detection and BVH export. World output is in
 //! metres, Y-up (the detected unit and up axis applied).
 
 use wasm_bindgen::prelude::*;
 
 use super::*;
-use crate::bvh::{self, Bvh, BvhStream};
-use crate::skeleton::units::Units;
-use crate::skeleton::{Clip, Pose};
+use crate::common::bvh::{self, Bvh, BvhStream};
+use crate::common::skeleton::units::Units;
+use crate::common::skeleton::{Clip, Pose};
 
 /// [`BvhStream`] for JS: `push` text chunks, then `finish`.
 #[wasm_bindgen]
@@ -336,15 +336,15 @@ impl MocapClipJs {
 
     /// Overrides the detection: `unit` one of "m", "cm", "mm", "inch", "cmu"; `up` "Y" or "Z".
     pub fn set_units(&mut self, unit: &str, up: &str) -> Result<(), JsError> {
-        let (name, scale) = crate::skeleton::units::UNITS
+        let (name, scale) = crate::common::skeleton::units::UNITS
             .iter()
             .find(|(n, _)| *n == unit)
             .ok_or_else(|| js_err(format!("unknown unit '{unit}'")))?;
         self.units.unit = name;
         self.units.scale = *scale;
         self.units.up = match up {
-            "Y" => crate::skeleton::units::UpAxis::Y,
-            "Z" => crate::skeleton::units::UpAxis::Z,
+            "Y" => crate::common::skeleton::units::UpAxis::Y,
+            "Z" => crate::common::skeleton::units::UpAxis::Z,
             _ => return Err(js_err(format!("up must be Y or Z, got '{up}'"))),
         };
         Ok(())

@@ -12,6 +12,16 @@ pub fn version() -> String {
     env!("CARGO_PKG_VERSION").to_string()
 }
 
+/// The parameter table of chapter `id` as JSON text (`{"chapter", "params": [...]}`, see
+/// `crate::common::params::ParamDef::json`); the page builds its panel and validates URLs
+/// from it.
+#[wasm_bindgen(js_name = chapterParams)]
+pub fn chapter_params(id: &str) -> Result<String, JsError> {
+    crate::chapters::params_of(id)
+        .map(|t| crate::common::params::table_json(id, t))
+        .ok_or_else(|| js_err(format!("no parameter table for chapter '{id}'")))
+}
+
 pub(crate) fn js_err(msg: String) -> JsError {
     JsError::new(&msg)
 }
@@ -20,12 +30,12 @@ mod cloth;
 mod collisions;
 mod integrators;
 mod mocap;
-mod pd;
+mod pd_tracking;
 mod ragdoll;
 
 pub use cloth::*;
 pub use collisions::*;
 pub use integrators::*;
 pub use mocap::*;
-pub use pd::*;
+pub use pd_tracking::*;
 pub use ragdoll::*;

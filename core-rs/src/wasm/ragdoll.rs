@@ -6,13 +6,15 @@ use glam::{DQuat, DVec3};
 use wasm_bindgen::prelude::*;
 
 use super::*;
-use crate::bvh;
-use crate::ragdoll::mocap::{grid_world, placement, poses_at, run_world, state_at, RunSpec};
+use crate::common::bvh;
+use crate::common::physics::clip_pose::{
+    grid_world, placement, poses_at, run_world, state_at, RunSpec,
+};
+use crate::common::skeleton::Clip;
 use crate::ragdoll::{
     build, BuildOptions, Formulation, Hit, JointKind, Limits, RagdollDesc, RagdollWorld,
     WorldParams,
 };
-use crate::skeleton::Clip;
 
 fn clip_of(text: &str) -> Result<Clip, JsError> {
     let b = bvh::parse(text).map_err(|e| js_err(e.to_string()))?;

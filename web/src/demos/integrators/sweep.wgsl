@@ -2,10 +2,10 @@
 //
 // Thread i integrates one 1-D oscillator, starting from (x[i], v[i]), with its own time step
 // dt[i] (s) for nsteps[i] steps, using the method P.method, in f32; then it writes x[i], v[i]
-// back. The browser, the native runner (core-rs/src/gpu.rs) and the OpenCL port
+// back. The browser, the native runner (core-rs/src/integrators/gpu.rs) and the OpenCL port
 // (kernels-cl/integrators/sweep.cl) all use these bindings, in this order.
 //
-// The CPU twin is core-rs/src/sweep.rs; the numpy reference is validation/integrators.py. All
+// The CPU twin is core-rs/src/integrators/sweep.rs; the numpy reference is validation/integrators/sweep.py. All
 // of them evaluate the same expressions in the same order, so that they agree to rounding.
 
 struct SweepParams {

@@ -356,11 +356,11 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       /** The clip being tracked: { name, source, licence } (null for text given to loadText). */
       clip: () => about && { ...about },
       error: () => lastError,
-      /** The same JSON as `pantin pd track` prints (errors per group, root heights, hash). */
+      /** The same JSON as `pantin pd_tracking track` prints (errors per group, root heights, hash). */
       summary: () => (tracker ? JSON.parse(tracker.summary_json()) : null),
       /** FNV-1a hash of the body states after every step (equal to the native CLI's). */
       hash: () => tracker?.hash() ?? '',
-      /** Core parameters, ready for `pantin pd track --params`. */
+      /** Core parameters, ready for `pantin pd_tracking track --params`. */
       coreParams: () =>
         tracker ? Object.fromEntries(core.pd_param_names().map((n: string) => [n, tracker!.param(n)])) : {},
       gains: () => (tracker ? JSON.parse(tracker.gains_json()) : []),

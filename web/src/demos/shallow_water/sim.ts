@@ -1,5 +1,5 @@
 // Browser side of the shallow-water solver: dispatches water.wgsl and stats.wgsl (the same files
-// that naga validates, that `pantin water` runs natively and whose OpenCL twins in
+// that naga validates, that `pantin shallow_water` runs natively and whose OpenCL twins in
 // kernels-cl/shallow_water/ are the oracle). The state lives in GPU storage buffers only.
 import waterSrc from './water.wgsl?raw';
 import statsSrc from './stats.wgsl?raw';
@@ -16,7 +16,7 @@ export interface Fields {
 }
 
 export interface SimParams {
-  /** 0 course, 1 conservative */
+  /** 0 slides, 1 conservative */
   scheme: number;
   /** 0 walls (reflecting), 1 open (absorbing, water.wgsl open_face) */
   boundary: number;
@@ -66,8 +66,8 @@ export function maxGrid(limits: GPUSupportedLimits): { n: number; why: string } 
 
 const WATER_ENTRIES = [
   'init',
-  'advect_course',
-  'height_velocity_course',
+  'advect_slides',
+  'height_velocity_slides',
   'advect_conservative',
   'height_conservative',
   'velocity_conservative',
@@ -76,7 +76,7 @@ const WATER_ENTRIES = [
 type WaterEntry = (typeof WATER_ENTRIES)[number];
 /** The passes of a step of each scheme (water.wgsl), indexed by SimParams.scheme. */
 const STEP_PASSES: readonly (readonly WaterEntry[])[] = [
-  ['advect_course', 'height_velocity_course'],
+  ['advect_slides', 'height_velocity_slides'],
   ['advect_conservative', 'height_conservative', 'velocity_conservative'],
 ];
 /** Workgroup of the grid kernels (WG_X × WG_Y in water.wgsl). */
@@ -85,7 +85,7 @@ export const WG_Y = 16;
 /** ROWS of water.wgsl: the strip kernels handle ROWS rows per invocation. */
 export const ROWS = 4;
 const STRIP_ENTRIES: ReadonlySet<WaterEntry> = new Set([
-  'height_velocity_course',
+  'height_velocity_slides',
   'height_conservative',
   'velocity_conservative',
 ]);

@@ -8,23 +8,23 @@
 //   h = η + g            the water surface (m)
 // eta2, v1b, v2b hold the advected fields between the passes of a step.
 //
-// One step is three passes (the host dispatches them in this order; two for "course", see
+// One step is three passes (the host dispatches them in this order; two for "slides", see
 // below), one entry point per scheme so that no kernel carries the other scheme's code
 // (SwiftShader, a CPU, runs both sides of a branch whenever it cannot prove the branch uniform):
 //   [stats_partial, stats_final]  auto dt only: dt = C·dx/(|v|max + √(a·hmax))  (stats.wgsl)
-//   advect_*    semi-Lagrangian advection of v1, v2 (and η for "course")  → eta2, v1b, v2b
+//   advect_*    semi-Lagrangian advection of v1, v2 (and η for "slides")  → eta2, v1b, v2b
 //   height_*    η update from the advected fields                         → eta
 //   velocity_*  v update from the pressure gradient −a ∇h, and the boundary faces: reflecting
 //               walls (v1 = 0 on x = 0, L_x; v2 = 0 on y = 0, L_y), or with P.boundary = 1
 //               the open (radiation) condition of open_face                → v1, v2
-// The course scheme fuses the last two into height_velocity_course (two passes per step); the
+// The slides scheme fuses the last two into height_velocity_slides (two passes per step); the
 // conservative one keeps three (its fluxes would cost three times over in a fused pass).
-// Scheme 0 "course" is the slides' pseudo-code (with its typos fixed); scheme 1
+// Scheme 0 "slides" is the slides' pseudo-code (with its typos fixed); scheme 1
 // "conservative" updates η from upwinded face fluxes (volume conserved, η ≥ 0) and applies
 // the wet/dry rules on the faces.
 //
 // kernels-cl/shallow_water/water.cl is the OpenCL twin (same names, same argument order);
-// validation/water.py holds the numpy reference. All evaluate the same f32 expressions in the
+// validation/shallow_water/water.py holds the numpy reference. All evaluate the same f32 expressions in the
 // same order, except where a kernel reuses a value it has already loaded or computed (Stencil,
 // the fused height update, the rows of a strip, see ROWS): there the result is the same value.
 // Storage is scalar f32 arrays only (no vec3 in storage).
@@ -32,7 +32,7 @@
 struct Params {
     nx: u32,           // cells along x
     ny: u32,           // cells along y
-    scheme: u32,       // 0 course, 1 conservative
+    scheme: u32,       // 0 slides, 1 conservative
     auto_dt: u32,      // 1: dt = stats[S_DT] (computed by stats_final), 0: dt = P.dt
     dx: f32,           // cell size (m)
     dt: f32,           // time step (s); with auto_dt, the largest step allowed
@@ -62,10 +62,10 @@ struct Params {
 const S_DT: u32 = 4u;
 /// A cell with η at most this (m) is dry (conservative scheme).
 const DRY: f32 = 1e-4;
-/// Rows per thread of the strip kernels (height_velocity_course, height_conservative,
+/// Rows per thread of the strip kernels (height_velocity_slides, height_conservative,
 /// velocity_conservative): thread (i, t) handles the faces and cells (i, j) of the strip of rows
 /// j = ROWS·t … ROWS·t + ROWS − 1 (rows past ny do nothing). Neighbouring rows of a strip share
-/// what they both need (the course step's new η and the advected v2 between them, the
+/// what they both need (the slides step's new η and the advected v2 between them, the
 /// conservative flux through the face between them), loaded or computed once; on a CPU such as
 /// SwiftShader every storage load is a bounds-checked gather. The other kernels do one row.
 const ROWS: u32 = 4u;
@@ -222,9 +222,9 @@ fn store_advected_faces(q: Stencil, i: u32, j: u32, s: f32, d: Dims) {
     }
 }
 
-/// Row j of advect_course: the two faces, and η of cell (i, j) at the cell centre p − s·v(p),
+/// Row j of advect_slides: the two faces, and η of cell (i, j) at the cell centre p − s·v(p),
 /// where v1 and v2 are the means of the two faces on either side.
-fn advect_course_row(q: Stencil, i: u32, j: u32, s: f32, d: Dims) {
+fn advect_slides_row(q: Stencil, i: u32, j: u32, s: f32, d: Dims) {
     store_advected_faces(q, i, j, s, d);
     if (i < P.nx && j < P.ny) {
         let u = lerp1(q.a_r0, q.a_r1, 0.5); // v1(i, j), v1(i + 1, j)
@@ -233,15 +233,15 @@ fn advect_course_row(q: Stencil, i: u32, j: u32, s: f32, d: Dims) {
     }
 }
 
-/// advect_course — slide "advect(η), advect(v1), advect(v2)": q_b(x) = q(x − Δt·v(x)),
+/// advect_slides — slide "advect(η), advect(v1), advect(v2)": q_b(x) = q(x − Δt·v(x)),
 /// bilinear, all three fields in one pass; one row per thread (strips of rows sharing the
 /// stencil loads were slower on SwiftShader, see docs/benchmarks.md "Shallow water").
 @compute @workgroup_size(16, 16)
-fn advect_course(@builtin(global_invocation_id) id: vec3<u32>) {
+fn advect_slides(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
     let j = id.y;
     let s = step_dt() / P.dx;
-    advect_course_row(stencil(i, j), i, j, s, dims());
+    advect_slides_row(stencil(i, j), i, j, s, dims());
 }
 
 /// Row j of advect_conservative: the two faces, and η of cell (i, j) copied.
@@ -254,7 +254,7 @@ fn advect_conservative_row(q: Stencil, i: u32, j: u32, s: f32, d: Dims) {
 }
 
 /// advect_conservative — advects v only and copies η (its fluxes move the water); one row per
-/// thread as advect_course.
+/// thread as advect_slides.
 @compute @workgroup_size(16, 16)
 fn advect_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
@@ -368,10 +368,10 @@ fn store_faces(i: u32, j: u32, u: f32, w: f32, ou: f32, ow: f32, h: f32, hx: f32
     }
 }
 
-/// η after the course height update of a cell with advected depth e2 and advected face
+/// η after the slides height update of a cell with advected depth e2 and advected face
 /// velocities l, r (x-faces on its left and right) and b, t (y-faces below and above) — slide
 /// "η ← η − η·div(v)·Δt" (the slide's typo fixed), div(v) = (r − l + t − b) / dx.
-fn course_eta(e2: f32, l: f32, r: f32, b: f32, t: f32, dt: f32) -> f32 {
+fn slides_eta(e2: f32, l: f32, r: f32, b: f32, t: f32, dt: f32) -> f32 {
     let div = ((r - l) + (t - b)) / P.dx;
     return e2 - e2 * div * dt;
 }
@@ -382,14 +382,14 @@ fn course_eta(e2: f32, l: f32, r: f32, b: f32, t: f32, dt: f32) -> f32 {
 /// (lo: the face inside the top side's, for open_face on row ny).
 struct Row { e: f32, h: f32, t: f32, tx: f32, lo: f32 }
 
-/// Row j of height_velocity_course, given the row below p: the new η of cell (ir, jr) (written)
+/// Row j of height_velocity_slides, given the row below p: the new η of cell (ir, jr) (written)
 /// and of the cell behind it in x, (ix, jr), with ir = min(i, nx − 1), ix = max(ir, 1) − 1,
 /// jr = min(j, ny − 1); then the velocities of the thread's two faces from the new η, and the
 /// walls. 9 loads: v1b on the three x-faces of the two cells, v2b on their upper faces, η2 and g
 /// of both (the faces and cells of the row below come from p). Where the clamped indices do
 /// not give the right neighbours (i = 0: the x-face is a wall and ex is not used; i = nx and
 /// j = ny: only walls are written) the values computed are not used.
-fn hv_course_row(p: Row, i: u32, j: u32, dt: f32, keep: f32) -> Row {
+fn hv_slides_row(p: Row, i: u32, j: u32, dt: f32, keep: f32) -> Row {
     let nx = P.nx;
     let w = nx + 1u;
     let ir = min(i, nx - 1u);
@@ -403,8 +403,8 @@ fn hv_course_row(p: Row, i: u32, j: u32, dt: f32, keep: f32) -> Row {
     let t = v2b[(jr + 1u) * nx + ir];
     let tx = v2b[(jr + 1u) * nx + ix];
     let e2 = eta2[c];
-    let e = course_eta(e2, u1, u2, p.t, t, dt);
-    let ex = course_eta(eta2[cx], u0, u1, p.tx, tx, dt);
+    let e = slides_eta(e2, u1, u2, p.t, t, dt);
+    let ex = slides_eta(eta2[cx], u0, u1, p.tx, tx, dt);
     let h = e + g[c];
     if (i < nx && j < P.ny) {
         eta[c] = e;
@@ -419,14 +419,14 @@ fn hv_course_row(p: Row, i: u32, j: u32, dt: f32, keep: f32) -> Row {
     return Row(e, h, t, tx, p.t);
 }
 
-/// height_velocity_course — the course scheme's height update and velocity update fused in one
+/// height_velocity_slides — the slides scheme's height update and velocity update fused in one
 /// pass (a pass costs about 1 ms of fixed overhead on SwiftShader), up the thread's strip of
 /// ROWS = 4 rows: each row computes the new η of its cell (and writes it) and of the cell behind
 /// it in x (from the same eta2, v1b, v2b, so the same values), the cell below being the previous
 /// row's, then slide "v1 += −Δt·a·∂h/∂x, v2 += −Δt·a·∂h/∂y" on its faces, from the new η, and
 /// the boundary faces. The first row computes the cell below it, (ir, max(jr, 1) − 1), too.
 @compute @workgroup_size(16, 16)
-fn height_velocity_course(@builtin(global_invocation_id) id: vec3<u32>) {
+fn height_velocity_slides(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
     let j = id.y * ROWS;
     let dt = step_dt();
@@ -438,19 +438,19 @@ fn height_velocity_course(@builtin(global_invocation_id) id: vec3<u32>) {
     let jr = min(j, P.ny - 1u);
     let jy = max(jr, 1u) - 1u;
     let cy = jy * nx + ir;
-    let ey = course_eta(eta2[cy], v1b[jy * w + ir], v1b[jy * w + ir + 1u], v2b[jy * nx + ir], v2b[(jy + 1u) * nx + ir], dt);
+    let ey = slides_eta(eta2[cy], v1b[jy * w + ir], v1b[jy * w + ir + 1u], v2b[jy * nx + ir], v2b[(jy + 1u) * nx + ir], dt);
     let b = v2b[jr * nx + ir];
     var r = Row(ey, ey + g[cy], b, v2b[jr * nx + ix], b);
-    r = hv_course_row(r, i, j, dt, keep);
-    r = hv_course_row(r, i, j + 1u, dt, keep);
-    r = hv_course_row(r, i, j + 2u, dt, keep);
-    r = hv_course_row(r, i, j + 3u, dt, keep);
+    r = hv_slides_row(r, i, j, dt, keep);
+    r = hv_slides_row(r, i, j + 1u, dt, keep);
+    r = hv_slides_row(r, i, j + 2u, dt, keep);
+    r = hv_slides_row(r, i, j + 3u, dt, keep);
 }
 
 /// velocity_conservative — slide "v1 += −Δt·a·∂h/∂x, v2 += −Δt·a·∂h/∂y" on the interior faces,
 /// from the new η, with the wet/dry rules, and the boundary faces, up the thread's strip: per
 /// row η and g of cell (ir, jr) and of the cell behind it in x, (ix, jr), are loaded once (same
-/// clamping as hv_course_row), those of the cell below are the previous row's.
+/// clamping as hv_slides_row), those of the cell below are the previous row's.
 @compute @workgroup_size(16, 16)
 fn velocity_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
