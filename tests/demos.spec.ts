@@ -102,6 +102,41 @@ test('every ready chapter has every piece of the chapter layout, and its CLI', a
   expect(missing, 'pieces missing from ready chapters').toEqual([]);
 });
 
+test('every ready chapter takes its parameters from the core table, labelled in both languages', async ({ page }) => {
+  // the page's parameters (names, units, kinds, ranges, defaults, options) must be the core's
+  // table exactly, as the native CLI prints it (`pantin <id> params`), and meta.ts must label
+  // every one of them: a name or range spelled twice cannot drift
+  const exe = join(ROOT, 'target', 'debug', 'pantin');
+  await load(page, './');
+  for (const id of READY) {
+    const r = spawnSync(exe, [id, 'params'], { encoding: 'utf8', timeout: 60_000 });
+    expect(r.status, `pantin ${id} params: ${r.stderr}`).toBe(0);
+    const core = (JSON.parse(r.stdout) as { params: Record<string, unknown>[] }).params;
+    await page.evaluate((d) => window.pantin.open(d), id);
+    const specs = await page.evaluate(() => window.pantin.paramSpecs());
+    expect(specs.map((s) => s.key).sort(), id).toEqual(core.map((c) => c.name as string).sort());
+    for (const c of core) {
+      const s = specs.find((x) => x.key === c.name)!;
+      const where = `${id}.${c.name as string}`;
+      expect([s.unit, s.kind, s.default, s.min, s.max, s.resets], where).toEqual([
+        c.unit,
+        c.kind,
+        c.default,
+        c.min,
+        c.max,
+        c.resets,
+      ]);
+      if (c.kind === 'enum')
+        expect(
+          s.options?.map((o) => o.value),
+          where,
+        ).toEqual(c.options);
+      expect(s.label.en.length > 0 && s.label.fr.length > 0, `${where} label`).toBe(true);
+    }
+    expect(await page.evaluate(() => window.pantin.errors()), id).toEqual([]);
+  }
+});
+
 test('every WGSL compute kernel has its OpenCL port', async () => {
   // every *.wgsl with a @compute entry point in a demo folder has kernels-cl/<id>/<stem>.cl
   let kernels = 0;

@@ -5,10 +5,11 @@ import { pixelStats, requirePage, type PantinApi } from './app/api';
 import { deviceLost, errors, installGlobalHandlers, noWebGPUPage, showError } from './app/errors';
 import { initialLang, lang, setLang, t } from './app/i18n';
 import { renderIndex } from './app/index-page';
+import { resolveMeta } from './app/core-params';
 import { fromQuery } from './app/params';
 import { demos, findDemo, loadDemo } from './app/registry';
 import { DemoPage } from './app/shell';
-import type { Lang, ParamValue } from './app/types';
+import type { Lang, ParamValue, ResolvedMeta } from './app/types';
 
 installGlobalHandlers();
 const root = document.getElementById('app')!;
@@ -52,11 +53,18 @@ async function openDemo(
   query: URLSearchParams | Record<string, unknown>,
   push: boolean,
 ): Promise<{ id: string; params: Record<string, ParamValue>; notices: string[] }> {
-  const meta = findDemo(id);
-  if (!meta) {
+  const found = findDemo(id);
+  if (!found) {
     showIndex(false);
     showError(`unknown demo "${id}"; known: ${demos.map((d) => d.id).join(', ')}`);
     throw new Error(`unknown demo ${id}`);
+  }
+  let meta: ResolvedMeta;
+  try {
+    meta = await resolveMeta(found);
+  } catch (e) {
+    showError(e instanceof Error ? e.message : String(e));
+    throw e;
   }
   const { values, notices } = fromQuery(meta.params, query);
   page?.dispose();
@@ -109,6 +117,7 @@ const api: PantinApi = {
   index: () => showIndex(true),
   current: () => page?.meta.id ?? null,
   params: () => ({ ...requirePage(page).params }),
+  paramSpecs: () => structuredClone(requirePage(page).meta.params),
   set: (k, v) => requirePage(page).setParam(k, v),
   play: () => requirePage(page).setPlaying(true),
   pause: () => requirePage(page).setPlaying(false),

@@ -1,7 +1,7 @@
 // window.pantin: the automation API. Tests and benchmarks drive demos only through it;
 // it is documented in README.md ("Automation API").
 import type { DemoPage, Timings } from './shell';
-import type { DemoState, Lang, ParamValue, ParamValues } from './types';
+import type { DemoState, Lang, ParamSpec, ParamValue, ParamValues } from './types';
 
 export interface DemoSummary {
   id: string;
@@ -38,6 +38,8 @@ export interface PantinApi {
   index(): void;
   current(): string | null;
   params(): ParamValues;
+  /** The open demo's parameter definitions: the core's table (unit, kind, range, default) with the page's labels. */
+  paramSpecs(): ParamSpec[];
   /** Set one parameter as its slider would; returns the applied (possibly clamped) value. */
   set(key: string, value: ParamValue): ParamValue;
   play(): void;

@@ -8,7 +8,7 @@ import { lang, t, tr } from './i18n';
 import { ParamPanel } from './panel';
 import { coerce, toQuery } from './params';
 import { PlotHost } from './plots';
-import type { DemoInstance, DemoMeta, DemoModule, ParamValue, ParamValues, Text } from './types';
+import type { DemoInstance, DemoModule, ParamValue, ParamValues, ResolvedMeta, Text } from './types';
 
 export interface Timings {
   /** Mean wall time of one fixed step over the last frames (ms). */
@@ -55,7 +55,7 @@ export class DemoPage {
 
   constructor(
     private root: HTMLElement,
-    readonly meta: DemoMeta,
+    readonly meta: ResolvedMeta,
     readonly params: ParamValues,
     private gpu: Gpu,
     private mod: DemoModule,

@@ -12,10 +12,24 @@ export interface Text {
 
 export type ParamValue = number | boolean | string;
 
-export interface ParamSpec {
-  /** Query-string key, also the key in ctx.params. */
+/**
+ * What a demo's meta.ts says about one of its parameters: the words only, in both languages.
+ * Everything else (unit, kind, range, step, log scale, default, whether it resets) is the
+ * core's, in the chapter's table `PARAMS` (core-rs/src/<id>/), read through wasm-bindgen.
+ */
+export interface ParamLabel {
+  /** The core's name: the query-string key, also the key in ctx.params. */
   key: string;
   label: Text;
+  /** Labels of the enum options, by the core's option value (an option without one shows its value). */
+  options?: { value: string; label: Text }[];
+  help?: Text;
+  /** Folder in the panel. */
+  group?: Text;
+}
+
+/** A parameter as the shell uses it: the core's definition with the page's labels. */
+export interface ParamSpec extends ParamLabel {
   /** SI unit shown next to the label ('' for none). */
   unit: string;
   kind: 'float' | 'int' | 'bool' | 'enum';
@@ -31,9 +45,8 @@ export interface ParamSpec {
   aliases?: Record<string, string>;
   /** Changing it rebuilds the simulation (reset) instead of a live update. */
   resets?: boolean;
-  help?: Text;
-  /** Folder in the panel. */
-  group?: Text;
+  /** The core's one-line description (English). */
+  doc?: string;
 }
 
 export interface DemoMeta {
@@ -45,11 +58,17 @@ export interface DemoMeta {
   title: Text;
   summary: Text;
   status: 'ready' | 'planned';
-  params: ParamSpec[];
+  /** Labels of the parameters of the chapter's core table (same names, both ways: checked on open). */
+  params: ParamLabel[];
   /** Explanation panel: HTML with KaTeX between $...$ (inline) or $$...$$ (display). */
   explanation?: Text;
   /** WGSL compute kernels (file stem in the demo folder) that must have a kernels-cl/<id>/<stem>.cl port. */
   kernels?: string[];
+}
+
+/** A demo's meta with its parameters resolved against the core's table (what the shell runs). */
+export interface ResolvedMeta extends Omit<DemoMeta, 'params'> {
+  params: ParamSpec[];
 }
 
 export type ParamValues = Record<string, ParamValue>;

@@ -1,24 +1,5 @@
 import type { DemoMeta } from '../../app/types';
 
-/** The default library: DeepMimic clips of the pinned pybullet wheel (scripts/motion-library.mjs). */
-export const LIBRARY = [
-  'walk',
-  'run',
-  'jump',
-  'spin',
-  'roll',
-  'getup_faceup',
-  'getup_facedown',
-  'kick',
-  'spinkick',
-  'punch',
-  'cartwheel',
-  'backflip',
-  'crawl',
-  'dance_a',
-  'dance_b',
-] as const;
-
 const play = { en: 'Playback', fr: 'Lecture' };
 const view = { en: 'Display', fr: 'Affichage' };
 const units = { en: 'Units and axes', fr: 'Unités et axes' };
@@ -38,11 +19,6 @@ export const meta: DemoMeta = {
     {
       key: 'clip',
       label: { en: 'library clip', fr: 'clip de la bibliothèque' },
-      unit: '',
-      kind: 'enum',
-      default: 'walk',
-      resets: true,
-      options: LIBRARY.map((c) => opt(c, c.replace('_', ' '))),
       group: play,
       help: {
         en: 'DeepMimic humanoid clips from the pybullet wheel, converted to BVH at set-up',
@@ -52,20 +28,11 @@ export const meta: DemoMeta = {
     {
       key: 'speed',
       label: { en: 'speed', fr: 'vitesse' },
-      unit: '×',
-      kind: 'float',
-      min: 0.05,
-      max: 4,
-      log: true,
-      default: 1,
       group: play,
     },
     {
       key: 'loop',
       label: { en: 'loop', fr: 'boucle' },
-      unit: '',
-      kind: 'bool',
-      default: true,
       group: play,
       help: {
         en: 'with root motion: each cycle starts where the last one ended',
@@ -75,44 +42,26 @@ export const meta: DemoMeta = {
     {
       key: 'interpolate',
       label: { en: 'slerp between frames', fr: 'slerp entre les images' },
-      unit: '',
-      kind: 'bool',
-      default: true,
       group: play,
     },
     {
       key: 'radius',
       label: { en: 'bone radius', fr: 'rayon des os' },
-      unit: 'm',
-      kind: 'float',
-      min: 0.005,
-      max: 0.1,
-      step: 0.005,
-      default: 0.025,
       group: view,
     },
     {
       key: 'frames',
       label: { en: 'joint frames', fr: 'repères des articulations' },
-      unit: '',
-      kind: 'bool',
-      default: false,
       group: view,
     },
     {
       key: 'follow',
       label: { en: 'camera follows the root', fr: 'la caméra suit la racine' },
-      unit: '',
-      kind: 'bool',
-      default: true,
       group: view,
     },
     {
       key: 'trails',
       label: { en: 'trails', fr: 'traces' },
-      unit: '',
-      kind: 'enum',
-      default: 'ends',
       group: view,
       options: [
         opt('none', 'none', 'aucune'),
@@ -124,9 +73,6 @@ export const meta: DemoMeta = {
     {
       key: 'unit',
       label: { en: 'unit', fr: 'unité' },
-      unit: '',
-      kind: 'enum',
-      default: 'auto',
       group: units,
       options: [
         opt('auto', 'detect', 'détecter'),
@@ -140,9 +86,6 @@ export const meta: DemoMeta = {
     {
       key: 'up',
       label: { en: 'up axis', fr: 'axe vertical' },
-      unit: '',
-      kind: 'enum',
-      default: 'auto',
       group: units,
       options: [opt('auto', 'detect', 'détecter'), opt('Y', 'Y'), opt('Z', 'Z')],
     },

@@ -1,5 +1,4 @@
-import type { DemoMeta, ParamSpec } from '../../app/types';
-import { LIBRARY } from '../mocap/meta';
+import type { DemoMeta, ParamLabel } from '../../app/types';
 
 /** PD joint groups with sliders (core names, `pantin_core::control::JointGroup`). */
 export const GROUPS = ['hips', 'knees', 'ankles', 'spine', 'neck', 'shoulders', 'elbows', 'wrists'] as const;
@@ -17,18 +16,11 @@ const GROUP_FR: Record<string, string> = {
 const sim = { en: 'Simulation', fr: 'Simulation' };
 const opt = (value: string, en: string, fr = en) => ({ value, label: { en, fr } });
 
-function groupParams(g: string): ParamSpec[] {
+function groupParams(g: string): ParamLabel[] {
   const group = { en: `Gains: ${g}`, fr: `Gains : ${GROUP_FR[g] ?? g}` };
-  const mult = (key: string, en: string, fr: string, help: { en: string; fr: string }): ParamSpec => ({
+  const mult = (key: string, en: string, fr: string, help: { en: string; fr: string }): ParamLabel => ({
     key: `${key}_${g}`,
     label: { en, fr },
-    unit: '×',
-    kind: 'float',
-    min: 0,
-    max: 100,
-    default: 1,
-    log: false,
-    step: 0.01,
     group,
     help,
   });
@@ -59,19 +51,11 @@ export const meta: DemoMeta = {
     {
       key: 'clip',
       label: { en: 'clip', fr: 'clip' },
-      unit: '',
-      kind: 'enum',
-      default: 'walk',
-      resets: true,
       group: sim,
-      options: LIBRARY.map((c) => opt(c, c.replace('_', ' '))),
     },
     {
       key: 'mode',
       label: { en: 'torques', fr: 'couples' },
-      unit: '',
-      kind: 'enum',
-      default: 'explicit',
       group: sim,
       options: [
         opt('explicit', 'explicit PD (slide 26)', 'PD explicite (diapo 26)'),
@@ -85,9 +69,6 @@ export const meta: DemoMeta = {
     {
       key: 'root',
       label: { en: 'root', fr: 'racine' },
-      unit: '',
-      kind: 'enum',
-      default: 'hand_of_god',
       group: sim,
       options: [
         opt('hand_of_god', 'hand of god (virtual force)', 'main de Dieu (force virtuelle)'),
@@ -97,51 +78,27 @@ export const meta: DemoMeta = {
     {
       key: 'dt',
       label: { en: 'time step', fr: 'pas de temps' },
-      unit: 's',
-      kind: 'float',
-      min: 1 / 8000,
-      max: 1 / 20,
-      log: true,
-      default: 1 / 2000,
       group: sim,
     },
     {
       key: 'gravity',
       label: { en: 'gravity', fr: 'gravité' },
-      unit: 'm/s²',
-      kind: 'float',
-      min: 0,
-      max: 30,
-      step: 0.01,
-      default: 9.81,
       group: sim,
     },
     {
       key: 'velocity_target',
       label: { en: 'damp toward θ̇d', fr: 'amortir vers θ̇d' },
-      unit: '',
-      kind: 'bool',
-      default: true,
       group: sim,
       help: { en: 'on: kd·(θ̇d − θ̇); off: the slide’s −kd·θ̇', fr: 'oui : kd·(θ̇d − θ̇) ; non : le −kd·θ̇ de la diapo' },
     },
     {
       key: 'root_omega',
       label: { en: 'hand-of-god ω', fr: 'ω de la main de Dieu' },
-      unit: 'rad/s',
-      kind: 'float',
-      min: 0,
-      max: 100,
-      step: 0.1,
-      default: 10,
       group: sim,
     },
     {
       key: 'ghost',
       label: { en: 'show the mocap ghost', fr: 'afficher le fantôme de la capture' },
-      unit: '',
-      kind: 'bool',
-      default: true,
       group: sim,
     },
     ...GROUPS.flatMap(groupParams),
