@@ -3,6 +3,7 @@
 //! [`crate::common::bvh`] and [`crate::common::skeleton`]; this module re-exports them and
 //! holds the chapter's command line, `pantin mocap` ([`cli`], native only).
 
+#[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 pub mod params;
 

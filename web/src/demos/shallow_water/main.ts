@@ -358,10 +358,11 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         }
         for (const k of ['dx', 'dt'] as const)
           if (!(Number(s[k]) > 0)) throw new Error(`loadScenario: ${k} = ${String(s[k])} must be > 0`);
+        // a scenario without a scheme is the slides' one, as the native runner and the oracle read it
         const scheme =
-          s.scheme === 'slides' || s.scheme === 'course' || s.scheme === 0
+          s.scheme === 'slides' || s.scheme === 'course' || s.scheme === 0 || s.scheme === undefined
             ? 0
-            : s.scheme === 'conservative' || s.scheme === 1 || s.scheme === undefined
+            : s.scheme === 'conservative' || s.scheme === 1
               ? 1
               : -1;
         if (scheme < 0) throw new Error(`loadScenario: scheme = ${String(s.scheme)} is not slides or conservative`);
