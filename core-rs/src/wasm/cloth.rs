@@ -5,6 +5,24 @@
 use wasm_bindgen::prelude::*;
 
 use super::*;
+
+#[wasm_bindgen(typescript_custom_section)]
+const CLOTH_METRICS_TS: &str = r#"
+/** What `ClothJs.metrics()` returns. */
+export interface ClothMetrics {
+  /** simulated time (s) */
+  t: number;
+  steps: number;
+  /** kinetic + gravity + spring energy (J) */
+  energy: number;
+  /** largest structural stretch, (l − l0)/l0 */
+  maxStretch: number;
+  /** RMS constraint error (m) */
+  constraintError: number;
+  /** constraint projections per step */
+  workPerStep: number;
+}
+"#;
 use crate::cloth::{Cloth, ClothParams, PARAM_NAMES};
 
 /// [`Cloth`] for JS.
@@ -141,17 +159,18 @@ impl ClothJs {
         self.cloth.take_notices().join("; ")
     }
 
-    /// [t (s), steps, energy (J), max structural stretch (fraction), RMS constraint error (m),
-    /// work per step (projections)].
-    pub fn metrics(&self) -> Vec<f64> {
-        vec![
-            self.cloth.t(),
-            self.cloth.steps() as f64,
-            self.cloth.energy(),
-            f64::from(self.cloth.max_stretch()),
-            f64::from(self.cloth.constraint_error()),
-            self.cloth.work_per_step() as f64,
-        ]
+    /// The cloth's measures now: a `ClothMetrics` object (see `ClothJs.metrics`).
+    #[wasm_bindgen(unchecked_return_type = "ClothMetrics")]
+    pub fn metrics(&self) -> JsValue {
+        let c = &self.cloth;
+        record(&[
+            ("t", c.t().into()),
+            ("steps", (c.steps() as f64).into()),
+            ("energy", c.energy().into()),
+            ("maxStretch", f64::from(c.max_stretch()).into()),
+            ("constraintError", f64::from(c.constraint_error()).into()),
+            ("workPerStep", (c.work_per_step() as f64).into()),
+        ])
     }
 
     /// Turns the trace hash on (restarting it) or off.

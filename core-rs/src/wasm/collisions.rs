@@ -3,6 +3,25 @@
 use wasm_bindgen::prelude::*;
 
 use super::*;
+use crate::collisions::LANES;
+
+#[wasm_bindgen(typescript_custom_section)]
+const COLLISION_READOUT_TS: &str = r#"
+/** What `CollisionLabJs.readout()` returns: lanes in the order penalty, projection, time of
+ * impact, wall-discrete, wall-swept. */
+export interface CollisionReadout {
+  /** simulated time (s) */
+  t: number;
+  /** xyz per lane (m), 15 */
+  positions: Float64Array;
+  /** xyz per lane (m/s), 15 */
+  velocities: Float64Array;
+  /** per lane (J), 5 */
+  energies: Float64Array;
+  tunnelDiscrete: number;
+  tunnelSwept: number;
+}
+"#;
 use crate::collisions::{CollisionLab, CollisionParams};
 
 fn lane_err(lane: u32) -> JsError {
@@ -59,6 +78,22 @@ impl CollisionLabJs {
     /// swept (see `CollisionLab::state`).
     pub fn state(&self) -> Vec<f64> {
         self.lab.state()
+    }
+
+    /// The scene now, by name: a `CollisionReadout` object (what the page plots and checks).
+    #[wasm_bindgen(unchecked_return_type = "CollisionReadout")]
+    pub fn readout(&self) -> JsValue {
+        let s = self.lab.state();
+        let n = LANES;
+        let part = |a: usize, b: usize| js_sys::Float64Array::from(&s[a..b]).into();
+        record(&[
+            ("t", s[7 * n].into()),
+            ("positions", part(0, 3 * n)),
+            ("velocities", part(3 * n, 6 * n)),
+            ("energies", part(6 * n, 7 * n)),
+            ("tunnelDiscrete", s[7 * n + 1].into()),
+            ("tunnelSwept", s[7 * n + 2].into()),
+        ])
     }
 
     /// Sets the state (same layout). Throws on bad input.

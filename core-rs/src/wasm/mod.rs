@@ -22,6 +22,18 @@ pub fn chapter_params(id: &str) -> Result<String, JsError> {
         .ok_or_else(|| js_err(format!("no parameter table for chapter '{id}'")))
 }
 
+/// A plain JS object of named fields: how the façade hands over a record of results (named,
+/// not an index array; the TypeScript shape is declared next to each use with
+/// `typescript_custom_section`).
+pub(crate) fn record(fields: &[(&str, JsValue)]) -> JsValue {
+    let o = js_sys::Object::new();
+    for (k, v) in fields {
+        // setting a property on a fresh plain object cannot fail
+        let _ = js_sys::Reflect::set(&o, &JsValue::from_str(k), v);
+    }
+    o.into()
+}
+
 pub(crate) fn js_err(msg: String) -> JsError {
     JsError::new(&msg)
 }

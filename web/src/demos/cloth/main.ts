@@ -5,12 +5,17 @@ import { pointerDrag } from '../../app/pointer';
 import type { DemoContext, DemoInstance, DemoState, ParamValue, Text } from '../../app/types';
 import { closestPointIndex, rayPlane, type DynamicMesh, type Vec3 } from '../../gpu';
 import { loadCore } from '../../app/wasm';
+import type { ClothMetrics } from '../../pkg/pantin_core.js';
 import { SOLVER_CODES } from './meta';
 
 type Core = Awaited<ReturnType<typeof loadCore>>;
 type ClothJs = InstanceType<Core['ClothJs']>;
 
 /** Horizontal distance (m) between the two cloths' centres, in units of the cloth size. */
+/** pantin.state()'s metricsA/B: [t, steps, energy, max stretch, RMS constraint error, work per step]. */
+const metricsArray = (m: ClothMetrics) =>
+  Float64Array.from([m.t, m.steps, m.energy, m.maxStretch, m.constraintError, m.workPerStep]);
+
 const GAP = 1.4;
 /** Largest work of one step of one cloth (constraint projections); more is cut with a notice. */
 const MAX_WORK = 2e7;
@@ -93,7 +98,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       const p = coreParams(c);
       for (const [k, v] of Object.entries(p)) cl.set_param(k, v);
       const links = cl.link_pairs().length / 2;
-      if (cl.metrics()[5]! > MAX_WORK) {
+      if (cl.metrics().workPerStep > MAX_WORK) {
         const subs = Math.max(1, Math.min(p.substeps!, Math.floor(MAX_WORK / links)));
         const it = Math.max(1, Math.min(p.iterations!, Math.floor(MAX_WORK / (links * subs))));
         cl.set_param('substeps', subs);
@@ -155,18 +160,18 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
 
   function record() {
     const m = cloths.map((c) => c.metrics());
-    const t = m[0]![0]!;
+    const t = m[0]!.t;
     plots[0]!.push(
       t,
-      m.map((x) => x[2]!),
+      m.map((x) => x.energy),
     );
     plots[1]!.push(
       t,
-      m.map((x) => 100 * x[3]!),
+      m.map((x) => 100 * x.maxStretch),
     );
     plots[2]!.push(
       t,
-      m.map((x) => Math.max(1e-12, x[4]!)),
+      m.map((x) => Math.max(1e-12, x.constraintError)),
     );
     plots[3]!.push(t, stepMs);
   }
@@ -186,8 +191,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   function readouts() {
     const rows = [0, 1].map((c) => {
       const m = cloths[c]!.metrics();
-      return `<tr><td><span class="swatch" style="background:${COLORS[c]}"></span>${solverOf(c)}</td><td>${m[2]!.toFixed(4)}</td>
-        <td>${(100 * m[3]!).toFixed(2)} %</td><td>${m[4]!.toExponential(2)}</td><td>${stepMs[c]!.toFixed(3)}</td></tr>`;
+      return `<tr><td><span class="swatch" style="background:${COLORS[c]}"></span>${solverOf(c)}</td><td>${m.energy.toFixed(4)}</td>
+        <td>${(100 * m.maxStretch).toFixed(2)} %</td><td>${m.constraintError.toExponential(2)}</td><td>${stepMs[c]!.toFixed(3)}</td></tr>`;
     });
     table.innerHTML = `<tr><th>${fr() ? 'solveur' : 'solver'}</th><th>E [J]</th><th>${fr() ? 'étirement max' : 'max stretch'}</th><th>${fr() ? 'erreur' : 'error'} [m]</th><th>ms/${fr() ? 'pas' : 'step'}</th></tr>${rows.join('')}`;
   }
@@ -348,7 +353,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         }
       }
     },
-    time: () => cloths[0]!.metrics()[0]!,
+    time: () => cloths[0]!.metrics().t,
     getState(): DemoState {
       const [a, b] = cloths.map((c) => c.metrics());
       return {
@@ -356,11 +361,11 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         velocitiesA: cloths[0]!.velocities(),
         positionsB: cloths[1]!.positions(),
         velocitiesB: cloths[1]!.velocities(),
-        metricsA: Float64Array.from(a!),
-        metricsB: Float64Array.from(b!),
+        metricsA: metricsArray(a!),
+        metricsB: metricsArray(b!),
         nx: cloths[0]!.nx(),
         ny: cloths[0]!.ny(),
-        t: a![0]!,
+        t: a!.t,
       };
     },
     setState(s) {

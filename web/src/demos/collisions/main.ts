@@ -86,13 +86,12 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   clearTrails();
 
   function record() {
-    const s = lab.state();
-    const t = s[6 * N + N]!;
-    hPlot.push(t, [s[1]!, s[4]!, s[7]!, num('r') ** 2 * num('h0')]);
-    ePlot.push(t, [s[6 * N]!, s[6 * N + 1]!, s[6 * N + 2]!]);
+    const { t, positions: p, energies: e } = lab.readout();
+    hPlot.push(t, [p[1]!, p[4]!, p[7]!, num('r') ** 2 * num('h0')]);
+    ePlot.push(t, [e[0]!, e[1]!, e[2]!]);
     for (let i = 0; i < N; i++) {
       const tr = trails[i]!;
-      tr.push(s[3 * i]!, s[3 * i + 1]!, s[3 * i + 2]!);
+      tr.push(p[3 * i]!, p[3 * i + 1]!, p[3 * i + 2]!);
       if (tr.length > 3 * 400) tr.splice(0, 3);
     }
   }
@@ -109,9 +108,10 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     for (let i = 0; i < s.length; i++) {
       if (!Number.isFinite(s[i]!)) return explode('non-finite state');
     }
+    const { positions: p, velocities: v } = lab.readout();
     for (let i = 0; i < N; i++) {
-      const speed = Math.hypot(s[3 * N + 3 * i]!, s[3 * N + 3 * i + 1]!, s[3 * N + 3 * i + 2]!);
-      if (speed > 1e4 || Math.abs(s[3 * i + 1]!) > 1e4)
+      const speed = Math.hypot(v[3 * i]!, v[3 * i + 1]!, v[3 * i + 2]!);
+      if (speed > 1e4 || Math.abs(p[3 * i + 1]!) > 1e4)
         return explode(`runaway state in lane ${LANES[i]} (|v| = ${speed.toExponential(2)} m/s)`);
     }
   }
@@ -136,7 +136,6 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   }
   let frames = 0;
   function readouts() {
-    const s = lab.state();
     const fr = ctx.lang() === 'fr';
     const r2 = num('r') ** 2;
     const rows = [0, 1, 2].map((i) => {
@@ -150,8 +149,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         <td>${ok ? prev.toFixed(4) : '—'}</td><td>${ok ? last.toFixed(4) : '—'}</td><td>${ok ? ratio.toFixed(4) : '—'}</td>
         <td class="${ok && Math.abs(err) < 0.01 ? 'ok' : 'warn'}">${ok ? (100 * err).toFixed(2) + ' %' : '—'}</td></tr>`;
     });
-    const td = s[6 * N + N + 1]!;
-    const ts = s[6 * N + N + 2]!;
+    const { tunnelDiscrete: td, tunnelSwept: ts } = lab.readout();
     const udt = num('wall_u') * num('dt');
     table.innerHTML = `<tr><th>${fr ? 'voie' : 'lane'}</th><th>h<sub>n</sub> [m]</th><th>h<sub>n+1</sub> [m]</th><th>h<sub>n+1</sub>/h<sub>n</sub></th><th>${fr ? 'écart à' : 'error vs'} r² = ${r2.toFixed(4)}</th></tr>${rows.join('')}
       <tr><td colspan="5">${fr ? 'mur' : 'wall'}: u·dt = ${udt.toPrecision(3)} m ${udt > num('wall_w') ? '>' : '≤'} w = ${num('wall_w')} m —
@@ -180,7 +178,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     start(e) {
       if (e.shiftKey) return false;
       const { origin, dir } = ctx.renderer.pickRay(e.clientX, e.clientY);
-      const s = lab.state();
+      const s = lab.readout().positions;
       let best = -1;
       let bestT = Infinity;
       for (let i = 0; i < 3; i++) {
@@ -246,7 +244,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     render() {
       const r = ctx.renderer;
       r.ground({ size: 12, gridStep: 0.5 });
-      const s = lab.state();
+      const s = lab.readout().positions;
       const centers = new Float32Array(3 * N);
       for (let i = 0; i < 3 * N; i++) centers[i] = s[i]!;
       // draw spheres resting on the ground at their centre height + radius for the ground lanes
