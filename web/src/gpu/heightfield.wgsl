@@ -4,7 +4,7 @@
 
 // #include frame.wgsl (struct Frame, `frame` at group 0 binding 0, srgb_to_linear, to_target, shade)
 
-// Layout mirrors `writeFieldParams` in renderer.ts.
+// Layout mirrors `setColors` of HeightFieldImpl in heightfield.ts.
 struct Field {
   nx: u32,
   ny: u32,
@@ -17,7 +17,7 @@ struct Field {
   water_shallow: vec4f,   // sRGB, alpha = opacity
   water_deep: vec4f,      // sRGB, alpha = opacity
   misc: vec4f,            // x: depth (m) at which water takes the deep colour
-  stride: u32,            // grid points per drawn cell (renderer.ts MAX_DRAWN_CELLS)
+  stride: u32,            // grid points per drawn cell (heightfield.ts MAX_DRAWN_CELLS)
   cells_x: u32,           // drawn cells along x: ⌈(nx − 1) / stride⌉
 }
 
