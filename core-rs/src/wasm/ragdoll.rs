@@ -6,6 +6,24 @@ use glam::{DQuat, DVec3};
 use wasm_bindgen::prelude::*;
 
 use super::*;
+
+#[wasm_bindgen(typescript_custom_section)]
+const RAGDOLL_RECORDS_TS: &str = r#"
+/** What `RagdollJs.drift()` returns: joint anchor separation (m). */
+export interface JointDrift {
+  max: number;
+  mean: number;
+}
+/** What `RagdollJs.pick()` returns when the ray hits something. */
+export interface RayHit {
+  /** 1: a ragdoll body, 2: scenery */
+  kind: number;
+  /** the body's index, -1 for scenery */
+  body: number;
+  /** along the ray (m) */
+  distance: number;
+}
+"#;
 use crate::common::bvh;
 use crate::common::physics::clip_pose::{
     grid_world, placement, poses_at, run_world, state_at, RunSpec,
@@ -308,12 +326,11 @@ impl RagdollJs {
         out
     }
 
-    /// Joint drift: [max, mean] anchor separation (m).
-    pub fn drift(&self) -> Vec<f64> {
-        self.world.as_ref().map_or(vec![0.0, 0.0], |w| {
-            let (a, b) = w.joint_drift();
-            vec![a, b]
-        })
+    /// Joint drift, the separation of each joint's two anchors (m): a `JointDrift` object.
+    #[wasm_bindgen(unchecked_return_type = "JointDrift")]
+    pub fn drift(&self) -> JsValue {
+        let (max, mean) = self.world.as_ref().map_or((0.0, 0.0), |w| w.joint_drift());
+        record(&[("max", max.into()), ("mean", mean.into())])
     }
 
     /// Largest body speed (m/s).
@@ -365,15 +382,23 @@ impl RagdollJs {
             .collect()
     }
 
-    /// What the ray hits first: [kind (1 ragdoll body, 2 scenery), body, distance], or empty.
-    pub fn pick(&self, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, dz: f64) -> Vec<f64> {
+    /// What the ray hits first: a `RayHit` object, or `undefined` when it hits nothing.
+    #[wasm_bindgen(unchecked_return_type = "RayHit | undefined")]
+    pub fn pick(&self, ox: f64, oy: f64, oz: f64, dx: f64, dy: f64, dz: f64) -> JsValue {
         let Some(w) = &self.world else {
-            return Vec::new();
+            return JsValue::UNDEFINED;
+        };
+        let hit = |kind: f64, body: f64, d: f64| {
+            record(&[
+                ("kind", kind.into()),
+                ("body", body.into()),
+                ("distance", d.into()),
+            ])
         };
         match w.cast_ray(DVec3::new(ox, oy, oz), DVec3::new(dx, dy, dz), 100.0) {
-            Some((Hit::Body { body, .. }, d)) => vec![1.0, body as f64, d],
-            Some((Hit::Scenery, d)) => vec![2.0, -1.0, d],
-            None => Vec::new(),
+            Some((Hit::Body { body, .. }, d)) => hit(1.0, body as f64, d),
+            Some((Hit::Scenery, d)) => hit(2.0, -1.0, d),
+            None => JsValue::UNDEFINED,
         }
     }
 

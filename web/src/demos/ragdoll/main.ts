@@ -152,7 +152,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     const d = rags.map((x) => x.drift());
     el('readout').textContent = FORMULATIONS.map(
       (f, i) =>
-        `${f}: ${fr() ? 'dérive' : 'drift'} ${d[i]![0]!.toExponential(2)} m, ${stepMs[i]!.toFixed(3)} ms/${fr() ? 'pas' : 'step'}`,
+        `${f}: ${fr() ? 'dérive' : 'drift'} ${d[i]!.max.toExponential(2)} m, ${stepMs[i]!.toFixed(3)} ms/${fr() ? 'pas' : 'step'}`,
     ).join(' · ');
   }
 
@@ -247,9 +247,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       return;
     }
     const hit = r.pick(ray.origin[0], ray.origin[1], ray.origin[2], ray.dir[0], ray.dir[1], ray.dir[2]);
-    lastPick = hit.length
-      ? { kind: hit[0]!, body: hit[1]!, distance: hit[2]! }
-      : { kind: 0, body: -1, distance: Infinity };
+    lastPick = hit ?? { kind: 0, body: -1, distance: Infinity };
     if (lastPick.kind === 1) selectBody(lastPick.body);
     for (const x of rags)
       x.throw_ball(
@@ -339,7 +337,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     const time = r.time();
     plots[0]!.push(
       time,
-      rags.map((x) => Math.max(1e-9, x.drift()[0]!)),
+      rags.map((x) => Math.max(1e-9, x.drift().max)),
     );
     plots[1]!.push(time, stepMs);
   }
@@ -441,8 +439,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         limp: r.limp() ? 1 : 0,
         simTime: r.time(),
         bodies: new Float64Array(r.limp() ? r.bodies() : r.mocap_bodies(t)),
-        driftMax: d[0]!,
-        driftMean: d[1]!,
+        driftMax: d.max,
+        driftMean: d.mean,
         maxSpeed: r.max_speed(),
         balls: new Float32Array(r.balls()),
       };
@@ -479,7 +477,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         const r = rags[i < 0 ? 0 : i]!;
         r.run_scene(Number(limpAt));
         const why = r.step(Number(steps));
-        return { hash: r.hash(), exploded: why || null, drift: r.drift()[0] };
+        return { hash: r.hash(), exploded: why || null, drift: r.drift().max };
       },
       /** Body states of the mocap at t: 13 per body (position, quaternion, linear, angular velocity). */
       mocapBodies: (at: unknown) => new Float64Array(rags[shown()]!.mocap_bodies(Number(at ?? t))),
