@@ -3,10 +3,8 @@
 //! `track` runs the lab and prints its summary; `bench` builds the same lab from the same
 //! options ([`setup`]), warms up on a first lab, then times only the stepping of a second,
 //! new one, so its hash is the one `track` prints for the same options (the same work, timed).
-//! A new lab, not a restarted one: [`PdLab::restart_at`] puts the bodies back on the mocap but
-//! leaves rapier's contact and solver caches of the previous run, so a restarted run can
-//! differ from a new one (motors, physical root, dt 1/60 s, 120 steps: another hash after
-//! every warm-up, none of them `track`'s).
+//! (A restarted lab would do too: [`PdLab::restart_at`] builds a new rapier world, so no cache
+//! of the warm-up carries over.)
 
 use std::time::Instant;
 

@@ -105,19 +105,12 @@ impl PdLab {
         let before = self.params;
         let n = self.params.set(name, v)?;
         if self.params.multibody != before.multibody {
-            match Self::build(&self.bvh, &self.reference, &self.params) {
-                Ok((e, c, w)) => {
-                    self.engine = e;
-                    self.controller = c;
-                    self.warnings = w;
-                    self.motors_on = false;
-                    self.restart_at(0.0);
-                }
-                Err(e) => {
-                    self.params = before;
-                    return Err(e);
-                }
+            // a new formulation is a new ragdoll: check it builds before restarting on it
+            if let Err(e) = Self::build(&self.bvh, &self.reference, &self.params) {
+                self.params = before;
+                return Err(e);
             }
+            self.restart_at(0.0);
         }
         self.controller.set_gains(&self.params);
         Ok(n)
@@ -129,8 +122,25 @@ impl PdLab {
     }
 
     /// The ragdoll on the mocap pose and velocities at `t`; statistics and hash restart.
+    ///
+    /// The rapier world is built anew: moving the old bodies back would keep rapier's contact
+    /// and warm-start caches and its motors of the previous run, and a restarted run would
+    /// then differ from a new lab's (it did: motors, physical root, dt 1/60 s gave a new hash
+    /// after every restart). A reset is the start of a run, the same bits every time.
     pub fn restart_at(&mut self, t: f64) {
         let t = if t.is_finite() { t.max(0.0) } else { 0.0 };
+        match Self::build(&self.bvh, &self.reference, &self.params) {
+            Ok((e, c, w)) => {
+                self.engine = e;
+                self.controller = c;
+                self.warnings = w;
+                self.motors_on = false;
+            }
+            // it built before from the same inputs; keep the old world if it ever does not
+            Err(e) => self
+                .warnings
+                .push(format!("restart kept the previous world: {e}")),
+        }
         let w = self.reference.world_targets(t, self.params.looped);
         let s = self.controller.states_from(&w);
         let set = self.engine.set_states(&s);

@@ -136,6 +136,30 @@ fn runs_are_deterministic_and_reset_restarts() {
     assert_eq!(a.params.dt, 1.0 / 20.0);
 }
 
+/// A reset is a new run, whatever ran before: after motors with a physical root at 60 Hz (contacts,
+/// warm-started impulses and motors in rapier's caches), resetting gives the hash of a new lab
+/// with the same parameters, twice.
+#[test]
+fn a_reset_after_another_run_is_a_new_lab() {
+    let mut p = PdParams::default();
+    p.set("mode", 1.0).unwrap();
+    p.set("root", 1.0).unwrap();
+    p.set("dt", 1.0 / 60.0).unwrap();
+    let mut fresh = PdLab::new(&walk(), p).unwrap();
+    fresh.step(120);
+    let h = fresh.hash().hex();
+    let mut a = PdLab::new(&walk(), PdParams::default()).unwrap();
+    a.step(300);
+    for (k, v) in [("mode", 1.0), ("root", 1.0), ("dt", 1.0 / 60.0)] {
+        a.set_param(k, v).unwrap();
+    }
+    for round in 0..2 {
+        a.reset();
+        a.step(120);
+        assert_eq!(a.hash().hex(), h, "reset {round}");
+    }
+}
+
 /// rapier's motors track the walk with the hand of god, and better with the mocap's rates as
 /// velocity targets than damping toward rest; a low torque limit (the groups' τmax × 0.05) binds (the motors cannot
 /// follow, so the error rises).
