@@ -15,7 +15,7 @@ use glam::{DMat3, DQuat, DVec3};
 
 use super::segment::{classify_skeleton, mass_fraction, mass_group, side, Segment, Side};
 use crate::common::skeleton::units::Units;
-use crate::common::skeleton::{Clip, Pose};
+use crate::common::skeleton::{Clip, Pose, Skeleton, WorldPose};
 
 /// Most joints a skeleton may have to get a ragdoll.
 pub const MAX_JOINTS: usize = 200;
@@ -334,12 +334,106 @@ fn frame_from(y: DVec3, x_hint: DVec3) -> DQuat {
     DQuat::from_mat3(&DMat3::from_cols(x, y, z)).normalize()
 }
 
-/// Builds the ragdoll of `clip`'s skeleton in the pose of frame `opts.frame`.
+/// Builds the ragdoll of `clip`'s skeleton in the pose of frame `opts.frame`: the list of
+/// its phases, each a function below (in this order).
 ///
 /// Errors: no joints, more than [`MAX_JOINTS`] joints, no body left, bad options.
 pub fn build(name: &str, clip: &Clip, opts: &BuildOptions) -> Result<RagdollDesc, String> {
-    let sk = &clip.skeleton;
-    let n = sk.len();
+    check_options(clip, opts)?;
+    let units = Units::detect(clip);
+    let pose = build_pose(clip, opts.frame)?;
+    let skel = Skel::new(clip, units);
+    let mut warnings = Vec::new();
+    let links = rigid_links(clip, &pose, &skel, &mut warnings);
+    let ends = bone_ends(&skel, &links);
+    let has_body = joints_with_bodies(&skel, &links, &ends, &mut warnings);
+    let (body_of_joint, order) = body_order(&has_body)?;
+    let parents = body_parents(&skel, &links, &body_of_joint, &order, &mut warnings);
+    let rest_w = skel.sk.fk(&rest_pose(&skel, &links, &pose));
+    let (left, forward) = anatomical_axes(&skel, &rest_w);
+    let human = is_human(&skel, &order);
+    let shape = Shape {
+        human,
+        radius_scale: opts.radius_scale,
+        left,
+        forward,
+    };
+    let mut bodies = body_descs(&skel, &order, &parents, &ends, &shape);
+    let total_mass = set_masses(&mut bodies, &skel, human, opts)?;
+    let rest_body = rest_body_poses(&bodies, &skel, &rest_w);
+    let joints = joint_descs(&bodies, &skel, &rest_w, &rest_body);
+    let no_collide = no_collide_pairs(&bodies, &rest_body);
+    let mut desc = RagdollDesc {
+        skeleton: name.to_string(),
+        bodies,
+        joints,
+        mass_table: mass_table(human).into(),
+        warnings,
+        body_of_joint,
+        no_collide,
+        units,
+        total_mass,
+    };
+    place_in_pose(&mut desc, clip, &pose);
+    Ok(desc)
+}
+
+/// The skeleton as the phases of [`build`] read it: its joints, their names and segments, the
+/// file's units and the figure's size.
+struct Skel<'a> {
+    sk: &'a Skeleton,
+    /// Number of joints.
+    n: usize,
+    names: Vec<String>,
+    segs: Vec<Segment>,
+    units: Units,
+    /// Metres per file unit.
+    s: f64,
+    /// Height of the figure (m).
+    height_m: f64,
+    /// Height / 1.75 m: scales the segment table's radii and the default mass.
+    size: f64,
+}
+
+impl<'a> Skel<'a> {
+    fn new(clip: &'a Clip, units: Units) -> Skel<'a> {
+        let sk = &clip.skeleton;
+        let s = units.scale;
+        let height_m = (units.height * s).max(1e-3);
+        let names: Vec<String> = sk.joints.iter().map(|j| j.name.clone()).collect();
+        let parents: Vec<Option<usize>> = sk.joints.iter().map(|j| j.parent).collect();
+        let segs = classify_skeleton(&names, &parents);
+        Skel {
+            sk,
+            n: sk.len(),
+            names,
+            segs,
+            units,
+            s,
+            height_m,
+            size: height_m / 1.75,
+        }
+    }
+}
+
+/// Which links are rigid bones, and each joint's bone vector.
+struct Links {
+    /// Per joint: held by a bone to its parent (roots: false).
+    rigid: Vec<bool>,
+    /// Per joint: its translation in its parent's frame (file units).
+    bone_vec: Vec<DVec3>,
+}
+
+impl Links {
+    /// A body-tree root: no parent, or a non-rigid link above.
+    fn is_tree_root(&self, sk: &Skeleton, j: usize) -> bool {
+        sk.joints[j].parent.is_none() || !self.rigid[j]
+    }
+}
+
+/// The options, and the skeleton's size and frame count.
+fn check_options(clip: &Clip, opts: &BuildOptions) -> Result<(), String> {
+    let n = clip.skeleton.len();
     if n == 0 {
         return Err("the skeleton has no joints: no ragdoll".into());
     }
@@ -360,28 +454,29 @@ pub fn build(name: &str, clip: &Clip, opts: &BuildOptions) -> Result<RagdollDesc
     if clip.frames() == 0 {
         return Err("the clip has no frames: no pose to build the ragdoll in".into());
     }
-    let units = Units::detect(clip);
-    let s = units.scale;
-    let frame = opts.frame.min(clip.frames() - 1);
+    Ok(())
+}
+
+/// The pose of the build frame (clamped to the clip), which must be finite.
+fn build_pose(clip: &Clip, frame: usize) -> Result<Pose, String> {
+    let frame = frame.min(clip.frames() - 1);
     let pose = clip.pose(frame);
     for (j, t) in pose.translation.iter().enumerate() {
         let r = pose.rotation[j];
         if !(t.is_finite() && r.is_finite()) {
             return Err(format!(
                 "frame {frame}, joint '{}': the motion data is not finite",
-                sk.joints[j].name
+                clip.skeleton.joints[j].name
             ));
         }
     }
-    let height_m = (units.height * s).max(1e-3);
-    let size = height_m / 1.75;
-    let mut warnings = Vec::new();
-    let names: Vec<String> = sk.joints.iter().map(|j| j.name.clone()).collect();
-    let parents: Vec<Option<usize>> = sk.joints.iter().map(|j| j.parent).collect();
-    let segs = classify_skeleton(&names, &parents);
+    Ok(pose)
+}
 
-    // Rigid links: a joint with position channels whose translation moves over the clip
-    // (Bandai's Hips under a ground-projected joint_Root) is not held by a bone.
+/// Rigid links: a joint with position channels whose translation moves over the clip
+/// (Bandai's Hips under a ground-projected joint_Root) is not held by a bone.
+fn rigid_links(clip: &Clip, pose: &Pose, skel: &Skel, warnings: &mut Vec<String>) -> Links {
+    let (sk, n, s) = (skel.sk, skel.n, skel.s);
     let frames = clip.frames();
     let mut rigid = vec![false; n];
     let mut bone_vec = vec![DVec3::ZERO; n]; // translation of joint c in its parent's frame
@@ -398,7 +493,7 @@ pub fn build(name: &str, clip: &Clip, opts: &BuildOptions) -> Result<RagdollDesc
                 let f = i * (frames - 1) / (k - 1).max(1);
                 dev = dev.max((clip.translation[f * n + c] - t0).length());
             }
-            rigid[c] = dev * s <= 0.01 * height_m;
+            rigid[c] = dev * s <= 0.01 * skel.height_m;
             bone_vec[c] = pose.translation[c];
             if !rigid[c] {
                 warnings.push(format!(
@@ -412,25 +507,45 @@ pub fn build(name: &str, clip: &Clip, opts: &BuildOptions) -> Result<RagdollDesc
             bone_vec[c] = j.offset;
         }
     }
-    let children: Vec<Vec<usize>> = (0..n).map(|j| sk.children(j)).collect();
-    let min_len = 0.005; // m: shorter bones count as zero-length
-                         // bone ends of each joint, in its local frame (file units): rigid children and end sites
-    let mut ends: Vec<Vec<DVec3>> = vec![Vec::new(); n];
-    for c in 0..n {
+    Links { rigid, bone_vec }
+}
+
+/// Shorter bones (m) count as zero-length.
+const MIN_BONE: f64 = 0.005;
+
+/// The bone ends of each joint, in its local frame (file units): rigid children and
+/// end sites.
+fn bone_ends(skel: &Skel, links: &Links) -> Vec<Vec<DVec3>> {
+    let (sk, s) = (skel.sk, skel.s);
+    let mut ends: Vec<Vec<DVec3>> = vec![Vec::new(); skel.n];
+    for c in 0..skel.n {
         if let Some(p) = sk.joints[c].parent {
-            if rigid[c] && bone_vec[c].length() * s >= min_len {
-                ends[p].push(bone_vec[c]);
+            if links.rigid[c] && links.bone_vec[c].length() * s >= MIN_BONE {
+                ends[p].push(links.bone_vec[c]);
             }
         }
     }
     for e in &sk.end_sites {
-        if e.offset.length() * s >= min_len {
+        if e.offset.length() * s >= MIN_BONE {
             ends[e.parent].push(e.offset);
         }
     }
-    // body-tree roots: no parent, or a non-rigid link above
-    let is_tree_root = |j: usize| sk.joints[j].parent.is_none() || !rigid[j];
-    // which joints get a body
+    ends
+}
+
+/// Which joints get a body: those with bone ends (finger, eye and end joints merge
+/// into their parent's body), and a tree root without bones of its own but with bodies below
+/// it (CMU Hips: a sphere).
+fn joints_with_bodies(
+    skel: &Skel,
+    links: &Links,
+    ends: &[Vec<DVec3>],
+    warnings: &mut Vec<String>,
+) -> Vec<bool> {
+    let (sk, n, segs) = (skel.sk, skel.n, &skel.segs);
+    let is_tree_root = |j: usize| links.is_tree_root(sk, j);
+    let rigid = &links.rigid;
+    let children: Vec<Vec<usize>> = (0..n).map(|j| sk.children(j)).collect();
     let mut has_body = vec![false; n];
     let mut merged_zero = Vec::new();
     let mut merged_finger = 0usize;
@@ -480,10 +595,15 @@ pub fn build(name: &str, clip: &Clip, opts: &BuildOptions) -> Result<RagdollDesc
             "{merged_finger} finger/eye/end joint(s) merged into their parent body"
         ));
     }
-    let mut body_of_joint: Vec<Option<usize>> = vec![None; n];
+    has_body
+}
+
+/// The bodies in joint order: body per joint, and joint per body.
+fn body_order(has_body: &[bool]) -> Result<(Vec<Option<usize>>, Vec<usize>), String> {
+    let mut body_of_joint: Vec<Option<usize>> = vec![None; has_body.len()];
     let mut order = Vec::new();
-    for j in 0..n {
-        if has_body[j] {
+    for (j, &has) in has_body.iter().enumerate() {
+        if has {
             body_of_joint[j] = Some(order.len());
             order.push(j);
         }
@@ -491,11 +611,23 @@ pub fn build(name: &str, clip: &Clip, opts: &BuildOptions) -> Result<RagdollDesc
     if order.is_empty() {
         return Err("no bone of the skeleton is longer than 5 mm: no ragdoll".into());
     }
-    // body parent: nearest ancestor with a body through rigid links
+    Ok((body_of_joint, order))
+}
+
+/// Each body's parent body, the nearest ancestor with a body through rigid links
+/// (`None`: the root of a body tree), with a warning when there are several trees.
+fn body_parents(
+    skel: &Skel,
+    links: &Links,
+    body_of_joint: &[Option<usize>],
+    order: &[usize],
+    warnings: &mut Vec<String>,
+) -> Vec<Option<usize>> {
+    let sk = skel.sk;
     let body_parent = |j: usize| -> Option<usize> {
         let mut c = j;
         loop {
-            if !rigid[c] {
+            if !links.rigid[c] {
                 return None;
             }
             let p = sk.joints[c].parent?;
@@ -505,33 +637,41 @@ pub fn build(name: &str, clip: &Clip, opts: &BuildOptions) -> Result<RagdollDesc
             c = p;
         }
     };
-    let roots = order.iter().filter(|&&j| body_parent(j).is_none()).count();
+    let parents: Vec<Option<usize>> = order.iter().map(|&j| body_parent(j)).collect();
+    let roots = parents.iter().filter(|p| p.is_none()).count();
     if roots > 1 {
         warnings.push(format!(
             "{roots} separate body trees (links that are not rigid bones split the skeleton)"
         ));
     }
+    parents
+}
 
-    // Rest pose (identity rotations, rigid bone vectors) for the joint frames.
+/// The rest pose (identity rotations, rigid bone vectors) the joint frames are set
+/// in; a non-rigid link keeps its build-pose translation.
+fn rest_pose(skel: &Skel, links: &Links, pose: &Pose) -> Pose {
+    let sk = skel.sk;
     let mut rest = sk.rest_pose();
-    for c in 0..n {
+    for c in 0..skel.n {
         if sk.joints[c].parent.is_some() {
-            rest.translation[c] = if rigid[c] {
-                bone_vec[c]
+            rest.translation[c] = if links.rigid[c] {
+                links.bone_vec[c]
             } else {
                 pose.translation[c]
             };
         }
     }
-    let rest_w = sk.fk(&rest);
-    let ur = units.rotation();
-    let to_world = |p: DVec3| units.point(p);
-    // Anatomical axes from the rest pose (world): up from pelvis to head, left from the hips
-    // (or shoulders) named right and left, forward = left × up.
+    rest
+}
+
+/// Anatomical axes from the rest pose (world): left from the hips (or shoulders, or
+/// shins) named right and left, forward = left × up (up is +Y).
+fn anatomical_axes(skel: &Skel, rest_w: &WorldPose) -> (DVec3, DVec3) {
+    let (segs, names) = (&skel.segs, &skel.names);
     let find_mean = |seg: &[Segment], sd: Side| -> Option<DVec3> {
-        let pts: Vec<DVec3> = (0..n)
+        let pts: Vec<DVec3> = (0..skel.n)
             .filter(|&j| seg.contains(&segs[j]) && side(&names[j]) == sd)
-            .map(|j| to_world(rest_w.position[j]))
+            .map(|j| skel.units.point(rest_w.position[j]))
             .collect();
         (!pts.is_empty()).then(|| pts.iter().copied().sum::<DVec3>() / pts.len() as f64)
     };
@@ -555,21 +695,46 @@ pub fn build(name: &str, clip: &Clip, opts: &BuildOptions) -> Result<RagdollDesc
     }
     let up = DVec3::Y;
     let forward = left.cross(up).normalize();
+    (left, forward)
+}
 
-    // A human when the names give legs and a trunk or head; otherwise every body is "other"
-    // for radius and mass (a root is not a pelvis in a chain of rods).
-    let present = |s: Segment| order.iter().any(|&j| segs[j] == s);
-    let human = present(Segment::Thigh)
+/// A human when the names give legs and a trunk or head; otherwise every body is
+/// "other" for radius and mass (a root is not a pelvis in a chain of rods).
+fn is_human(skel: &Skel, order: &[usize]) -> bool {
+    let present = |s: Segment| order.iter().any(|&j| skel.segs[j] == s);
+    present(Segment::Thigh)
         && present(Segment::Shin)
-        && (present(Segment::Spine) || present(Segment::Head) || present(Segment::Pelvis));
+        && (present(Segment::Spine) || present(Segment::Head) || present(Segment::Pelvis))
+}
 
-    // Bodies: capsule from the joint to the mean of its bone ends.
+/// What shapes the capsules of [`body_descs`].
+struct Shape {
+    /// Segment table radii for a human, "other" for every body otherwise.
+    human: bool,
+    radius_scale: f64,
+    /// Anatomical axes (world, rest pose).
+    left: DVec3,
+    forward: DVec3,
+}
+
+/// Bodies: a capsule from each joint to the mean of its bone ends, its x axis the
+/// hinge (flexion) axis for knees and elbows, else the lateral axis (masses come next).
+fn body_descs(
+    skel: &Skel,
+    order: &[usize],
+    parents: &[Option<usize>],
+    ends: &[Vec<DVec3>],
+    shape: &Shape,
+) -> Vec<BodyDesc> {
+    let (sk, segs, names, s) = (skel.sk, &skel.segs, &skel.names, skel.s);
+    let ur = skel.units.rotation();
+    let (left, forward) = (shape.left, shape.forward);
     let mut bodies = Vec::new();
-    for &j in &order {
+    for (&j, &parent) in order.iter().zip(parents) {
         let seg = segs[j];
         let sd = side(&names[j]);
-        let table = if human { seg } else { Segment::Other };
-        let radius = table.radius() * size * opts.radius_scale;
+        let table = if shape.human { seg } else { Segment::Other };
+        let radius = table.radius() * skel.size * shape.radius_scale;
         let mean_end = if ends[j].is_empty() {
             DVec3::ZERO
         } else {
@@ -584,8 +749,9 @@ pub fn build(name: &str, clip: &Clip, opts: &BuildOptions) -> Result<RagdollDesc
         } else {
             ur.inverse() * DVec3::Y
         };
-        let y_world = ur * y_local; // at rest joint rotations are the identity
-                                    // x axis: the hinge (flexion) axis for knees and elbows, else the lateral axis
+        // at rest joint rotations are the identity
+        let y_world = ur * y_local;
+        // x axis: the hinge (flexion) axis for knees and elbows, else the lateral axis
         let hinge_channel = if sk.joints[j].rotation_dofs() == 1 {
             sk.joints[j]
                 .channels
@@ -621,7 +787,7 @@ pub fn build(name: &str, clip: &Clip, opts: &BuildOptions) -> Result<RagdollDesc
         bodies.push(BodyDesc {
             name: names[j].clone(),
             joint: j,
-            parent: body_parent(j),
+            parent,
             segment: seg,
             side: sd,
             radius,
@@ -635,9 +801,19 @@ pub fn build(name: &str, clip: &Clip, opts: &BuildOptions) -> Result<RagdollDesc
             mass_source: "volume",
         });
     }
+    bodies
+}
 
-    // Masses.
-    let auto_mass = 70.0 * size.powi(3);
+/// Masses: a human's bodies share the de Leva fractions of the total mass by
+/// volume within each (segment group, side); other bodies get volume × density (or their
+/// share of a given total). Then the capsules' inertias. Returns the total mass.
+fn set_masses(
+    bodies: &mut [BodyDesc],
+    skel: &Skel,
+    human: bool,
+    opts: &BuildOptions,
+) -> Result<f64, String> {
+    let auto_mass = 70.0 * skel.size.powi(3);
     let total = opts.total_mass.unwrap_or(auto_mass);
     if !(total.is_finite() && total > 0.0) {
         return Err(format!("total mass must be positive, got {total}"));
@@ -672,25 +848,40 @@ pub fn build(name: &str, clip: &Clip, opts: &BuildOptions) -> Result<RagdollDesc
             };
         }
     }
-    for b in &mut bodies {
+    for b in bodies.iter_mut() {
         b.mass = b.mass.max(1e-3);
         b.inertia = capsule_inertia(b.mass, b.radius, b.half_height);
     }
-    let total_mass = bodies.iter().map(|b| b.mass).sum();
+    Ok(bodies.iter().map(|b| b.mass).sum())
+}
 
-    // Joints (parents come first since joints are in file order).
-    let mut joints = Vec::new();
-    let rest_body: Vec<(DVec3, DQuat)> = bodies
+/// Every body's pose (world, m) in the rest pose.
+fn rest_body_poses(bodies: &[BodyDesc], skel: &Skel, rest_w: &WorldPose) -> Vec<(DVec3, DQuat)> {
+    let ur = skel.units.rotation();
+    bodies
         .iter()
         .map(|b| {
-            let p = to_world(rest_w.position[b.joint]);
+            let p = skel.units.point(rest_w.position[b.joint]);
             let r = ur * rest_w.rotation[b.joint];
             (p + r * b.local_centre, (r * b.local_rotation).normalize())
         })
-        .collect();
+        .collect()
+}
+
+/// Joints: one per non-root body (parents come first since joints are in file
+/// order), a hinge for knees and elbows (and one-rotation joints), a ball otherwise; the
+/// joint frame is the child body's rest frame, so the joint rotation is the identity at rest.
+fn joint_descs(
+    bodies: &[BodyDesc],
+    skel: &Skel,
+    rest_w: &WorldPose,
+    rest_body: &[(DVec3, DQuat)],
+) -> Vec<JointDesc> {
+    let sk = skel.sk;
+    let mut joints = Vec::new();
     for (ci, b) in bodies.iter().enumerate() {
         let Some(pi) = b.parent else { continue };
-        let anchor_w = to_world(rest_w.position[b.joint]);
+        let anchor_w = skel.units.point(rest_w.position[b.joint]);
         let (pp, pr) = rest_body[pi];
         let (cp, cr) = rest_body[ci];
         let hinge = b.segment.is_hinge()
@@ -715,8 +906,12 @@ pub fn build(name: &str, clip: &Clip, opts: &BuildOptions) -> Result<RagdollDesc
             segment: b.segment,
         });
     }
+    joints
+}
 
-    // Pairs that never collide: parent–child, siblings, and overlaps at rest.
+/// The pairs that never collide (`no_collide[a * n + b]`): parent–child,
+/// grandparent–grandchild, siblings, and capsules that overlap at rest.
+fn no_collide_pairs(bodies: &[BodyDesc], rest_body: &[(DVec3, DQuat)]) -> Vec<bool> {
     let nb = bodies.len();
     let mut no_collide = vec![false; nb * nb];
     let mut set = |a: usize, b: usize| {
@@ -745,28 +940,25 @@ pub fn build(name: &str, clip: &Clip, opts: &BuildOptions) -> Result<RagdollDesc
             }
         }
     }
+    no_collide
+}
 
-    let mut desc = RagdollDesc {
-        skeleton: name.to_string(),
-        bodies,
-        joints,
-        mass_table: if human {
-            "de Leva 1996 (Zatsiorsky–Seluyanov adjusted), male fractions; unmapped bodies volume × density".into()
-        } else {
-            "volume × density (joint names do not map to a human)".into()
-        },
-        warnings,
-        body_of_joint,
-        no_collide,
-        units,
-        total_mass,
-    };
-    let raw = desc.body_poses_raw(clip, &pose);
+/// Where the masses came from ([`RagdollDesc::mass_table`]).
+fn mass_table(human: bool) -> &'static str {
+    if human {
+        "de Leva 1996 (Zatsiorsky–Seluyanov adjusted), male fractions; unmapped bodies volume × density"
+    } else {
+        "volume × density (joint names do not map to a human)"
+    }
+}
+
+/// The bodies' poses in the build pose.
+fn place_in_pose(desc: &mut RagdollDesc, clip: &Clip, pose: &Pose) {
+    let raw = desc.body_poses_raw(clip, pose);
     for (b, (p, r)) in desc.bodies.iter_mut().zip(raw) {
         b.position = p;
         b.rotation = r;
     }
-    Ok(desc)
 }
 
 /// The (segment group, side) a body's mass is shared in: the trunk and head groups are
