@@ -3,6 +3,8 @@
 //   0 P  1 eta  2 v1  3 v2  4 partial (T x 5 floats)  5 stats (8 floats, layout in the WGSL)
 // Launch stats_partial with local size 64 and T = min(16384, ceil(n/64)*64) work items
 // (n = max(v1, v2 count)), each writing its own record; stats_final with one group of 256.
+// Params and the constants below are declared in web/src/demos/shallow_water/kernels.json
+// (validation/common/test_kernel_ports.py compares them).
 
 #pragma OPENCL FP_CONTRACT OFF
 

@@ -11,7 +11,9 @@
 // advect_<scheme>, height_<scheme>, velocity_<scheme> (the walls are set by velocity_*); for the slides
 // scheme advect_slides, height_velocity_slides (the last two fused).
 // See the WGSL file for the slide line each kernel implements; the expressions are the same,
-// in the same order.
+// in the same order. Params, the kernels' arguments (the bindings' names), ROWS and S_DT are
+// declared in web/src/demos/shallow_water/kernels.json, which the host (water.py) reads and
+// validation/common/test_kernel_ports.py compares with this file.
 
 // The WGSL on lavapipe, numpy and the Rust side do not fuse a*b + c; the oracle must not either.
 #pragma OPENCL FP_CONTRACT OFF

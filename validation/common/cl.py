@@ -8,12 +8,25 @@ the same everywhere.
 
 from __future__ import annotations
 
+import json
+import re
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
+import numpy as np
+
 #: Root of the OpenCL C ports (``kernels-cl/<demo_id>/*.cl``).
 KERNELS_CL = Path(__file__).resolve().parents[2] / "kernels-cl"
+#: Root of the chapters' web sources: a chapter's WGSL, and the ``kernels.json`` beside it that
+#: declares the kernels' interface where a chapter has one.
+DEMOS = Path(__file__).resolve().parents[2] / "web" / "src" / "demos"
+
+#: numpy dtypes of the scalar types of a kernels.json uniform (4 bytes each, little-endian).
+SCALAR_DTYPES = {"u32": "<u4", "f32": "<f4"}
+
+_CL_KERNEL = re.compile(r"__kernel\s+void\s+(\w+)\s*\(([^)]*)\)", re.S)
 
 #: Build options of every oracle kernel: IEEE division and square root (OpenCL allows
 #: 2.5 ulp by default), no fast math.
@@ -115,3 +128,44 @@ def pocl_device() -> ClDevice:
     context = cl.Context([device])
     queue = cl.CommandQueue(context, properties=cl.command_queue_properties.PROFILING_ENABLE)
     return ClDevice(platform, device, context, queue)
+
+
+@cache
+def kernel_interface(demo_id: str) -> dict:
+    """``web/src/demos/<demo_id>/kernels.json``: the kernels' interface that the page, the native
+    runner and this oracle's host share (the uniform's fields, bindings, passes, ...)."""
+    path = DEMOS / demo_id / "kernels.json"
+    return json.loads(path.read_text(encoding="utf-8"))
+
+
+def struct_dtype(fields: Sequence[Mapping]) -> np.dtype:
+    """The numpy dtype of a kernels.json uniform: its fields in order, each of its type."""
+    try:
+        return np.dtype([(f["name"], SCALAR_DTYPES[f["type"]]) for f in fields])
+    except KeyError as e:
+        raise ValueError(f"kernels.json: a field of unknown type {e} (known: {sorted(SCALAR_DTYPES)})") from None
+
+
+def pack_struct(fields: Sequence[Mapping], values: Mapping[str, float | int]) -> np.ndarray:
+    """The uniform block (a one-element structured array of :func:`struct_dtype`) from name →
+    value, walking the declared fields in order. Every field needs a value and every value a
+    field (``ValueError`` names the odd one)."""
+    names = [f["name"] for f in fields]
+    missing = [n for n in names if n not in values]
+    unknown = [n for n in values if n not in names]
+    if missing or unknown:
+        raise ValueError(f"uniform values: missing {missing}, no such field {unknown}")
+    block = np.zeros(1, struct_dtype(fields))
+    for name in names:
+        block[name] = values[name]
+    return block
+
+
+def kernel_args(source: str) -> dict[str, list[str]]:
+    """Argument names of each ``__kernel`` of an OpenCL C source (comments removed)."""
+    source = re.sub(r"/\*.*?\*/", "", source, flags=re.S)
+    source = re.sub(r"//[^\n]*", "", source)
+    return {
+        name: [re.findall(r"\w+", a)[-1] for a in args.split(",") if a.strip()]
+        for name, args in _CL_KERNEL.findall(source)
+    }

@@ -14,9 +14,6 @@ import numpy as np
 from ..common import cl as vcl
 from . import water as W
 
-#: Bytes per cell per step counted from the kernels (core-rs water::runner::bytes_per_cell_step).
-BYTES = {0: 24 + 28, 1: 24 + 16 + 24}
-
 
 def drop_in_pool(n: int, scheme: int) -> W.Scenario:
     dx = 8.0 / n
@@ -58,7 +55,7 @@ def main(argv=None) -> int:
     scheme = W.scheme_code(a.scheme)
     s = drop_in_pool(a.n, scheme)
     cells = a.n * a.n
-    nbytes = BYTES[scheme]
+    nbytes = W.bytes_per_cell_step(scheme)  # counted from the kernels (kernels.json)
     copy_n = cells * nbytes // 2 // 4  # floats moved one way
     if a.numpy:
         p = s.params()

@@ -24,8 +24,13 @@ import numpy as np
 
 from ..common import cl as vcl
 
+#: The kernels' interface (web/src/demos/shallow_water/kernels.json), shared with the page and
+#: the native runner: the fields of the uniform ``Params``, each file's bindings, constants and
+#: entry points, the passes of each scheme and the bytes they move per cell.
+KERNELS = vcl.kernel_interface("shallow_water")
+_WATER, _STATS = KERNELS["modules"]["water"], KERNELS["modules"]["stats"]
 #: Scheme codes (``Params.scheme``), indexed by code.
-SCHEMES = ("slides", "conservative")
+SCHEMES = tuple(s["name"] for s in KERNELS["schemes"])
 #: Old scheme names still accepted by :func:`scheme_code` (old → current): "course" was the
 #: slides' scheme until it was renamed (it read as "coarse").
 SCHEME_ALIASES = {"course": "slides"}
@@ -35,39 +40,25 @@ BOUNDARIES = ("walls", "open")
 FORMAT = "pantin.water/1"
 #: Dry threshold of the conservative scheme (``DRY`` in water.wgsl), m.
 DRY = np.float32(1e-4)
-#: Workgroup sizes: grid kernels 16 × 16, reductions 256.
-WG2 = 16
-WG = 256
-#: Rows per work item of the strip kernels (``ROWS`` in water.wgsl / water.cl):
-#: height_velocity_slides, height_conservative, velocity_conservative.
-ROWS = 4
-# MAXT of stats.wgsl / stats.cl: the most work items of stats_partial, one record of 5 each
-STATS_MAXT = 16384
 #: Names of the 8 values of the ``stats`` buffer (stats.wgsl).
-STATS = ("volume", "vmax", "hmax", "cfl", "dt_auto", "non_finite", "hmin", "unused")
+STATS = tuple(v["name"] for v in KERNELS["stats"]["values"])
 
-#: The WGSL uniform ``Params`` (64 bytes).
-PARAMS_DTYPE = np.dtype(
-    [
-        ("nx", "<u4"),
-        ("ny", "<u4"),
-        ("scheme", "<u4"),
-        ("auto_dt", "<u4"),
-        ("dx", "<f4"),
-        ("dt", "<f4"),
-        ("a", "<f4"),
-        ("damping", "<f4"),
-        ("cfl", "<f4"),
-        ("level", "<f4"),
-        ("brush_mode", "<u4"),
-        ("boundary", "<u4"),
-        ("brush_x", "<f4"),
-        ("brush_y", "<f4"),
-        ("brush_r", "<f4"),
-        ("brush_amount", "<f4"),
-    ]
-)
-assert PARAMS_DTYPE.itemsize == 64
+#: The WGSL uniform ``Params`` (64 bytes), its fields as kernels.json declares them.
+PARAMS_DTYPE = vcl.struct_dtype(KERNELS["params"]["fields"])
+assert PARAMS_DTYPE.itemsize == KERNELS["params"]["bytes"]
+
+
+def pack_params(values: dict) -> np.ndarray:
+    """The uniform block from name → value (every field of kernels.json, nothing else)."""
+    return vcl.pack_struct(KERNELS["params"]["fields"], values)
+
+
+def bytes_per_cell_step(scheme: int, auto_dt: bool = False) -> int:
+    """Bytes moved per cell per step, counted from the kernels: the ``bytes_per_cell`` of the
+    scheme's passes (and of the auto dt passes) in kernels.json."""
+    per = {e["name"]: e["bytes_per_cell"] for m in (_WATER, _STATS) for e in m["entries"]}
+    passes = KERNELS["schemes"][scheme]["passes"] + (KERNELS["auto_dt"]["passes"] if auto_dt else [])
+    return sum(per[e] for e in passes)
 
 
 class ScenarioError(ValueError):
@@ -97,14 +88,30 @@ class Scenario:
     name: str = "scenario"
 
     def params(self, **over) -> np.ndarray:
-        """The 64 bytes of the uniform as a one-element structured array."""
-        p = np.zeros(1, PARAMS_DTYPE)
-        p["nx"], p["ny"], p["scheme"], p["auto_dt"] = self.nx, self.ny, self.scheme, int(self.auto_dt)
-        p["boundary"] = self.boundary
-        p["dx"], p["dt"], p["a"], p["damping"], p["cfl"] = self.dx, self.dt, self.gravity, self.damping, self.cfl
-        for k, v in over.items():
-            p[k] = v
-        return p
+        """The 64 bytes of the uniform as a one-element structured array (``over``: other values
+        by field name)."""
+        values = {
+            "nx": self.nx,
+            "ny": self.ny,
+            "scheme": self.scheme,
+            "auto_dt": int(self.auto_dt),
+            "dx": self.dx,
+            "dt": self.dt,
+            "a": self.gravity,
+            "damping": self.damping,
+            "cfl": self.cfl,
+            "level": 0.0,
+            "brush_mode": 0,
+            "boundary": self.boundary,
+            "brush_x": 0.0,
+            "brush_y": 0.0,
+            "brush_r": 0.0,
+            "brush_amount": 0.0,
+        }
+        unknown = set(over) - set(values)
+        if unknown:
+            raise ValueError(f"Params has no field {sorted(unknown)}")
+        return pack_params(values | over)
 
     def fields(self) -> dict[str, np.ndarray]:
         return {"eta": self.eta, "g": self.g, "v1": self.v1, "v2": self.v2}
@@ -438,38 +445,36 @@ def brush_weights(nx: int, ny: int, dx: float, x: float, y: float, r: float) -> 
 
 
 class ClWater:
-    """Runs kernels-cl/shallow_water/*.cl on PoCL for one scenario; fields stay on the device."""
+    """Runs kernels-cl/shallow_water/*.cl on PoCL for one scenario; fields stay on the device.
+
+    The kernels of a step are the passes that kernels.json lists for the scheme, each given the
+    buffers named by its OpenCL arguments (those are the WGSL bindings' names) and launched as
+    its ``dispatch`` says."""
 
     def __init__(self, dev: vcl.ClDevice, s: Scenario):
         cl = vcl.pyopencl()
         self.cl, self.dev, self.s = cl, dev, s
-        self.prog = dev.build("shallow_water/water.cl")
-        self.sprog = dev.build("shallow_water/stats.cl")
+        progs = {"water": dev.build("shallow_water/water.cl"), "stats": dev.build("shallow_water/stats.cl")}
         ctx = dev.context
         mf = cl.mem_flags
         buf = lambda a: cl.Buffer(ctx, mf.READ_WRITE | mf.COPY_HOST_PTR, hostbuf=np.ascontiguousarray(a, np.float32))  # noqa: E731
         self.g, self.eta, self.v1, self.v2 = buf(s.g), buf(s.eta), buf(s.v1), buf(s.v2)
         self.eta2, self.v1b, self.v2b = buf(s.eta), buf(s.v1), buf(s.v2)
-        self.partial = buf(np.zeros(STATS_MAXT * 5, np.float32))
-        self.stats = buf(np.zeros(8, np.float32))
+        consts = {c["name"]: c["value"] for c in _STATS["constants"]}
+        self.maxt = consts["MAXT"]
+        self.partial = buf(np.zeros(consts["MAXT"] * consts["REC"], np.float32))
+        self.stats = buf(np.zeros(len(STATS), np.float32))
         self.set_params(s.params())
         self.time = 0.0
-        n = max((s.nx + 1) * s.ny, s.nx * (s.ny + 1))
-        self.nthreads = min(STATS_MAXT, -(-n // 64) * 64)  # threads() of stats.wgsl / stats.cl
-        self.gsize = (-(-(s.nx + 1) // WG2) * WG2, -(-(s.ny + 1) // WG2) * WG2)
-        self.gsize_strip = (self.gsize[0], -(-(s.ny + 1) // (WG2 * ROWS)) * WG2)
-        k = self.prog
+        # entry point name → (its kernels.json entry, kernel, OpenCL argument names)
+        self.kernels = {}
+        for module, m in (("water", _WATER), ("stats", _STATS)):
+            args = vcl.kernel_args((vcl.KERNELS_CL / "shallow_water" / f"{module}.cl").read_text(encoding="utf-8"))
+            for e in m["entries"]:
+                self.kernels[e["name"]] = (e, getattr(progs[module], e["name"]), args[e["name"]])
         # a step (see water.wgsl): slides advect_slides, height_velocity_slides (fused);
         # conservative advect_conservative, height_conservative, velocity_conservative
-        name = SCHEMES[s.scheme]
-        self.k_advect = getattr(k, f"advect_{name}")
-        self.k_hv = k.height_velocity_slides if s.scheme == 0 else None
-        self.k_height = k.height_conservative
-        self.k_velocity = k.velocity_conservative
-        self.k_brush = k.brush
-        self.k_init = k.init
-        self.k_sp = self.sprog.stats_partial
-        self.k_sf = self.sprog.stats_final
+        self.passes = KERNELS["schemes"][s.scheme]["passes"]
 
     def set_params(self, p: np.ndarray) -> None:
         self.p = p
@@ -477,26 +482,39 @@ class ClWater:
             self.dev.context, self.cl.mem_flags.READ_ONLY | self.cl.mem_flags.COPY_HOST_PTR, hostbuf=p
         )
 
-    def _grid(self, kernel, *args):
-        return kernel(self.dev.queue, self.gsize, (WG2, WG2), self.P, *args)
+    def _sizes(self, e: dict) -> tuple[tuple[int, ...], tuple[int, ...]]:
+        """Global and local size of a launch of entry ``e`` (its kernels.json ``dispatch``)."""
+        s, (x, y, _) = self.s, e["workgroup_size"]
+        if e["dispatch"] == "grid":
+            return (-(-(s.nx + 1) // x) * x, -(-(s.ny + 1) // (y * e["rows"])) * y), (x, y)
+        if e["dispatch"] == "records":
+            n = max((s.nx + 1) * s.ny, s.nx * (s.ny + 1))
+            return (min(self.maxt, -(-n // x) * x),), (x,)  # threads() of stats.wgsl / stats.cl
+        return (x,), (x,)
 
-    def _strip(self, kernel, *args):
-        """A strip kernel: ROWS rows per work item."""
-        return kernel(self.dev.queue, self.gsize_strip, (WG2, WG2), self.P, *args)
+    def _enqueue(self, name: str):
+        """Launches entry point ``name`` on the buffers its arguments name."""
+        e, kernel, args = self.kernels[name]
+        gsize, lsize = self._sizes(e)
+        return kernel(self.dev.queue, gsize, lsize, *(self._buffer(a) for a in args))
+
+    def _buffer(self, name: str):
+        """The buffer of the binding (OpenCL argument) ``name``."""
+        bufs = {"P": self.P, "g": self.g, "eta": self.eta, "v1": self.v1, "v2": self.v2, "eta2": self.eta2}
+        bufs |= {"v1b": self.v1b, "v2b": self.v2b, "partial": self.partial, "stats": self.stats}
+        return bufs[name]
 
     def enqueue_stats(self):
-        q = self.dev.queue
-        self.k_sp(q, (self.nthreads,), (64,), self.P, self.eta, self.v1, self.v2, self.partial)
-        return self.k_sf(q, (WG,), (WG,), self.P, self.partial, self.stats)
+        for name in KERNELS["auto_dt"]["passes"]:
+            ev = self._enqueue(name)
+        return ev
 
     def enqueue_step(self):
         if self.p["auto_dt"][0]:
             self.enqueue_stats()
-        self._grid(self.k_advect, self.eta, self.v1, self.v2, self.eta2, self.v1b, self.v2b, self.stats)
-        if self.k_hv is not None:
-            return self._strip(self.k_hv, self.g, self.eta, self.v1, self.v2, self.eta2, self.v1b, self.v2b, self.stats)
-        self._strip(self.k_height, self.eta, self.eta2, self.v1b, self.v2b, self.stats)
-        return self._strip(self.k_velocity, self.g, self.eta, self.v1, self.v2, self.v1b, self.v2b, self.stats)
+        for name in self.passes:
+            ev = self._enqueue(name)
+        return ev
 
     def step(self, n: int) -> float:
         """Runs n steps; returns the wall time (s). Simulated time is tracked in self.time."""
@@ -505,7 +523,7 @@ class ClWater:
         for _ in range(n):
             self.enqueue_step()
             if auto:
-                self.time += float(self._stats_buffer()[4])  # the dt this step used
+                self.time += float(self._stats_buffer()[STATS.index("dt_auto")])  # the dt this step used
             else:
                 self.time += float(np.float32(self.p["dt"][0]))
         self.dev.queue.finish()
@@ -516,7 +534,7 @@ class ClWater:
         p["brush_x"], p["brush_y"], p["brush_r"], p["brush_amount"], p["brush_mode"] = x, y, r, amount, mode
         old = self.p
         self.set_params(p)
-        self._grid(self.k_brush, self.g, self.eta)
+        self._enqueue("brush")
         self.set_params(old)
 
     def read_stats(self) -> np.ndarray:

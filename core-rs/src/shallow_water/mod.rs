@@ -1,7 +1,8 @@
 //! Shallow water (chapter `shallow_water`, slides 35–49): the native side of the WGSL solver.
 //!
-//! The solver itself lives in `web/src/demos/shallow_water/{water,stats}.wgsl`; this module
-//! reads the same files with `include_str!` and runs them through wgpu ([`runner`]), reads and
+//! The solver itself lives in `web/src/demos/shallow_water/{water,stats}.wgsl`, its interface
+//! (uniform fields, passes, bytes per cell) in `kernels.json` beside them; this module reads the
+//! same files with `include_str!` and runs them through wgpu ([`runner`]), reads and
 //! writes the scenario format shared with the browser and the OpenCL oracle ([`scenario`],
 //! [`npy`]), and implements `pantin shallow_water` ([`cli`]).
 //!
@@ -23,6 +24,10 @@ pub use params::PARAMS;
 pub const WATER_WGSL: &str = include_str!("../../../web/src/demos/shallow_water/water.wgsl");
 /// The reductions (stats_partial, stats_final), shared with the browser.
 pub const STATS_WGSL: &str = include_str!("../../../web/src/demos/shallow_water/stats.wgsl");
+/// The kernels' interface, declared once for the page, this crate and the OpenCL oracle: the
+/// fields of the uniform `Params`, each file's bindings, constants and entry points, the passes
+/// of each scheme and the bytes they move per cell (parsed by `runner::kernels`).
+pub const KERNELS_JSON: &str = include_str!("../../../web/src/demos/shallow_water/kernels.json");
 
 /// Scheme names, indexed by `Params::scheme`.
 pub const SCHEMES: [&str; 2] = ["slides", "conservative"];

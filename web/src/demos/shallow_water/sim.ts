@@ -1,9 +1,12 @@
 // Browser side of the shallow-water solver: dispatches water.wgsl and stats.wgsl (the same files
 // that naga validates, that `pantin shallow_water` runs natively and whose OpenCL twins in
-// kernels-cl/shallow_water/ are the oracle). The state lives in GPU storage buffers only.
+// kernels-cl/shallow_water/ are the oracle). The state lives in GPU storage buffers only. What
+// the kernels take (the uniform's fields, the bindings) and which passes make a step come from
+// kernels.json, which the native runner and the oracle's host read too.
 import waterSrc from './water.wgsl?raw';
 import statsSrc from './stats.wgsl?raw';
 import copySrc from './copy.wgsl?raw';
+import kernelsJson from './kernels.json';
 
 export type FieldName = 'eta' | 'g' | 'v1' | 'v2';
 export const FIELD_NAMES: FieldName[] = ['eta', 'g', 'v1', 'v2'];
@@ -31,9 +34,77 @@ export interface SimParams {
   cfl: number;
 }
 
-/** MAXT of stats.wgsl: the most threads (and partial records of 5 values) of stats_partial. */
-const STATS_MAX_THREADS = 16384;
-/** The 8 values of stats.wgsl. */
+/** kernels.json: the interface of water.wgsl and stats.wgsl (see its "about"). */
+interface KernelEntry {
+  name: string;
+  /** 'grid' | 'records' | 'one' (kernels.json "about") */
+  dispatch: string;
+  workgroup_size: number[];
+  rows: number;
+  reads: string[];
+  writes: string[];
+  bytes_per_cell: number;
+}
+interface KernelModule {
+  file: string;
+  bindings: { name: string; kind: string; grid?: boolean }[];
+  constants: { name: string; value: number }[];
+  entries: KernelEntry[];
+}
+interface KernelInterface {
+  params: { struct: string; bytes: number; fields: { name: string; type: string }[] };
+  modules: { water: KernelModule; stats: KernelModule };
+  schemes: { name: string; passes: string[] }[];
+  auto_dt: { passes: string[] };
+  stats: { values: { name: string }[] };
+}
+const KERNELS: KernelInterface = kernelsJson;
+
+/** The entry points of both files by name. */
+const ENTRIES = new Map([...KERNELS.modules.water.entries, ...KERNELS.modules.stats.entries].map((e) => [e.name, e]));
+
+function entryOf(name: string): KernelEntry {
+  const e = ENTRIES.get(name);
+  if (!e) throw new Error(`kernels.json has no entry point ${name}`);
+  return e;
+}
+
+function constantOf(m: KernelModule, name: string): number {
+  const c = m.constants.find((x) => x.name === name);
+  if (!c) throw new Error(`kernels.json: ${m.file} has no constant ${name}`);
+  return c.value;
+}
+
+/** MAXT of stats.wgsl: the most threads (and partial records of REC values) of stats_partial. */
+const STATS_MAX_THREADS = constantOf(KERNELS.modules.stats, 'MAXT');
+const STATS_RECORD = constantOf(KERNELS.modules.stats, 'REC');
+
+/**
+ * The uniform block Params from name → value: walks the fields of kernels.json in order and
+ * writes each value at its offset (4 bytes each, little-endian). Every field needs a value and
+ * every value a field.
+ */
+export function packParams(values: Readonly<Record<string, number>>, out?: ArrayBuffer): ArrayBuffer {
+  const { struct, bytes, fields } = KERNELS.params;
+  const buf = out ?? new ArrayBuffer(bytes);
+  if (4 * fields.length !== bytes || buf.byteLength !== bytes)
+    throw new Error(
+      `${struct}: ${fields.length} fields of 4 bytes in ${buf.byteLength} bytes, kernels.json says ${bytes}`,
+    );
+  const view = new DataView(buf);
+  fields.forEach((f, k) => {
+    const v = values[f.name];
+    if (v === undefined) throw new Error(`${struct}.${f.name}: no value`);
+    if (f.type === 'u32') view.setUint32(4 * k, v, true);
+    else if (f.type === 'f32') view.setFloat32(4 * k, v, true);
+    else throw new Error(`${struct}.${f.name}: unknown type ${f.type}`);
+  });
+  for (const name of Object.keys(values))
+    if (!fields.some((f) => f.name === name)) throw new Error(`${struct} has no field ${name} in kernels.json`);
+  return buf;
+}
+
+/** The values of stats.wgsl (kernels.json's stats.values; `unused` left out). */
 export interface Stats {
   volume: number;
   vmax: number;
@@ -49,11 +120,16 @@ export function fieldLength(name: FieldName, nx: number, ny: number): number {
   return name === 'v1' ? (nx + 1) * ny : name === 'v2' ? nx * (ny + 1) : nx * ny;
 }
 
+/** The smallest workgroup side of the grid kernels (16: they run in 16 × 16 workgroups). */
+const GRID_WG = Math.min(
+  ...KERNELS.modules.water.entries.filter((e) => e.dispatch === 'grid').flatMap((e) => e.workgroup_size.slice(0, 2)),
+);
+
 /** Largest square grid side (cells) that the device's limits allow, and why. */
 export function maxGrid(limits: GPUSupportedLimits): { n: number; why: string } {
   const byBinding = Math.floor(Math.sqrt(limits.maxStorageBufferBindingSize / 4)) - 1;
   const byBuffer = Math.floor(Math.sqrt(limits.maxBufferSize / 4)) - 1;
-  const byGroups = limits.maxComputeWorkgroupsPerDimension * Math.min(WG_X, WG_Y) - 1;
+  const byGroups = limits.maxComputeWorkgroupsPerDimension * GRID_WG - 1;
   const n = Math.min(byBinding, byBuffer, byGroups);
   const why =
     n === byBinding
@@ -64,31 +140,20 @@ export function maxGrid(limits: GPUSupportedLimits): { n: number; why: string } 
   return { n, why };
 }
 
-const WATER_ENTRIES = [
-  'init',
-  'advect_slides',
-  'height_velocity_slides',
-  'advect_conservative',
-  'height_conservative',
-  'velocity_conservative',
-  'brush',
-] as const;
-type WaterEntry = (typeof WATER_ENTRIES)[number];
-/** The passes of a step of each scheme (water.wgsl), indexed by SimParams.scheme. */
-const STEP_PASSES: readonly (readonly WaterEntry[])[] = [
-  ['advect_slides', 'height_velocity_slides'],
-  ['advect_conservative', 'height_conservative', 'velocity_conservative'],
-];
-/** Workgroup of the grid kernels (WG_X × WG_Y in water.wgsl). */
-export const WG_X = 16;
-export const WG_Y = 16;
-/** ROWS of water.wgsl: the strip kernels handle ROWS rows per invocation. */
-export const ROWS = 4;
-const STRIP_ENTRIES: ReadonlySet<WaterEntry> = new Set([
-  'height_velocity_slides',
-  'height_conservative',
-  'velocity_conservative',
-]);
+/** The passes of a step of scheme `scheme` (SimParams.scheme; the first scheme's if unknown). */
+function stepPasses(scheme: number): readonly string[] {
+  return (KERNELS.schemes[scheme] ?? KERNELS.schemes[0]!).passes;
+}
+
+/** The bind group layout entry of each binding of a file, in binding order. */
+function layoutEntries(m: KernelModule): GPUBindGroupLayoutEntry[] {
+  return m.bindings.map((b, binding) => {
+    if (b.kind !== 'uniform' && b.kind !== 'storage' && b.kind !== 'read-only-storage')
+      throw new Error(`kernels.json: ${m.file} binding ${b.name} of unknown kind ${b.kind}`);
+    return { binding, visibility: GPUShaderStage.COMPUTE, buffer: { type: b.kind } };
+  });
+}
+
 export class WaterSim {
   readonly nx: number;
   readonly ny: number;
@@ -98,11 +163,12 @@ export class WaterSim {
   private readonly uniform: GPUBuffer;
   private readonly stats: GPUBuffer;
   private readonly partial: GPUBuffer;
-  private readonly pipes: Record<WaterEntry, GPUComputePipeline>;
-  private readonly statPipes: [GPUComputePipeline, GPUComputePipeline];
-  private readonly group: GPUBindGroup;
-  private readonly statsGroup: GPUBindGroup;
-  private readonly params = new ArrayBuffer(64);
+  /** Every entry point of water.wgsl and stats.wgsl with its pipeline and its file's bind group. */
+  private readonly kernels = new Map<
+    string,
+    { entry: KernelEntry; pipeline: GPUComputePipeline; group: GPUBindGroup }
+  >();
+  private readonly params = new ArrayBuffer(KERNELS.params.bytes);
   private p: SimParams;
 
   constructor(device: GPUDevice, nx: number, ny: number, dx: number, p: SimParams) {
@@ -128,78 +194,52 @@ export class WaterSim {
     };
     this.uniform = device.createBuffer({
       label: 'water params',
-      size: 64,
+      size: KERNELS.params.bytes,
       usage: GPUBufferUsage.UNIFORM | GPUBufferUsage.COPY_DST,
     });
-    this.stats = mk('stats', 8);
-    this.partial = mk('partial', STATS_MAX_THREADS * 5);
+    this.stats = mk('stats', KERNELS.stats.values.length);
+    this.partial = mk('partial', STATS_MAX_THREADS * STATS_RECORD);
 
-    const entry = (binding: number, type: GPUBufferBindingType): GPUBindGroupLayoutEntry => ({
-      binding,
-      visibility: GPUShaderStage.COMPUTE,
-      buffer: { type },
-    });
-    // Explicit layouts: every entry point of a file takes the same bind group.
-    const waterLayout = device.createBindGroupLayout({
-      label: 'water.wgsl',
-      entries: [
-        entry(0, 'uniform'),
-        ...[1, 2, 3, 4, 5, 6, 7].map((b) => entry(b, 'storage')),
-        entry(8, 'read-only-storage'),
-      ],
-    });
-    const statsLayout = device.createBindGroupLayout({
-      label: 'stats.wgsl',
-      entries: [
-        entry(0, 'uniform'),
-        entry(1, 'read-only-storage'),
-        entry(2, 'read-only-storage'),
-        entry(3, 'read-only-storage'),
-        entry(4, 'storage'),
-        entry(5, 'storage'),
-      ],
-    });
-    const wm = device.createShaderModule({ code: waterSrc, label: 'water.wgsl' });
-    const sm = device.createShaderModule({ code: statsSrc, label: 'stats.wgsl' });
-    const wl = device.createPipelineLayout({ bindGroupLayouts: [waterLayout] });
-    const sl = device.createPipelineLayout({ bindGroupLayouts: [statsLayout] });
-    const pipes = {} as Record<WaterEntry, GPUComputePipeline>;
-    for (const e of WATER_ENTRIES)
-      pipes[e] = device.createComputePipeline({ label: e, layout: wl, compute: { module: wm, entryPoint: e } });
-    this.pipes = pipes;
-    this.statPipes = [
-      device.createComputePipeline({
-        label: 'stats_partial',
-        layout: sl,
-        compute: { module: sm, entryPoint: 'stats_partial' },
-      }),
-      device.createComputePipeline({
-        label: 'stats_final',
-        layout: sl,
-        compute: { module: sm, entryPoint: 'stats_final' },
-      }),
-    ];
-    const b = this.buffers;
-    this.group = device.createBindGroup({
-      layout: waterLayout,
-      entries: [this.uniform, b.g, b.eta, b.v1, b.v2, b.eta2, b.v1b, b.v2b, this.stats].map((buffer, binding) => ({
-        binding,
-        resource: { buffer },
-      })),
-    });
-    this.statsGroup = device.createBindGroup({
-      layout: statsLayout,
-      entries: [this.uniform, b.eta, b.v1, b.v2, this.partial, this.stats].map((buffer, binding) => ({
-        binding,
-        resource: { buffer },
-      })),
-    });
+    // The buffer of each binding name (kernels.json names the bindings of each file).
+    const named: Record<string, GPUBuffer> = {
+      P: this.uniform,
+      ...this.buffers,
+      stats: this.stats,
+      partial: this.partial,
+    };
+    const sources: Record<keyof KernelInterface['modules'], string> = { water: waterSrc, stats: statsSrc };
+    for (const [key, m] of Object.entries(KERNELS.modules) as [keyof KernelInterface['modules'], KernelModule][]) {
+      // Explicit layouts: every entry point of a file takes the same bind group.
+      const layout = device.createBindGroupLayout({ label: m.file, entries: layoutEntries(m) });
+      const module = device.createShaderModule({ code: sources[key], label: m.file });
+      const pl = device.createPipelineLayout({ bindGroupLayouts: [layout] });
+      const group = device.createBindGroup({
+        layout,
+        entries: m.bindings.map((bd, binding) => {
+          const buffer = named[bd.name];
+          if (!buffer) throw new Error(`kernels.json: no buffer for ${m.file} binding ${bd.name}`);
+          return { binding, resource: { buffer } };
+        }),
+      });
+      for (const entry of m.entries) {
+        const pipeline = device.createComputePipeline({
+          label: entry.name,
+          layout: pl,
+          compute: { module, entryPoint: entry.name },
+        });
+        this.kernels.set(entry.name, { entry, pipeline, group });
+      }
+    }
     this.writeParams();
   }
 
-  /** Bytes moved per cell per step, counted from the kernels (see core-rs water::runner). */
+  /**
+   * Bytes moved per cell per step, counted from the kernels: the bytes_per_cell of the scheme's
+   * passes, and of the auto dt passes with autoDt, in kernels.json (as core-rs shallow_water::runner).
+   */
   static bytesPerCellStep(scheme: number, autoDt: boolean): number {
-    return 24 + (scheme === 0 ? 28 : 16 + 24) + (autoDt ? 12 : 0);
+    const passes = [...stepPasses(scheme), ...(autoDt ? KERNELS.auto_dt.passes : [])];
+    return passes.reduce((sum, name) => sum + entryOf(name).bytes_per_cell, 0);
   }
 
   setParams(p: Partial<SimParams>): void {
@@ -212,24 +252,27 @@ export class WaterSim {
   }
 
   private writeParams(brush?: { mode: number; x: number; y: number; r: number; amount: number }, level = 0): void {
-    const u = new Uint32Array(this.params);
-    const f = new Float32Array(this.params);
-    u[0] = this.nx;
-    u[1] = this.ny;
-    u[2] = this.p.scheme;
-    u[3] = this.p.autoDt ? 1 : 0;
-    f[4] = this.dx;
-    f[5] = this.p.dt;
-    f[6] = this.p.a;
-    f[7] = this.p.damping;
-    f[8] = this.p.cfl;
-    f[9] = level;
-    u[10] = brush?.mode ?? 0;
-    u[11] = this.p.boundary;
-    f[12] = brush?.x ?? 0;
-    f[13] = brush?.y ?? 0;
-    f[14] = brush?.r ?? 1;
-    f[15] = brush?.amount ?? 0;
+    packParams(
+      {
+        nx: this.nx,
+        ny: this.ny,
+        scheme: this.p.scheme,
+        auto_dt: this.p.autoDt ? 1 : 0,
+        dx: this.dx,
+        dt: this.p.dt,
+        a: this.p.a,
+        damping: this.p.damping,
+        cfl: this.p.cfl,
+        level,
+        brush_mode: brush?.mode ?? 0,
+        boundary: this.p.boundary,
+        brush_x: brush?.x ?? 0,
+        brush_y: brush?.y ?? 0,
+        brush_r: brush?.r ?? 1,
+        brush_amount: brush?.amount ?? 0,
+      },
+      this.params,
+    );
     this.device.queue.writeBuffer(this.uniform, 0, this.params);
   }
 
@@ -250,21 +293,29 @@ export class WaterSim {
     }
   }
 
-  private gridGroups(pass: GPUComputePassEncoder, e: WaterEntry): void {
-    pass.setPipeline(this.pipes[e]);
-    pass.setBindGroup(0, this.group);
-    const rows = STRIP_ENTRIES.has(e) ? ROWS : 1;
-    pass.dispatchWorkgroups(Math.ceil((this.nx + 1) / WG_X), Math.ceil((this.ny + 1) / (WG_Y * rows)));
+  /** Records one dispatch of entry point `name` (its workgroups as kernels.json's dispatch says). */
+  private encode(pass: GPUComputePassEncoder, name: string): void {
+    const k = this.kernels.get(name);
+    if (!k) throw new Error(`kernels.json has no entry point ${name}`);
+    pass.setPipeline(k.pipeline);
+    pass.setBindGroup(0, k.group);
+    const [x = 1, y = 1] = k.entry.workgroup_size;
+    if (k.entry.dispatch === 'grid') {
+      pass.dispatchWorkgroups(Math.ceil((this.nx + 1) / x), Math.ceil((this.ny + 1) / (y * k.entry.rows)));
+    } else if (k.entry.dispatch === 'records') {
+      // threads() of stats.wgsl: one per value, at most STATS_MAX_THREADS, in groups of x
+      const n = Math.max((this.nx + 1) * this.ny, this.nx * (this.ny + 1));
+      pass.dispatchWorkgroups(Math.min(STATS_MAX_THREADS, Math.ceil(n / x) * x) / x);
+    } else if (k.entry.dispatch === 'one') {
+      pass.dispatchWorkgroups(1);
+    } else {
+      throw new Error(`kernels.json: ${name} has an unknown dispatch ${k.entry.dispatch}`);
+    }
   }
 
+  /** The reductions of stats.wgsl (the auto dt passes). */
   private statsPasses(pass: GPUComputePassEncoder): void {
-    const n = Math.max((this.nx + 1) * this.ny, this.nx * (this.ny + 1));
-    pass.setBindGroup(0, this.statsGroup);
-    pass.setPipeline(this.statPipes[0]);
-    // threads() of stats.wgsl: one per value, at most STATS_MAX_THREADS, in groups of 64
-    pass.dispatchWorkgroups(Math.min(STATS_MAX_THREADS, Math.ceil(n / 64) * 64) / 64);
-    pass.setPipeline(this.statPipes[1]);
-    pass.dispatchWorkgroups(1);
+    for (const e of KERNELS.auto_dt.passes) this.encode(pass, e);
   }
 
   /** Records n steps in one compute pass and submits them. */
@@ -272,10 +323,10 @@ export class WaterSim {
     if (n <= 0) return;
     const enc = this.device.createCommandEncoder({ label: 'water step' });
     const pass = enc.beginComputePass();
-    const passes = STEP_PASSES[this.p.scheme] ?? STEP_PASSES[0]!;
+    const passes = stepPasses(this.p.scheme);
     for (let k = 0; k < n; k++) {
       if (this.p.autoDt) this.statsPasses(pass);
-      for (const e of passes) this.gridGroups(pass, e);
+      for (const e of passes) this.encode(pass, e);
     }
     pass.end();
     this.device.queue.submit([enc.finish()]);
@@ -300,10 +351,10 @@ export class WaterSim {
     this.writeParams();
   }
 
-  private single(e: WaterEntry): void {
+  private single(e: string): void {
     const enc = this.device.createCommandEncoder();
     const pass = enc.beginComputePass();
-    this.gridGroups(pass, e);
+    this.encode(pass, e);
     pass.end();
     this.device.queue.submit([enc.finish()]);
   }
@@ -347,7 +398,20 @@ export class WaterSim {
     pass.end();
     this.device.queue.submit([enc.finish()]);
     const [s] = await this.readBuffers([this.stats]);
-    return { volume: s![0]!, vmax: s![1]!, hmax: s![2]!, cfl: s![3]!, dtAuto: s![4]!, nonFinite: s![5]!, hmin: s![6]! };
+    const at = (name: string) => {
+      const k = KERNELS.stats.values.findIndex((v) => v.name === name);
+      if (k < 0) throw new Error(`kernels.json: stats has no value ${name}`);
+      return s![k]!;
+    };
+    return {
+      volume: at('volume'),
+      vmax: at('vmax'),
+      hmax: at('hmax'),
+      cfl: at('cfl'),
+      dtAuto: at('dt_auto'),
+      nonFinite: at('non_finite'),
+      hmin: at('hmin'),
+    };
   }
 
   destroy(): void {

@@ -10,7 +10,9 @@
 //   stats[2] max depth max η (m)          stats[3] CFL number Δt·(|v|max + √(a·hmax))/dx
 //   stats[4] auto time step (s)           stats[5] number of non-finite values in η, v1, v2
 //   stats[6] min depth min η (m)          stats[7] 0
-// The layout of Params is that of water.wgsl. kernels-cl/shallow_water/stats.cl is the twin.
+// The layout of Params is that of water.wgsl, declared in kernels.json (as are this file's
+// bindings, constants and workgroup sizes; core-rs/tests/shallow_water/interface.rs checks them).
+// kernels-cl/shallow_water/stats.cl is the twin.
 
 struct Params {
     nx: u32,

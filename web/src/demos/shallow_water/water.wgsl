@@ -28,6 +28,14 @@
 // same order, except where a kernel reuses a value it has already loaded or computed (Stencil,
 // the fused height update, the rows of a strip, see ROWS): there the result is the same value.
 // Storage is scalar f32 arrays only (no vec3 in storage).
+//
+// The interface that the hosts (sim.ts, core-rs runner.rs, validation/shallow_water/water.py)
+// use is declared once in kernels.json beside this file: the fields of Params in order, the
+// bindings, ROWS and S_DT, each entry point's workgroup size, the passes of each scheme and the
+// bytes they move per cell. The hosts pack Params and dispatch from it; this struct, the
+// bindings and the constants below stay hand-written, and core-rs/tests/shallow_water/
+// interface.rs compares them with kernels.json through naga (the OpenCL twin's are compared by
+// validation/common/test_kernel_ports.py).
 
 struct Params {
     nx: u32,           // cells along x
@@ -71,9 +79,9 @@ const DRY: f32 = 1e-4;
 const ROWS: u32 = 4u;
 // The grid kernels run in workgroups of 16 × 16 invocations (chosen by measurement on
 // SwiftShader, see docs/benchmarks.md "Shallow water"; written as literals: wgpu 30 does not find
-// the entry points of a module whose @workgroup_size names constants). The hosts (sim.ts
-// WG_X/WG_Y/ROWS, runner.rs, water.py WG2/ROWS) dispatch ⌈(nx+1)/16⌉ × ⌈(ny+1)/16⌉ workgroups,
-// ⌈(nx+1)/16⌉ × ⌈(ny+1)/64⌉ for the strip kernels (ROWS = 4 rows per invocation).
+// the entry points of a module whose @workgroup_size names constants). The hosts dispatch
+// ⌈(nx+1)/16⌉ × ⌈(ny+1)/16⌉ workgroups, ⌈(nx+1)/16⌉ × ⌈(ny+1)/64⌉ for the strip kernels (ROWS = 4
+// rows per invocation), from the workgroup_size and rows of each entry in kernels.json.
 
 /// The time step of this step (s).
 fn step_dt() -> f32 {
