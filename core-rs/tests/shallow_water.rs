@@ -1,7 +1,10 @@
 //! Shallow water chapter (`shallow_water`): the WGSL solver through native wgpu against the
 //! OpenCL oracle's golden fields ([`oracle`]) and against physics (volume, lake at rest, wave
-//! speed: [`physics`]).
+//! speed: [`physics`]), and the kernel interface declared once in
+//! `web/src/demos/shallow_water/kernels.json` against the WGSL and its packers ([`interface`]).
 
+#[path = "shallow_water/interface.rs"]
+mod interface;
 #[path = "shallow_water/oracle.rs"]
 mod oracle;
 #[path = "shallow_water/physics.rs"]

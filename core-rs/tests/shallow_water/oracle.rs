@@ -20,12 +20,6 @@
 
 use std::path::{Path, PathBuf};
 
-// The native runner, the page and the oracle's host dispatch the kernels from one description,
-// kernels.json; `interface` checks it against the WGSL (it lives here because the test target's
-// root, core-rs/tests/shallow_water.rs, lists only the chapter's two original modules).
-#[path = "interface.rs"]
-mod interface;
-
 use pantin_core::common::gpu::GpuContext;
 use pantin_core::shallow_water::npy;
 use pantin_core::shallow_water::runner::WaterGpu;
