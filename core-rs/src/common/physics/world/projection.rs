@@ -12,14 +12,14 @@ use super::{JointHandle, RagdollWorld};
 /// Impulse joints past their limits by more than this (rad, [`RagdollDesc::limit_violation`])
 /// are projected back after the step ([`RagdollWorld::project_limits`]). A hinge carries a
 /// small solver error on its locked axes under load (the per-axis measure magnifies it near
-/// full flexion, by 1/cos(θ/2)): projecting it every step at 0.01 rad fought the contacts and
-/// kept landed ragdolls rocking (jump.bvh still moving at 0.8 m/s after 3 s); at 0.025 they
-/// settle as often as they do without projection.
+/// full flexion, by 1/cos(θ/2)): projecting that error every step fights the contacts and
+/// keeps landed ragdolls rocking, so the tolerance sits above it; at 0.025 rad ragdolls settle
+/// as often as without projection (docs/benchmarks.md, ragdoll joint limits).
 ///
 /// [`RagdollDesc::limit_violation`]: crate::common::physics::RagdollDesc::limit_violation
 const PROJECT_TOL: f64 = 0.025;
 /// How far the projection turns a joint in one step at most (rad): a jammed foot must be
-/// turned out in one go (0.05 and 0.1 rad per step left the solver pushing it back).
+/// turned out in one go, or the solver pushes it back between steps.
 const PROJECT_STEP: f64 = 1.0;
 
 /// Multibody joints are projected only while every body of their ragdoll turns slower than
