@@ -1,7 +1,7 @@
 //! `pantin pd_tracking ...`: PD tracking headless (native only; `bin/pantin.rs` only dispatches).
 //!
 //! `track` runs the lab and prints its summary; `bench` builds the same lab from the same
-//! options ([`setup`]), warms up on a first lab, then times only the stepping of a second,
+//! options (`setup`), warms up on a first lab, then times only the stepping of a second,
 //! new one, so its hash is the one `track` prints for the same options (the same work, timed).
 //! (A restarted lab would do too: [`PdLab::restart_at`] builds a new rapier world, so no cache
 //! of the warm-up carries over.)
