@@ -1,0 +1,106 @@
+// Building the solver and its height field, loading presets, polling and checking the GPU statistics.
+import { PRESETS, SIDE, presetFields, type Preset } from './presets';
+import type { Readouts } from './readouts';
+import { H_RUNAWAY, simParams, V_RUNAWAY, type Scene } from './scene';
+import { WaterSim, type Fields, type SimParams, type Stats } from './sim';
+
+/** The grid side the page asks for, cut to the adapter's limit with a notice. */
+function gridSize(w: Scene): number {
+  const { ctx, limit } = w;
+  const want = Number(ctx.params.grid);
+  if (want > limit.n) {
+    const fallback = 2 ** Math.floor(Math.log2(limit.n));
+    ctx.notice({
+      en: `A ${want}² grid exceeds this adapter (${limit.why}, at most ${limit.n}² cells): using ${fallback}².`,
+      fr: `Une grille ${want}² dépasse cet adaptateur (${limit.why}, au plus ${limit.n}² cellules) : ${fallback}² utilisée.`,
+    });
+    return fallback;
+  }
+  return want;
+}
+
+function checkExplosion(w: Scene, s: Stats) {
+  if (s.nonFinite > 0 || s.vmax > V_RUNAWAY || s.hmax > H_RUNAWAY) {
+    const what =
+      s.nonFinite > 0
+        ? `${s.nonFinite} non-finite values (NaN or inf)`
+        : `|v|max = ${s.vmax.toPrecision(3)} m/s, hmax = ${s.hmax.toPrecision(3)} m`;
+    const time = w.time;
+    w.ctx.explode({
+      en: `The water state blew up (${what}) at t = ${time.toFixed(3)} s. The step is too large for the waves (CFL = ${s.cfl.toFixed(2)}; keep it below about 1, or switch auto dt on), or the slides scheme lost positivity on dry terrain. Reset to start again.`,
+      fr: `L’état de l’eau a divergé (${what}) à t = ${time.toFixed(3)} s. Le pas est trop grand pour les ondes (CFL = ${s.cfl.toFixed(2)} ; restez sous 1 environ, ou activez le dt auto), ou le schéma des diapos a perdu la positivité sur terrain sec. Réinitialisez.`,
+    });
+  }
+}
+
+export interface Setup {
+  /** A new solver and height field for this grid, fields and parameters; frames the basin. */
+  build(nx: number, ny: number, dx: number, fields: Partial<Fields>, params: SimParams): void;
+  /** Builds the page's preset at the page's grid size. */
+  loadPreset(): void;
+  /** Reads the GPU statistics (one read at a time), plots them and checks for a blow-up. */
+  pollStats(): Promise<Stats | null>;
+}
+
+export function createSetup(w: Scene, readouts: Readouts): Setup {
+  const { ctx } = w;
+  const P = ctx.params;
+
+  async function pollStats(): Promise<Stats | null> {
+    if (w.statsPending) return w.lastStats;
+    w.statsPending = true;
+    const mine = w.sim;
+    try {
+      const s = await mine.readStats();
+      if (mine !== w.sim) return w.lastStats; // rebuilt meanwhile
+      w.lastStats = s;
+      if (w.v0 === 0) w.v0 = s.volume;
+      readouts.push(s);
+      checkExplosion(w, s);
+      return s;
+    } finally {
+      w.statsPending = false;
+    }
+  }
+
+  function build(nx: number, ny: number, dx: number, fields: Partial<Fields>, params: SimParams) {
+    w.field?.destroy();
+    (w.sim as WaterSim | undefined)?.destroy();
+    const sim = new WaterSim(w.device, nx, ny, dx, params);
+    w.sim = sim;
+    sim.upload(fields);
+    w.field = ctx.renderer.createHeightField({
+      nx,
+      ny,
+      dx,
+      ground: sim.buffers.g,
+      depth: sim.buffers.eta,
+      origin: [-(nx - 1) * dx * 0.5, -(ny - 1) * dx * 0.5],
+      heightRange: [0, 1.6],
+      deepDepth: 1.2,
+    });
+    w.time = 0;
+    w.steps = 0;
+    w.lastStats = null;
+    w.surface = null;
+    readouts.clear();
+    let v0 = 0;
+    for (let k = 0; k < nx * ny; k++) v0 += fields.eta ? fields.eta[k]! : 0;
+    w.v0 = v0 * dx * dx;
+    const cam = ctx.renderer.camera;
+    cam.pitch = 0.75;
+    cam.yaw = 0.5;
+    cam.fit([0, 0.3, 0], 0.62 * Math.max(nx, ny) * dx); // the whole basin in view
+
+    void pollStats();
+  }
+
+  function loadPreset() {
+    w.scenarioMode = false;
+    const n = gridSize(w);
+    const preset = (PRESETS.includes(P.preset as Preset) ? P.preset : 'drop') as Preset;
+    build(n, n, SIDE / n, presetFields(preset, n), simParams(P));
+  }
+
+  return { build, loadPreset, pollStats };
+}
