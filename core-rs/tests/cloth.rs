@@ -574,3 +574,43 @@ fn fast_sweep_equals_the_link_by_link_sweep_bit_for_bit() {
         }
     }
 }
+
+/// Every value of the page's range sets, and what the core reads back (an f32 widened to f64)
+/// sets again: the page sends the core's own read-back (`pantin cloth bench --params` from
+/// the page's parameters did not, at dt = 1e-5 → 9.99999997e-6 < 1e-5).
+#[test]
+fn table_ranges_round_trip_through_the_core() {
+    use pantin_core::common::params::Kind;
+    let mut p = ClothParams::default();
+    let mut checked = 0;
+    for def in pantin_core::cloth::PARAMS {
+        let (lo, hi) = match def.kind {
+            Kind::Float { min, max, .. } => (min, max),
+            Kind::Int { min, max, .. } => (min as f64, max as f64),
+            _ => continue,
+        };
+        if p.get(def.name).is_err() {
+            continue; // a page-only parameter (wind, obstacle_x, ...), mapped in main.ts
+        }
+        for x in [lo, hi, 0.5 * (lo + hi)] {
+            let x = if matches!(def.kind, Kind::Int { .. }) {
+                x.round()
+            } else {
+                x
+            };
+            p.set(def.name, x)
+                .unwrap_or_else(|e| panic!("{} = {x}: {e}", def.name));
+            let back = p.get(def.name).unwrap();
+            p.set(def.name, back)
+                .unwrap_or_else(|e| panic!("{} read back as {back}: {e}", def.name));
+            checked += 1;
+        }
+        // above the range: refused (the grid size is clamped, with a notice)
+        let above = p.set(def.name, hi + (hi - lo).max(1.0));
+        match def.name {
+            "nx" | "ny" => assert!(matches!(above, Ok(Some(_))), "{}: {above:?}", def.name),
+            _ => assert!(above.is_err(), "{} above its range", def.name),
+        }
+    }
+    assert!(checked >= 30, "{checked} values checked");
+}

@@ -314,7 +314,7 @@ impl ClothParams {
     pub fn set(&mut self, name: &str, value: f64) -> Result<Option<String>, String> {
         let mut notice = None;
         let x = match find(PARAMS, name) {
-            Some(def) if TABLE_CHECKED.contains(&name) => def.check("cloth", value)?,
+            Some(def) if TABLE_CHECKED.contains(&name) => def.check_f32("cloth", value)?,
             _ => value,
         };
         match name {

@@ -264,6 +264,19 @@ impl ParamDef {
         Ok(x)
     }
 
+    /// [`ParamDef::check`] for a value the solver stores as `f32`: `x`, min and max are compared
+    /// after rounding to `f32`, so a value read back from the solver (an `f32` widened to
+    /// `f64`, e.g. dt = 1e-5 → 9.99999997e-6) is still inside the range it was set in.
+    pub fn check_f32(&self, chapter: &str, x: f64) -> Result<f64, String> {
+        let r = |v: f64| f64::from(v as f32);
+        match self.kind {
+            Kind::Float { min, max, .. } if x.is_finite() && (r(min)..=r(max)).contains(&r(x)) => {
+                Ok(x.clamp(min, max))
+            }
+            _ => self.check(chapter, x),
+        }
+    }
+
     /// The definition as JSON: `{name, unit, kind, min, max, step, log, options, default,
     /// resets, doc}` (the fields that apply to its kind).
     pub fn json(&self) -> Value {
@@ -390,6 +403,11 @@ mod tests {
         let dt = find(crate::cloth::PARAMS, "dt").unwrap();
         let e = dt.check("cloth", 1.0).unwrap_err();
         assert!(e.contains("cloth parameter dt") && e.contains(" s,"), "{e}");
+        // an f32 read back from the solver stays inside the range it was set in
+        let f = f64::from(1e-5_f32);
+        assert!(f < 1e-5 && dt.check("cloth", f).is_err());
+        assert_eq!(dt.check_f32("cloth", f), Ok(1e-5));
+        assert!(dt.check_f32("cloth", 0.9e-5).is_err());
         let it = find(crate::cloth::PARAMS, "iterations").unwrap();
         assert!(it.check("cloth", 2.5).unwrap_err().contains("whole number"));
         assert_eq!(it.check("cloth", 100.0), Ok(100.0));
