@@ -3,6 +3,24 @@
 use wasm_bindgen::prelude::*;
 
 use super::*;
+
+#[wasm_bindgen(typescript_custom_section)]
+const INTEGRATOR_READOUT_TS: &str = r#"
+/** What `IntegratorLabJs.readout()` returns; each array has one entry per method, in the order
+ * explicit Euler, symplectic Euler, Verlet, RK2, RK4. */
+export interface IntegratorReadout {
+  /** simulated time (s) */
+  t: number;
+  /** energy at t = 0 (J), the reference of every E/E0 */
+  e0: number;
+  /** positions (m, or θ in rad for the pendulum) */
+  x: Float64Array;
+  /** velocities */
+  v: Float64Array;
+  /** energies (J) */
+  energy: Float64Array;
+}
+"#;
 use crate::integrators::{IntegratorLab, Method, System};
 
 fn method(code: u32) -> Result<Method, JsError> {
@@ -64,6 +82,21 @@ impl IntegratorLabJs {
     /// `[x_0..x_4, v_0..v_4, E_0..E_4, t, E0_initial]` (see `IntegratorLab::state`).
     pub fn state(&self) -> Vec<f64> {
         self.lab.state()
+    }
+
+    /// The five methods now, by name: an `IntegratorReadout` object (what the page plots).
+    #[wasm_bindgen(unchecked_return_type = "IntegratorReadout")]
+    pub fn readout(&self) -> JsValue {
+        let s = self.lab.state();
+        let m = Method::COUNT;
+        let part = |a: usize| js_sys::Float64Array::from(&s[a..a + m]).into();
+        record(&[
+            ("t", self.lab.t().into()),
+            ("e0", s[3 * m + 1].into()),
+            ("x", part(0)),
+            ("v", part(m)),
+            ("energy", part(2 * m)),
+        ])
     }
 
     /// Sets the state (same layout as `state`). Throws on a wrong length or a non-finite entry.

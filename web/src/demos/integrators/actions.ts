@@ -18,7 +18,7 @@ export function integratorActions(
     /** Step the core only (no plots, no readouts): what the benchmark times. */
     raw_step: (n: unknown) => {
       s.lab.step(Number(n));
-      return labState(s.lab.state()).t();
+      return labState(s.lab).t();
     },
     broken: () => KEYS.map((_k, i) => Array.from(s.lab.broken(i))),
     limits: () => KEYS.map((_k, i) => s.lab.stability_limit(i)),

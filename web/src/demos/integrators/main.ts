@@ -79,9 +79,9 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       plots.flushPhase();
     },
     render: () => render(s, truth),
-    time: () => labState(s.lab.state()).t(),
+    time: () => labState(s.lab).t(),
     getState(): DemoState {
-      const st = labState(s.lab.state());
+      const st = labState(s.lab);
       return { x: st.xs(), v: st.vs(), energy: st.energies(), t: st.t(), e0: st.e0(), raw: st.raw };
     },
     setState(st) {

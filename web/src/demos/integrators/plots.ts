@@ -76,7 +76,7 @@ export function createPlots(s: Scene, truth: () => number[]): Plots {
       ePlot.clear();
     },
     record() {
-      const st = labState(s.lab.state());
+      const st = labState(s.lab);
       const t = st.t();
       const e0 = st.e0();
       const tr_ = truth();

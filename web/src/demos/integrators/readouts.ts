@@ -20,7 +20,7 @@ export function createReadouts(s: Scene, measuredLimit: (m: number) => number | 
   ctx.info.appendChild(table);
   return () => {
     const lab = s.lab;
-    const st = labState(lab.state());
+    const st = labState(lab);
     const w = omega(P);
     const wdt = w * Number(P.dt);
     const L = ctx.lang();

@@ -7,7 +7,7 @@ export function render(s: Scene, truth: () => number[]) {
   const P = ctx.params;
   const r = ctx.renderer;
   r.ground({ size: 12, gridStep: 0.5 });
-  const st = labState(s.lab.state());
+  const st = labState(s.lab);
   const tr_ = truth();
   const pend = systemId(P) === 1;
   for (let i = 0; i < M; i++) {

@@ -1,10 +1,12 @@
-// Typed reads of the lab's flat state [x0..x4, v0..v4, E0..E4, t, E_initial]: the offsets live here only.
+// Typed reads of the lab: the core's named readout (IntegratorReadout); the flat state only as pantin.state().raw.
+import type { IntegratorLabJs } from '../../pkg/pantin_core.js';
+
 /** Number of integrators (methods) the lab runs side by side. */
 export const M = 5;
 
 export interface LabState {
-  /** The flat array itself, as the core returns it. */
-  raw: Float64Array;
+  /** The core's flat state [x0..x4, v0..v4, E0..E4, t, E_initial] (pantin.state().raw). */
+  readonly raw: Float64Array;
   /** Time (s). */
   t(): number;
   /** Energy at t = 0 (J), the reference of every E/E0. */
@@ -23,16 +25,19 @@ export interface LabState {
   energies(): Float64Array;
 }
 
-export function labState(raw: Float64Array): LabState {
+export function labState(lab: IntegratorLabJs): LabState {
+  const r = lab.readout();
   return {
-    raw,
-    t: () => raw[3 * M]!,
-    e0: () => raw[3 * M + 1]!,
-    x: (m) => raw[m]!,
-    v: (m) => raw[M + m]!,
-    energy: (m) => raw[2 * M + m]!,
-    xs: () => raw.slice(0, M),
-    vs: () => raw.slice(M, 2 * M),
-    energies: () => raw.slice(2 * M, 3 * M),
+    get raw() {
+      return lab.state();
+    },
+    t: () => r.t,
+    e0: () => r.e0,
+    x: (m) => r.x[m]!,
+    v: (m) => r.v[m]!,
+    energy: (m) => r.energy[m]!,
+    xs: () => r.x.slice(),
+    vs: () => r.v.slice(),
+    energies: () => r.energy.slice(),
   };
 }
