@@ -1,30 +1,10 @@
 //! The `pantin` command line: JSON output, bit-exact state, determinism, exit codes.
 
-use std::process::{Command, Output};
-
 use serde_json::Value;
 
-fn pantin(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pantin"))
-        .args(args)
-        .output()
-        .expect("cannot start the pantin binary")
-}
-
-fn json_of(args: &[&str]) -> Value {
-    let out = pantin(args);
-    assert!(
-        out.status.success(),
-        "pantin {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "pantin {args:?} printed no valid JSON ({e}): {}",
-            String::from_utf8_lossy(&out.stdout)
-        )
-    })
-}
+#[path = "common/pantin_cli.rs"]
+mod pantin_cli;
+use pantin_cli::{json_of, pantin};
 
 fn floats(v: &Value) -> Vec<f64> {
     v.as_array()

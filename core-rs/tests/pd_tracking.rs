@@ -4,6 +4,8 @@
 
 #[path = "pd_tracking/cli.rs"]
 mod cli;
+#[path = "common/pantin_cli.rs"]
+mod pantin_cli;
 #[path = "pd_tracking/pd.rs"]
 mod pd;
 #[path = "pd_tracking/track.rs"]

@@ -2,36 +2,12 @@
 //! with the same options — same steps, same hash — in both torque modes and both roots, and
 //! refuses what `track` refuses and a run that blows up.
 
-use std::process::{Command, Output};
-
-use serde_json::Value;
+use crate::pantin_cli::{json_of, pantin};
 
 const WALK: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/../web/public/motions/walk.bvh"
 );
-
-fn pantin(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_pantin"))
-        .args(args)
-        .output()
-        .expect("cannot start the pantin binary")
-}
-
-fn json_of(args: &[&str]) -> Value {
-    let out = pantin(args);
-    assert!(
-        out.status.success(),
-        "pantin {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
-        panic!(
-            "pantin {args:?} printed no valid JSON ({e}): {}",
-            String::from_utf8_lossy(&out.stdout)
-        )
-    })
-}
 
 #[test]
 fn bench_times_the_run_track_makes() {
