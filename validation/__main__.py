@@ -9,6 +9,9 @@ Commands, named by chapter id (the old names still work as aliases):
                  and write its fields
   ragdoll bench  (alias ``ragdoll-bench``) time the ragdoll of `pantin ragdoll describe`
                  rebuilt in pybullet (Bullet)
+  articulated bench
+                 time pybullet's (Bullet's) forward simulation of the chains of
+                 `pantin articulated dynamics --mechanism chain:N`
 
 Each chapter's command lives in ``validation/<id>/cli.py`` as ``add_arguments(parser)`` plus
 ``main(args) -> int``; a new command is one ``add_parser`` block in :func:`parser`.
@@ -20,6 +23,7 @@ import argparse
 import json
 import sys
 
+from .articulated import cli as articulated_cli
 from .common import cl as vcl
 from .integrators import cli as integrators_cli
 from .ragdoll import cli as ragdoll_cli
@@ -63,6 +67,12 @@ def parser() -> argparse.ArgumentParser:
     old = sub.add_parser("ragdoll-bench", help=f"alias of `ragdoll bench`: {bench_help}")
     ragdoll_cli.add_bench_arguments(old)
     old.set_defaults(func=ragdoll_cli.main_bench)
+
+    ar = sub.add_parser("articulated", help="the articulated chapter's pybullet side (see `articulated bench`)")
+    asub = ar.add_subparsers(dest="articulated_command", required=True)
+    ab = asub.add_parser("bench", help="time pybullet's forward simulation of `pantin articulated dynamics` chains")
+    articulated_cli.add_arguments(ab)
+    ab.set_defaults(func=articulated_cli.main)
     return ap
 
 
