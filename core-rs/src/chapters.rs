@@ -5,13 +5,14 @@
 use crate::common::params::ParamDef;
 
 /// (chapter id, its parameter table), in course order.
-pub const CHAPTERS: [(&str, &[ParamDef]); 7] = [
+pub const CHAPTERS: [(&str, &[ParamDef]); 8] = [
     ("integrators", crate::integrators::PARAMS),
     ("collisions", crate::collisions::PARAMS),
     ("cloth", crate::cloth::PARAMS),
     ("shallow_water", crate::shallow_water::PARAMS),
     ("mocap", crate::mocap::PARAMS),
     ("ragdoll", crate::ragdoll::PARAMS),
+    ("articulated", crate::articulated::PARAMS),
     ("pd_tracking", crate::pd_tracking::PARAMS),
 ];
 

@@ -6,6 +6,7 @@
 pub mod chapters;
 pub mod common;
 
+pub mod articulated;
 pub mod cloth;
 pub mod collisions;
 pub mod integrators;

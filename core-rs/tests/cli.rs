@@ -278,13 +278,14 @@ fn bad_usage_exits_with_code_2_and_a_message() {
 
 /// The chapters with a command line, by id (the layout test of tests/demos.spec.ts checks
 /// the same list against the ready demos).
-const CHAPTERS: [&str; 7] = [
+const CHAPTERS: [&str; 8] = [
     "integrators",
     "collisions",
     "cloth",
     "shallow_water",
     "mocap",
     "ragdoll",
+    "articulated",
     "pd_tracking",
 ];
 

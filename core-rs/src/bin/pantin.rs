@@ -9,7 +9,9 @@
 use std::process::ExitCode;
 
 use pantin_core::common::cli::{usage, usage_error, CliResult, USAGE};
-use pantin_core::{cloth, collisions, integrators, mocap, pd_tracking, ragdoll, shallow_water};
+use pantin_core::{
+    articulated, cloth, collisions, integrators, mocap, pd_tracking, ragdoll, shallow_water,
+};
 
 /// A chapter's subcommand: its id, its help text and its entry point.
 struct Chapter {
@@ -19,7 +21,7 @@ struct Chapter {
 }
 
 /// Every chapter with a command line, in course order.
-const CHAPTERS: [Chapter; 7] = [
+const CHAPTERS: [Chapter; 8] = [
     Chapter {
         id: "integrators",
         help: integrators::cli::HELP,
@@ -49,6 +51,11 @@ const CHAPTERS: [Chapter; 7] = [
         id: "ragdoll",
         help: ragdoll::cli::HELP,
         run: ragdoll::cli::run,
+    },
+    Chapter {
+        id: "articulated",
+        help: articulated::cli::HELP,
+        run: articulated::cli::run,
     },
     Chapter {
         id: "pd_tracking",
