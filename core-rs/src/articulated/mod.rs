@@ -9,7 +9,8 @@
 //!
 //! [`model`] builds the mechanisms (chains, trees, the ragdoll chapter's skeletons), [`sim`]
 //! steps them (symplectic Euler, RK4), [`lab`] runs several methods side by side with the
-//! read-outs of the page (energy, joint drift, cost), [`cli`] is `pantin articulated`.
+//! read-outs of the page (energy, joint drift, cost), [`setup`] makes a lab from the
+//! parameter table's values, [`cli`] is `pantin articulated`.
 
 pub mod baraff;
 pub mod cli;
@@ -18,6 +19,7 @@ pub mod lab;
 pub mod model;
 mod params;
 pub mod rapier;
+pub mod setup;
 pub mod sim;
 pub mod small;
 pub mod spatial;

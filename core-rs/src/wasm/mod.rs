@@ -38,6 +38,7 @@ pub(crate) fn js_err(msg: String) -> JsError {
     JsError::new(&msg)
 }
 
+mod articulated;
 mod cloth;
 mod collisions;
 mod integrators;
@@ -45,6 +46,7 @@ mod mocap;
 mod pd_tracking;
 mod ragdoll;
 
+pub use articulated::*;
 pub use cloth::*;
 pub use collisions::*;
 pub use integrators::*;
