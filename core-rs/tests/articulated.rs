@@ -3,6 +3,8 @@
 
 #[path = "articulated/agree.rs"]
 mod agree;
+#[path = "articulated/cost.rs"]
+mod cost;
 #[path = "articulated/energy.rs"]
 mod energy;
 #[path = "articulated/random.rs"]

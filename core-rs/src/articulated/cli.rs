@@ -30,7 +30,8 @@ pub const HELP: &str = "\
                      [--n 1,2,5,10,25,50,100,200] [--mechanism chain|tree] [--joint ball|hinge]
                      [--seconds S] [--out FILE]
       ms per step of each method against n (best of three timings of at least S/3 s each,
-      default S = 0.3), and the log-log slope of each between n = 25 and n = 200.
+      default S = 0.3), and the log-log slope of each between n = 25 and n = 200; for the
+      dense method, the mass matrix's and the Cholesky solve's shares.
   pantin articulated dynamics --mechanism chain:N|tree:N [--joint hinge|ball] [--seed S]
                      [--states K] [--gravity G]
       The model (bodies, joints, inertias) and, at K seeded random states, the joint
@@ -227,6 +228,45 @@ pub fn time_method(model: &Model, method: Method, budget: f64) -> Result<f64, St
     Ok(best)
 }
 
+/// The dense method's step split in two (ms): the mass matrix and bias (CRBA and RNEA,
+/// O(n²) on a chain) and the Cholesky factorisation and solve (O(nv³)), each the best of
+/// three timings of at least `budget` s at the initial state.
+pub fn time_dense_parts(model: &Model, budget: f64) -> (f64, f64) {
+    let q = super::lab::initial_q(model, Config::default().initial_angle);
+    let qd = vec![0.1; model.nv];
+    let mut ws = Workspace::new(model);
+    let mut bias = vec![0.0; model.nv];
+    let zero = vec![0.0; model.nv];
+    let time = |f: &mut dyn FnMut()| {
+        let mut best = f64::INFINITY;
+        for _ in 0..3 {
+            let t = Instant::now();
+            let mut k = 0u64;
+            while k < 2 || t.elapsed().as_secs_f64() < budget {
+                f();
+                k += 1;
+            }
+            best = best.min(t.elapsed().as_secs_f64() * 1e3 / k as f64);
+        }
+        best
+    };
+    let matrix = time(&mut || {
+        rnea(model, &q, &qd, &zero, &[], &mut ws, &mut bias);
+        crba(model, &q, &mut ws);
+    });
+    crba(model, &q, &mut ws);
+    let h = ws.mass.clone();
+    let mut l = h.clone();
+    let mut b = vec![1.0; model.nv];
+    let factor = time(&mut || {
+        l.copy_from_slice(&h);
+        // a failure cannot happen for a mass matrix; the timing does not depend on it
+        let _ = super::dynamics::cholesky(&mut l, model.nv);
+        super::dynamics::cholesky_solve(&l, model.nv, &mut b);
+    });
+    (matrix, factor)
+}
+
 /// Least-squares slope of log(ms) against log(n) over the rows with 25 ≤ n ≤ 200.
 pub fn slope(rows: &[(usize, f64)]) -> Option<f64> {
     let pts: Vec<(f64, f64)> = rows
@@ -282,7 +322,13 @@ fn cmd_bench(o: &Options) -> R<()> {
             let model = Model::mechanism(&mech, ball, 9.81);
             let ms = time_method(&model, m, seconds / 3.0).map_err(run_error)?;
             pts.push((n, ms));
-            rows.push(json!({"method": m.name(), "n": n, "nv": model.nv, "ms_per_step": ms}));
+            let mut row = json!({"method": m.name(), "n": n, "nv": model.nv, "ms_per_step": ms});
+            if m == Method::Crba {
+                let (matrix, factor) = time_dense_parts(&model, seconds / 6.0);
+                row["ms_mass_matrix"] = json!(matrix);
+                row["ms_cholesky"] = json!(factor);
+            }
+            rows.push(row);
         }
         slopes.insert(m.name().into(), json!(slope(&pts)));
     }
