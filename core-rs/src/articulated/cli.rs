@@ -197,7 +197,7 @@ fn parse_list<T: std::str::FromStr>(s: &str, what: &str) -> R<Vec<T>> {
 /// ms per step of `method` on `model`: the best of three timings of at least `budget` s, each
 /// made of runs of at most 300 steps (0.3 s simulated) from the start: a 200-link ball chain
 /// whips its free end within half a second, and symplectic Euler at the default dt blows up
-/// there (ABA at step 507 in one run; the chain is chaotic, so CRBA's roundoff, on another
+/// there (ABA stopped at step 507 in one run; the chain is chaotic, so CRBA's roundoff, on another
 /// trajectory, did not), and the cost per step does not depend on the state.
 pub fn time_method(model: &Model, method: Method, budget: f64) -> Result<f64, String> {
     const RUN: u64 = 300;

@@ -279,9 +279,20 @@ impl Lab {
             match r {
                 Ok(()) => run.steps += 1,
                 Err(e) => {
+                    let advice = match run.method {
+                        Method::RapierMultibody | Method::RapierImpulse => {
+                            "lower dt or raise rapier's iterations"
+                        }
+                        Method::Baraff => {
+                            "lower dt (keep β·dt well below 1), choose RK4, or add joint damping"
+                        }
+                        _ => "lower dt, choose RK4, or add joint damping",
+                    };
                     run.failed = Some(format!(
-                        "{} failed at step {}: {e}",
+                        "{} stopped at t = {:.3} s (step {}): {e}. The integration is unstable \
+                         here: {advice}.",
                         run.method.name(),
+                        run.steps as f64 * dt,
                         run.steps + 1
                     ))
                 }

@@ -148,10 +148,9 @@ impl RapierSim {
         }
         self.world.step();
         let s = self.max_state();
-        if s.x.iter().chain(&s.v).chain(&s.w).any(|v| !v.is_finite()) {
-            return Err("the state is no longer finite".into());
-        }
-        Ok(())
+        let flat = |v: &Vec<DVec3>| v.iter().flat_map(|x| x.to_array()).collect::<Vec<f64>>();
+        let (x, v, w) = (flat(&s.x), flat(&s.v), flat(&s.w));
+        super::sim::check_rates(x.iter().chain(&v).chain(&w), w.iter())
     }
 
     pub fn bodies(&self, model: &Model) -> Vec<BodyWorld> {

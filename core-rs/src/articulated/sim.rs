@@ -184,10 +184,7 @@ impl ReducedSim {
             }
             Integrator::Rk4 => self.rk4(model, h)?,
         }
-        if self.q.iter().chain(&self.qd).any(|x| !x.is_finite()) {
-            return Err("the state is no longer finite".into());
-        }
-        Ok(())
+        check_rates(self.q.iter().chain(&self.qd), self.qd.iter())
     }
 
     fn rk4(&mut self, model: &Model, h: f64) -> Result<(), String> {
@@ -431,6 +428,27 @@ impl MaxSim {
         joint_accelerations(model, &s, &self.acc, qd, &mut qdd);
         Ok(qdd)
     }
+}
+
+/// Fastest rotation a run may reach (rad/s) before it is stopped as a runaway.
+pub const MAX_RATE: f64 = 1e4;
+
+/// A state is stopped when a value is not finite or a rotation rate exceeds [`MAX_RATE`].
+pub fn check_rates<'a>(
+    all: impl Iterator<Item = &'a f64>,
+    rates: impl Iterator<Item = &'a f64>,
+) -> Result<(), String> {
+    let mut all = all;
+    if all.any(|x| !x.is_finite()) {
+        return Err("the state is no longer finite".into());
+    }
+    let fastest = rates.fold(0.0f64, |m, x| m.max(x.abs()));
+    if fastest > MAX_RATE {
+        return Err(format!(
+            "runaway: a body turns at {fastest:.3e} rad/s (more than {MAX_RATE:e})"
+        ));
+    }
+    Ok(())
 }
 
 /// `dq/dt = ½ (ω, 0) ⊗ q` for a world angular velocity.

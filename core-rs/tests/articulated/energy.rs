@@ -37,3 +37,43 @@ fn a_double_pendulum_keeps_its_energy_with_rk4() {
         );
     }
 }
+
+/// The walk's skeleton hanging free (no joint limits, no damping): symplectic Euler at
+/// dt 1e-3 spins a light body up until the run stops, with the reason and what to change;
+/// RK4 at the same dt keeps the energy.
+#[test]
+fn the_hanging_skeleton_stops_under_symplectic_euler_and_holds_under_rk4() {
+    use pantin_core::common::physics::build::{build, BuildOptions};
+    use pantin_core::ragdoll::cli::load_clip;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../web/public/motions/walk.bvh"
+    );
+    let clip = load_clip(path).expect("the motion library (npm test's set-up writes it)");
+    let desc = build("walk", &clip, &BuildOptions::default()).unwrap();
+    let run = |integrator| {
+        let config = Config {
+            integrator,
+            ..Config::default()
+        };
+        let mut lab = Lab::skeleton(&desc, 9.81, 0.0, config, &[Method::Aba]).unwrap();
+        lab.step(5000);
+        lab.readout(0)
+    };
+    let euler = run(Integrator::SemiImplicitEuler);
+    let msg = euler
+        .failed
+        .expect("symplectic Euler should stop within 5 s");
+    assert!(
+        msg.contains("choose RK4") && msg.contains("aba stopped at t ="),
+        "{msg}"
+    );
+    let rk4 = run(Integrator::Rk4);
+    assert!(rk4.failed.is_none(), "{:?}", rk4.failed);
+    assert!(
+        rk4.energy_drift.abs() < 1e-5,
+        "RK4: E(5 s)/E0 − 1 = {:.2e}",
+        rk4.energy_drift
+    );
+    eprintln!("{msg}\nRK4: E(5 s)/E0 − 1 = {:.2e}", rk4.energy_drift);
+}
