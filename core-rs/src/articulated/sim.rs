@@ -331,7 +331,6 @@ impl MaxSim {
             .accelerations(model, s, &self.f, self.stabilise, self.beta, &mut self.acc)
     }
 
-    #[allow(clippy::needless_range_loop)] // i indexes the stages and the bodies together
     pub fn step(&mut self, model: &Model, h: f64) -> Result<(), String> {
         match self.integrator {
             Integrator::SemiImplicitEuler => {
@@ -346,36 +345,44 @@ impl MaxSim {
                 }
             }
             Integrator::Rk4 => {
+                // RK4 on (x, q, v, ω), the quaternions in ℝ⁴ (q̇ = ½ (ω, 0) ⊗ q), normalised
+                // at each stage and at the end
                 let s0 = self.state.clone();
                 let n = s0.x.len();
-                let mut ks: Vec<[Vec<(DVec3, DVec3)>; 2]> = Vec::with_capacity(4);
+                // per stage and body: (ẋ, q̇) and (v̇, ω̇)
+                let mut kx: Vec<Vec<(DVec3, DQuat)>> = Vec::with_capacity(4);
+                let mut kv: Vec<Vec<(DVec3, DVec3)>> = Vec::with_capacity(4);
                 let mut s = s0.clone();
                 for stage in 0..4 {
                     if stage > 0 {
                         let c = if stage == 3 { h } else { 0.5 * h };
-                        let [kx, kv] = &ks[stage - 1];
                         for i in 0..n {
-                            s.x[i] = s0.x[i] + kx[i].0 * c;
-                            s.rot[i] = (s0.rot[i] + quat_rate(s0.rot[i], kx[i].1) * c).normalize();
-                            s.v[i] = s0.v[i] + kv[i].0 * c;
-                            s.w[i] = s0.w[i] + kv[i].1 * c;
+                            let (dx, dq) = kx[stage - 1][i];
+                            let (dv, dw) = kv[stage - 1][i];
+                            s.x[i] = s0.x[i] + dx * c;
+                            s.rot[i] = (s0.rot[i] + dq * c).normalize();
+                            s.v[i] = s0.v[i] + dv * c;
+                            s.w[i] = s0.w[i] + dw * c;
                         }
                     }
                     self.accel(model, &s, &[])?;
-                    let kx: Vec<(DVec3, DVec3)> = (0..n).map(|i| (s.v[i], s.w[i])).collect();
-                    ks.push([kx, self.acc.clone()]);
+                    kx.push(
+                        (0..n)
+                            .map(|i| (s.v[i], quat_rate(s.rot[i], s.w[i])))
+                            .collect(),
+                    );
+                    kv.push(self.acc.clone());
                 }
                 let st = &mut self.state;
+                let w6 = h / 6.0;
                 for i in 0..n {
-                    let comb = |f: &dyn Fn(usize) -> DVec3| {
-                        (f(0) + f(1) * 2.0 + f(2) * 2.0 + f(3)) * (h / 6.0)
-                    };
-                    st.x[i] = s0.x[i] + comb(&|k| ks[k][0][i].0);
-                    st.v[i] = s0.v[i] + comb(&|k| ks[k][1][i].0);
-                    st.w[i] = s0.w[i] + comb(&|k| ks[k][1][i].1);
-                    // the quaternion rate is linear in ω: combine the stages' ω about q0
-                    let wbar = comb(&|k| ks[k][0][i].1) / h;
-                    st.rot[i] = (s0.rot[i] + quat_rate(s0.rot[i], wbar) * h).normalize();
+                    let (k0, k1, k2, k3) = (kx[0][i], kx[1][i], kx[2][i], kx[3][i]);
+                    let (a0, a1, a2, a3) = (kv[0][i], kv[1][i], kv[2][i], kv[3][i]);
+                    st.x[i] = s0.x[i] + (k0.0 + k1.0 * 2.0 + k2.0 * 2.0 + k3.0) * w6;
+                    st.rot[i] =
+                        (s0.rot[i] + (k0.1 + k1.1 * 2.0 + k2.1 * 2.0 + k3.1) * w6).normalize();
+                    st.v[i] = s0.v[i] + (a0.0 + a1.0 * 2.0 + a2.0 * 2.0 + a3.0) * w6;
+                    st.w[i] = s0.w[i] + (a0.1 + a1.1 * 2.0 + a2.1 * 2.0 + a3.1) * w6;
                 }
             }
         }
@@ -383,16 +390,9 @@ impl MaxSim {
             self.solver.project(model, &mut self.state)?;
         }
         let st = &self.state;
-        if st
-            .x
-            .iter()
-            .chain(&st.v)
-            .chain(&st.w)
-            .any(|v| !v.is_finite())
-        {
-            return Err("the state is no longer finite".into());
-        }
-        Ok(())
+        let flat = |v: &Vec<DVec3>| v.iter().flat_map(|x| x.to_array()).collect::<Vec<f64>>();
+        let (x, v, w) = (flat(&st.x), flat(&st.v), flat(&st.w));
+        check_rates(x.iter().chain(&v).chain(&w), w.iter())
     }
 
     pub fn bodies(&self, model: &Model) -> Vec<BodyWorld> {
