@@ -35,6 +35,20 @@ pub struct ArticulatedLabJs {
     lab: Lab,
 }
 
+impl ArticulatedLabJs {
+    /// Run k, or a thrown error naming the runs there are (a panic would abort the module).
+    fn run(&self, k: usize) -> Result<usize, JsError> {
+        if k < self.lab.runs.len() {
+            Ok(k)
+        } else {
+            Err(js_err(format!(
+                "no run {k}: this lab runs {} method(s)",
+                self.lab.runs.len()
+            )))
+        }
+    }
+}
+
 #[wasm_bindgen]
 impl ArticulatedLabJs {
     /// A lab from the chapter's parameter values (a JSON object by name; absent ones at their
@@ -61,8 +75,10 @@ impl ArticulatedLabJs {
     }
 
     /// Advances run k by n steps (a failed run stays where it failed).
-    pub fn step_run(&mut self, k: usize, n: u32) {
+    pub fn step_run(&mut self, k: usize, n: u32) -> Result<(), JsError> {
+        let k = self.run(k)?;
         self.lab.step_run(k, u64::from(n));
+        Ok(())
     }
 
     /// Advances every run by n steps.
@@ -71,11 +87,12 @@ impl ArticulatedLabJs {
     }
 
     #[wasm_bindgen(unchecked_return_type = "ArticulatedReadout")]
-    pub fn readout(&mut self, k: usize) -> JsValue {
+    pub fn readout(&mut self, k: usize) -> Result<JsValue, JsError> {
+        let k = self.run(k)?;
         let r = self.lab.readout(k);
         let steps = self.lab.runs[k].steps as f64;
         let time = self.lab.time(k);
-        record(&[
+        Ok(record(&[
             ("method", JsValue::from_str(r.method.name())),
             ("energy", r.energy.into()),
             ("energyDrift", r.energy_drift.into()),
@@ -89,20 +106,22 @@ impl ArticulatedLabJs {
                 "failed",
                 JsValue::from_str(r.failed.as_deref().unwrap_or("")),
             ),
-        ])
+        ]))
     }
 
     /// Run k's capsules: per body the two end points (world, m) and the radius, 7 numbers.
-    pub fn capsules(&mut self, k: usize) -> Vec<f64> {
+    pub fn capsules(&mut self, k: usize) -> Result<Vec<f64>, JsError> {
+        let k = self.run(k)?;
         let bodies = self.lab.bodies(k);
-        capsule_ends(&self.lab.model, &bodies)
+        Ok(capsule_ends(&self.lab.model, &bodies)
             .iter()
             .flat_map(|(a, b, r)| [a.x, a.y, a.z, b.x, b.y, b.z, *r])
-            .collect()
+            .collect())
     }
 
     /// Run k's centre of mass of the whole mechanism (world, m).
-    pub fn com(&mut self, k: usize) -> Vec<f64> {
+    pub fn com(&mut self, k: usize) -> Result<Vec<f64>, JsError> {
+        let k = self.run(k)?;
         let bodies = self.lab.bodies(k);
         let m = self.lab.model.total_mass();
         let c = self
@@ -113,22 +132,22 @@ impl ArticulatedLabJs {
             .zip(&bodies)
             .fold(glam::DVec3::ZERO, |s, (b, w)| s + w.com * b.mass)
             / m;
-        vec![c.x, c.y, c.z]
+        Ok(vec![c.x, c.y, c.z])
     }
 
     /// Run k's joint coordinates q (hinge angles; ball quaternions x, y, z, w).
-    pub fn q(&self, k: usize) -> Vec<f64> {
-        self.lab.coordinates(k).0
+    pub fn q(&self, k: usize) -> Result<Vec<f64>, JsError> {
+        Ok(self.lab.coordinates(self.run(k)?).0)
     }
 
     /// Run k's joint rates q̇.
-    pub fn qd(&self, k: usize) -> Vec<f64> {
-        self.lab.coordinates(k).1
+    pub fn qd(&self, k: usize) -> Result<Vec<f64>, JsError> {
+        Ok(self.lab.coordinates(self.run(k)?).1)
     }
 
     /// FNV-1a 64 of run k's (q, q̇), as `pantin articulated run` prints it.
-    pub fn hash(&self, k: usize) -> String {
-        format!("{:016x}", self.lab.hash(k))
+    pub fn hash(&self, k: usize) -> Result<String, JsError> {
+        Ok(format!("{:016x}", self.lab.hash(self.run(k)?)))
     }
 
     pub fn bodies(&self) -> usize {
