@@ -5,12 +5,18 @@ test('the index lists every chapter in course order with its state', async ({ pa
   await load(page, './');
   const items = page.locator('#chapters > li');
   const demos = await page.evaluate(() => window.pantin.demos());
-  expect(demos.length).toBeGreaterThanOrEqual(10);
+  expect(demos.length).toBeGreaterThanOrEqual(11);
   await expect(items).toHaveCount(demos.length);
   const ids = await items.evaluateAll((els) => els.map((e) => (e as HTMLElement).dataset.demo));
   expect(ids.slice(0, 4)).toEqual(['integrators', 'collisions', 'cloth', 'shallow_water']);
   const chapters = demos.map((d) => d.chapter);
   expect(chapters).toEqual([...chapters].sort((a, b) => a - b));
+  // articulated bodies come between ragdolls and PD tracking (chapter 7)
+  const num = Object.fromEntries(demos.map((d) => [d.id, d.chapter]));
+  expect(['ragdoll', 'articulated', 'pd_tracking', 'motion_graph', 'balance', 'simbicon'].map((id) => num[id])).toEqual(
+    [6, 7, 8, 9, 10, 11],
+  );
+  await expect(page.locator('li[data-demo=articulated] .badge')).toHaveText(/ready/i);
   await expect(page.locator('li[data-demo=integrators] .badge')).toHaveText(/ready/i);
   await expect(page.locator('li[data-demo=simbicon] .badge')).toHaveText(/planned/i);
   // French

@@ -3,7 +3,7 @@ import type { DemoMeta } from '../../app/types';
 // Planned chapter: listed in the course index, no demo yet (see the issue tracker).
 export const meta: DemoMeta = {
   id: 'balance',
-  chapter: 9,
+  chapter: 10,
   slides: '31–32',
   title: { en: 'Balance', fr: 'Équilibre' },
   summary: {

@@ -3,7 +3,7 @@ import type { DemoMeta } from '../../app/types';
 // Planned chapter: listed in the course index, no demo yet (see the issue tracker).
 export const meta: DemoMeta = {
   id: 'motion_graph',
-  chapter: 8,
+  chapter: 9,
   slides: '27–30',
   title: { en: 'Motion graphs with physics exits', fr: 'Graphes de mouvements et sorties physiques' },
   summary: {

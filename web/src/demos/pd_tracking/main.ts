@@ -1,4 +1,4 @@
-// Chapter 7: PD tracking. The ragdoll of the ragdoll chapter (rapier3d, Rust core) tracks a
+// Chapter 8: PD tracking. The ragdoll of the ragdoll chapter (rapier3d, Rust core) tracks a
 // library clip: explicit PD torques τ = kp(θd ⊖ θ) + kd(θ̇d − θ̇) per joint (slide 26) or
 // rapier's implicit joint motors, with the root held by the "hand of god" or left physical.
 // Everything is computed by PdTrackerJs (core-rs/src/control, WASM); this file forwards the

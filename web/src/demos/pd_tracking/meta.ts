@@ -39,7 +39,7 @@ function groupParams(g: string): ParamLabel[] {
 
 export const meta: DemoMeta = {
   id: 'pd_tracking',
-  chapter: 7,
+  chapter: 8,
   slides: '25–26',
   title: { en: 'PD tracking of the mocap', fr: 'Suivi PD de la capture' },
   summary: {

@@ -3,7 +3,7 @@ import type { DemoMeta } from '../../app/types';
 // Planned chapter: listed in the course index, no demo yet (see the issue tracker).
 export const meta: DemoMeta = {
   id: 'simbicon',
-  chapter: 10,
+  chapter: 11,
   slides: '33–34',
   title: { en: 'SIMBICON walking', fr: 'Marche SIMBICON' },
   summary: {
