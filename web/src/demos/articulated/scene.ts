@@ -1,0 +1,130 @@
+// The lab's life: build it from the parameters (and the clip, for a skeleton), step every run
+// with its own stopwatch, and stop a run that failed or is too slow to run live.
+import type { DemoContext } from '../../app/types';
+import { fitCamera } from './draw';
+import type { Panel } from './panel';
+import { clipTextFor, LIVE_STEP_LIMIT_MS, methodInfo, STEP_WINDOW_MS, type ArtState, type Core } from './state';
+
+export interface Scene {
+  /** Rebuilds the lab from the parameters (fetches the clip first for a skeleton). */
+  rebuild(): Promise<boolean>;
+  /** Builds the lab now from the given BVH text; false (the old lab kept) on error. */
+  build(text: string): boolean;
+  /** Advances every running run n steps. */
+  step(n: number): void;
+}
+
+export function createScene(ctx: DemoContext, core: Core, s: ArtState, panel: Panel, clip: { text: string }): Scene {
+  const P = ctx.params;
+  const fr = () => ctx.lang() === 'fr';
+
+  function build(text: string): boolean {
+    let lab;
+    try {
+      lab = new core.ArticulatedLabJs(JSON.stringify(P), String(P.clip), text);
+    } catch (e) {
+      const msg = e instanceof Error ? e.message : String(e);
+      s.buildError = s.lab ? `${msg} (${fr() ? 'le mécanisme précédent reste' : 'the previous mechanism stays'})` : msg;
+      ctx.notice(s.buildError);
+      panel.update();
+      return false;
+    }
+    s.lab?.free();
+    s.lab = lab;
+    s.methods = lab.methods();
+    s.stepMs = s.methods.map(() => 0);
+    s.accMs = s.methods.map(() => 0);
+    s.accSteps = s.methods.map(() => 0);
+    s.windowStart = performance.now();
+    s.failed = s.methods.map(() => '');
+    s.announced = s.methods.map(() => false);
+    s.suspended = s.methods.map(() => false);
+    s.highlight = Math.min(s.highlight, Math.max(0, s.methods.length - 1));
+    s.buildError = '';
+    clip.text = text;
+    panel.clearPlots();
+    panel.record();
+    panel.failures();
+    panel.legend();
+    panel.update();
+    fitCamera(ctx, s);
+    return true;
+  }
+
+  async function rebuild(): Promise<boolean> {
+    const seq = ++s.buildSeq;
+    let text = '';
+    try {
+      text = await clipTextFor(P);
+    } catch (e) {
+      s.buildError = e instanceof Error ? e.message : String(e);
+      ctx.notice(s.buildError);
+      panel.update();
+      return false;
+    }
+    if (seq !== s.buildSeq) return false; // a newer rebuild started meanwhile: it wins
+    return build(text);
+  }
+
+  /** Announces runs that stopped since the last call; pauses the page when every run failed. */
+  function check() {
+    let changed = false;
+    s.failed.forEach((why, k) => {
+      if (!why || s.announced[k]) return;
+      s.announced[k] = true;
+      changed = true;
+      ctx.notice(`${methodInfo(s.methods[k]!).label[ctx.lang()]}: ${why}`);
+    });
+    if (!changed) return;
+    panel.failures();
+    panel.legend();
+    if (s.methods.length && s.failed.every((w, k) => w && !s.suspended[k])) {
+      ctx.explode({
+        en: `Every method failed (${s.failed.join('; ')}). Lower the time step h, β or the ground stiffness, then reset.`,
+        fr: `Toutes les méthodes ont échoué (${s.failed.join(' ; ')}). Réduisez le pas h, β ou la raideur du sol, puis réinitialisez.`,
+      });
+    }
+  }
+
+  function step(n: number) {
+    const lab = s.lab;
+    if (!lab) return;
+    // a plot point about every 1/60 s simulated, whatever h is
+    const every = Math.max(1, Math.round(1 / 60 / Number(P.dt)));
+    let left = n;
+    while (left > 0) {
+      const k = Math.min(left, every);
+      for (let i = 0; i < s.methods.length; i++) {
+        if (s.failed[i]) continue;
+        const t0 = performance.now();
+        lab.step_run(i, k);
+        const ms = (performance.now() - t0) / k;
+        s.accMs[i]! += ms * k;
+        s.accSteps[i]! += k;
+        if (!s.stepMs[i]) s.stepMs[i] = ms; // the first estimate, until a window closes
+        const why = lab.readout(i).failed;
+        if (why) s.failed[i] = why;
+        else if (ms > LIVE_STEP_LIMIT_MS) {
+          s.suspended[i] = true;
+          s.failed[i] = fr()
+            ? `${ms.toFixed(0)} ms par pas, trop lent pour tourner en direct (au-delà de ${LIVE_STEP_LIMIT_MS} ms) ; la mesure du coût le chronomètre`
+            : `${ms.toFixed(0)} ms per step, too slow to run live (above ${LIVE_STEP_LIMIT_MS} ms); the cost measurement times it`;
+        }
+      }
+      left -= k;
+      const now = performance.now();
+      if (now - s.windowStart >= STEP_WINDOW_MS) {
+        s.methods.forEach((_, i) => {
+          if (s.accSteps[i]! > 0) s.stepMs[i] = s.accMs[i]! / s.accSteps[i]!;
+          s.accMs[i] = 0;
+          s.accSteps[i] = 0;
+        });
+        s.windowStart = now;
+      }
+      panel.record();
+    }
+    check();
+  }
+
+  return { rebuild, build, step };
+}
