@@ -341,38 +341,38 @@ impl Baraff {
         Ok(())
     }
 
-    /// Post-stabilisation: positions, then velocities, projected onto the constraints (one
-    /// Newton step each, mass-weighted, with the tree factorisation).
-    pub fn project(&mut self, model: &Model, s: &mut MaxState) -> Result<(), String> {
+    /// Solves `[M Jᵀ; J 0] [Δ; μ] = [0; r]` at state `s` with `r` per joint from `rhs`: the
+    /// mass-weighted correction `Δ` that makes `J Δ = r` (into `self.rb`).
+    fn correction(
+        &mut self,
+        model: &Model,
+        s: &MaxState,
+        rhs: impl Fn(&Self, usize) -> [f64; 6],
+    ) -> Result<(), String> {
         self.assemble(model, s);
         self.factor(model)?;
         for i in 0..model.bodies.len() {
             self.rb[i] = [0.0; 6];
+            let r = rhs(self, i);
             let mut rj = [0.0; 6];
-            for (k, x) in rj.iter_mut().enumerate().take(self.rows[i].m) {
-                *x = -self.rows[i].c[k];
-            }
+            rj[..self.rows[i].m].copy_from_slice(&r[..self.rows[i].m]);
             self.rj[i] = rj;
         }
-        // J Δx = −C: the sign of C (parent minus child) is J's, so Δx solves it directly
         self.solve(model);
+        Ok(())
+    }
+
+    /// Post-stabilisation: positions, then velocities, projected onto the constraints (one
+    /// Newton step each, mass-weighted, with the tree factorisation).
+    pub fn project(&mut self, model: &Model, s: &mut MaxState) -> Result<(), String> {
+        // J Δx = −C: C is (parent − child), the sign of J, so Δx solves it directly
+        self.correction(model, s, |b, i| b.rows[i].c.map(|x| -x))?;
         for i in 0..model.bodies.len() {
             let d = self.rb[i];
             s.x[i] += DVec3::new(d[0], d[1], d[2]);
             s.rot[i] = (quat_exp(DVec3::new(d[3], d[4], d[5])) * s.rot[i]).normalize();
         }
-        self.assemble(model, s);
-        self.factor(model)?;
-        for i in 0..model.bodies.len() {
-            self.rb[i] = [0.0; 6];
-            let jv = self.jv(model, s, i);
-            let mut rj = [0.0; 6];
-            for (k, x) in rj.iter_mut().enumerate().take(self.rows[i].m) {
-                *x = -jv[k];
-            }
-            self.rj[i] = rj;
-        }
-        self.solve(model);
+        self.correction(model, s, |b, i| b.jv(model, s, i).map(|x| -x))?;
         for i in 0..model.bodies.len() {
             let d = self.rb[i];
             s.v[i] += DVec3::new(d[0], d[1], d[2]);

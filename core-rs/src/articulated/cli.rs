@@ -10,6 +10,7 @@ use super::baraff::{MaxState, Stabilise};
 use super::dynamics::{aba, crba, crba_forward, rnea, world_bodies, Workspace};
 use super::lab::{capsule_ends, quat_of, Config, Lab, Method};
 use super::model::{Joint, Mechanism, Model};
+use super::random::{self, Rng};
 use super::sim::{Ground, Integrator, MaxSim};
 use super::PARAMS;
 use crate::common::cli::{emit, options, run_error, usage, usage_error, CliResult, Options};
@@ -338,21 +339,6 @@ fn cmd_bench(o: &Options) -> R<()> {
     )
 }
 
-/// xorshift64* for the seeded states of `dynamics`.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn sym(&mut self) -> f64 {
-        2.0 * self.next() - 1.0
-    }
-}
-
 fn cmd_dynamics(o: &Options) -> R<()> {
     let model = model_of(o)?;
     let seed: u64 = o.num("seed", 1)?;
@@ -360,7 +346,7 @@ fn cmd_dynamics(o: &Options) -> R<()> {
     if states > 1000 {
         return usage("--states must be at most 1000");
     }
-    let mut rng = Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
+    let mut rng = Rng::new(seed);
     let bodies: Vec<Value> = model
         .bodies
         .iter()
@@ -386,19 +372,7 @@ fn cmd_dynamics(o: &Options) -> R<()> {
     let nv = model.nv;
     let mut out = Vec::new();
     for _ in 0..states {
-        let mut q = model.zero_q();
-        for b in &model.bodies {
-            match b.joint {
-                Joint::Hinge(_) => q[b.q_index] = 2.5 * rng.sym(),
-                Joint::Ball => {
-                    let r =
-                        DQuat::from_xyzw(rng.sym(), rng.sym(), rng.sym(), rng.sym()).normalize();
-                    q[b.q_index..b.q_index + 4].copy_from_slice(&[r.x, r.y, r.z, r.w]);
-                }
-            }
-        }
-        let qd: Vec<f64> = (0..nv).map(|_| 2.0 * rng.sym()).collect();
-        let tau: Vec<f64> = (0..nv).map(|_| 3.0 * rng.sym()).collect();
+        let (q, qd, tau) = random::state(&mut rng, &model);
         let mut a_aba = vec![0.0; nv];
         aba(&model, &q, &qd, &tau, &[], &mut ws, &mut a_aba);
         let mut a_crba = vec![0.0; nv];

@@ -18,6 +18,7 @@ pub mod dynamics;
 pub mod lab;
 pub mod model;
 mod params;
+pub mod random;
 pub mod rapier;
 pub mod setup;
 pub mod sim;

@@ -166,31 +166,32 @@ impl Model {
     pub fn mechanism(m: &Mechanism, ball: bool, gravity: f64) -> Model {
         let g = DVec3::new(0.0, -gravity, 0.0);
         let jname = if ball { "ball" } else { "hinge" };
+        // link i of length l: a rod hanging along −y from its joint, the root at HANG_HEIGHT
+        let rod = |i: usize, parent: Option<usize>, axis: DVec3, tree: DMat3, l: f64| Body {
+            name: format!("link{i}"),
+            parent,
+            joint: if ball {
+                Joint::Ball
+            } else {
+                Joint::Hinge(axis)
+            },
+            origin: match parent {
+                None => DVec3::new(0.0, HANG_HEIGHT, 0.0),
+                Some(_) => DVec3::new(0.0, -l, 0.0),
+            },
+            tree,
+            mass: LINK_MASS,
+            com: DVec3::new(0.0, -0.5 * l, 0.0),
+            inertia: rod_inertia(LINK_MASS, l, LINK_RADIUS),
+            q_index: 0,
+            v_index: 0,
+            shape: (DVec3::ZERO, DVec3::new(0.0, -l, 0.0), LINK_RADIUS),
+        };
         match *m {
             Mechanism::Chain(n) => {
                 let l = CHAIN_LENGTH / n as f64;
                 let bodies = (0..n)
-                    .map(|i| Body {
-                        name: format!("link{i}"),
-                        parent: i.checked_sub(1),
-                        joint: if ball {
-                            Joint::Ball
-                        } else {
-                            Joint::Hinge(DVec3::Z)
-                        },
-                        origin: if i == 0 {
-                            DVec3::new(0.0, HANG_HEIGHT, 0.0)
-                        } else {
-                            DVec3::new(0.0, -l, 0.0)
-                        },
-                        tree: DMat3::IDENTITY,
-                        mass: LINK_MASS,
-                        com: DVec3::new(0.0, -0.5 * l, 0.0),
-                        inertia: rod_inertia(LINK_MASS, l, LINK_RADIUS),
-                        q_index: 0,
-                        v_index: 0,
-                        shape: (DVec3::ZERO, DVec3::new(0.0, -l, 0.0), LINK_RADIUS),
-                    })
+                    .map(|i| rod(i, i.checked_sub(1), DVec3::Z, DMat3::IDENTITY, l))
                     .collect();
                 Model::new(bodies, g, format!("chain:{n} {jname}"))
             }
@@ -210,27 +211,7 @@ impl Model {
                                 * super::spatial::axis_angle(DVec3::Z, side * 0.436)
                         };
                         let axis = if d % 2 == 1 { DVec3::Z } else { DVec3::X };
-                        Body {
-                            name: format!("link{i}"),
-                            parent,
-                            joint: if ball {
-                                Joint::Ball
-                            } else {
-                                Joint::Hinge(axis)
-                            },
-                            origin: if i == 0 {
-                                DVec3::new(0.0, HANG_HEIGHT, 0.0)
-                            } else {
-                                DVec3::new(0.0, -l, 0.0)
-                            },
-                            tree,
-                            mass: LINK_MASS,
-                            com: DVec3::new(0.0, -0.5 * l, 0.0),
-                            inertia: rod_inertia(LINK_MASS, l, LINK_RADIUS),
-                            q_index: 0,
-                            v_index: 0,
-                            shape: (DVec3::ZERO, DVec3::new(0.0, -l, 0.0), LINK_RADIUS),
-                        }
+                        rod(i, parent, axis, tree, l)
                     })
                     .collect();
                 Model::new(bodies, g, format!("tree:{n} {jname}"))

@@ -18,10 +18,11 @@ fn rel_err(a: &[f64], b: &[f64]) -> f64 {
 
 #[test]
 fn aba_crba_and_baraff_agree_on_random_trees() {
+    let _serial = crate::serial();
     let mut rng = Rng::new(7);
     let mut worst = [0.0f64; 3];
     for trial in 0..60 {
-        let n = 1 + (rng.next() * 30.0) as usize;
+        let n = 1 + (rng.uniform() * 30.0) as usize;
         let model = tree(&mut rng, n);
         let (q, qd, tau) = state(&mut rng, &model);
         let mut ws = Workspace::new(&model);
@@ -61,9 +62,10 @@ fn aba_crba_and_baraff_agree_on_random_trees() {
 
 #[test]
 fn the_mass_matrix_is_symmetric_positive_definite_and_gives_the_kinetic_energy() {
+    let _serial = crate::serial();
     let mut rng = Rng::new(11);
     for _ in 0..20 {
-        let n = 1 + (rng.next() * 20.0) as usize;
+        let n = 1 + (rng.uniform() * 20.0) as usize;
         let model = tree(&mut rng, n);
         let (q, qd, _) = state(&mut rng, &model);
         let mut ws = Workspace::new(&model);

@@ -35,6 +35,7 @@ fn slopes(ball: bool, methods: &[Method]) -> Vec<f64> {
 
 #[test]
 fn aba_and_baraff_are_linear_and_the_dense_solve_is_not() {
+    let _serial = crate::serial();
     let methods = [Method::Aba, Method::Baraff, Method::Crba];
     let hinge = slopes(false, &methods);
     let ball = slopes(true, &methods);

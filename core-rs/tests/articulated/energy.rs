@@ -6,6 +6,7 @@ use pantin_core::articulated::sim::Integrator;
 
 #[test]
 fn a_double_pendulum_keeps_its_energy_with_rk4() {
+    let _serial = crate::serial();
     let config = Config {
         dt: 1e-4,
         integrator: Integrator::Rk4,
@@ -43,6 +44,7 @@ fn a_double_pendulum_keeps_its_energy_with_rk4() {
 /// RK4 at the same dt keeps the energy.
 #[test]
 fn the_hanging_skeleton_stops_under_symplectic_euler_and_holds_under_rk4() {
+    let _serial = crate::serial();
     use pantin_core::common::physics::build::{build, BuildOptions};
     use pantin_core::ragdoll::cli::load_clip;
     let path = concat!(
