@@ -17,6 +17,8 @@ export interface CostOptions {
   methods?: string[];
   /** Wall time spent timing one point (ms); the fastest of five batches is kept. */
   budgetMs?: number;
+  /** Skip a method's larger n once one step takes longer than this (ms; default SKIP_ABOVE_MS). */
+  skipAboveMs?: number;
   /** Parameters given to every lab (dt, integrator, …); links, joint and the method flags are the measurement's. */
   params?: Record<string, unknown>;
 }
@@ -59,9 +61,10 @@ export function logLogSlope(xs: number[], ys: number[]): number | null {
 
 const nextTask = () => new Promise<void>((r) => setTimeout(r, 0));
 
-/** Steps one lab takes before the timing moves to a fresh one (4 s at h = 1 ms: a chain of
- * hinges under symplectic Euler runs away after about 35 s). */
-const MAX_STEPS_PER_LAB = 4000;
+/** Steps one lab takes before the timing moves to a fresh one (0.4 s at h = 1 ms: under symplectic
+ * Euler a chain of 200 balls runs away after 0.5 s, one of 25 hinges after 35 s; the cost of a
+ * step does not depend on the state for the in-house methods). */
+const MAX_STEPS_PER_LAB = 400;
 
 /**
  * Times one method on one chain: batches double until one lasts a millisecond (the page's clock
@@ -102,10 +105,11 @@ function timePoint(
   try {
     const budget = o.budgetMs ?? 60;
     const first = timed(1);
-    if (first > SKIP_ABOVE_MS) return { ms: first, steps, nv: lab.nv(), failed: lab.readout(0).failed };
+    if (first > (o.skipAboveMs ?? SKIP_ABOVE_MS))
+      return { ms: first, steps, nv: lab.nv(), failed: lab.readout(0).failed };
     let batch = 1;
     let ms = timed(batch);
-    while (ms < 1 && batch < 2048 && !lab.readout(0).failed) {
+    while (ms < 1 && batch < 256 && !lab.readout(0).failed) {
       batch *= 2;
       ms = timed(batch);
     }
@@ -153,7 +157,7 @@ export async function measureCost(
       if (p.failed) {
         skip = p.failed;
         res.skipped.push(`${m}: ${p.failed}`);
-      } else if (p.ms > SKIP_ABOVE_MS) {
+      } else if (p.ms > (o.skipAboveMs ?? SKIP_ABOVE_MS)) {
         skip = `one step took ${p.ms.toFixed(0)} ms at n = ${n}`;
         res.skipped.push(`${m}: larger n skipped (${skip})`);
       }
