@@ -39,7 +39,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       if (plot) panel.showCost(null, true);
       costRunning = measureCost(
         core,
-        { ...o, params: { dt: P.dt, integrator: P.integrator, gravity: P.gravity, ...(o.params ?? {}) } },
+        // the cost of a step does not depend on h: the default h keeps every chain stable while timed
+        { ...o, params: { integrator: P.integrator, gravity: P.gravity, ...(o.params ?? {}) } },
         (r) => plot && panel.showCost(r, true),
         () => disposed,
       ).finally(() => (costRunning = null));

@@ -186,7 +186,7 @@ export function createPanel(
         const m = methodInfo(r.method);
         const state = s.failed[k]
           ? `<span class="${s.suspended[k] ? 'warn' : 'bad'}">${s.suspended[k] ? (fr() ? 'suspendu' : 'suspended') : fr() ? 'échoué' : 'failed'}</span>`
-          : `<span class="ok">${fr() ? 'en cours' : 'running'}</span>`;
+          : `<span class="ok">ok</span>`;
         return `<tr data-method="${r.method}"><td><span class="swatch" style="background:${m.color}"></span>${L(m.label)}</td><td>${fmtE(r.energyDrift)}</td><td>${fmtE(r.drift)}</td><td>${fmtE(r.maxDrift)}</td><td>${(s.stepMs[k] ?? 0).toFixed(4)}</td><td>${r.time.toFixed(2)}</td><td>${state}</td></tr>`;
       })
       .join('');
@@ -226,8 +226,9 @@ export function createPanel(
     const col = (f: (r: (typeof rs)[number], k: number) => number) =>
       METHODS.map((m) => {
         const e = by.get(m.name);
-        // nothing before a run's first step (rapier's energy is not defined there)
-        return e && e[0].steps > 0 ? f(e[0], e[1]) : NaN;
+        // nothing before a run's first step (rapier's energy is not defined there) nor after it
+        // stopped (a blown-up state would squash the others' scale)
+        return e && e[0].steps > 0 && !s.failed[e[1]] ? f(e[0], e[1]) : NaN;
       });
     const e = col((r) => r.energyDrift);
     const d = col((r) => Math.max(DRIFT_FLOOR, r.drift));

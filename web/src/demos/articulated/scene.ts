@@ -39,6 +39,7 @@ export function createScene(ctx: DemoContext, core: Core, s: ArtState, panel: Pa
     s.failed = s.methods.map(() => '');
     s.announced = s.methods.map(() => false);
     s.suspended = s.methods.map(() => false);
+    slow = s.methods.map(() => 0);
     s.highlight = Math.min(s.highlight, Math.max(0, s.methods.length - 1));
     s.buildError = '';
     clip.text = text;
@@ -86,9 +87,13 @@ export function createScene(ctx: DemoContext, core: Core, s: ArtState, panel: Pa
     }
   }
 
+  /** Consecutive chunks over the live limit, per run (one slow chunk may be a pause of the page). */
+  let slow: number[] = [];
+
   function step(n: number) {
     const lab = s.lab;
     if (!lab) return;
+    if (slow.length !== s.methods.length) slow = s.methods.map(() => 0);
     // a plot point about every 1/60 s simulated, whatever h is
     const every = Math.max(1, Math.round(1 / 60 / Number(P.dt)));
     let left = n;
@@ -103,8 +108,9 @@ export function createScene(ctx: DemoContext, core: Core, s: ArtState, panel: Pa
         s.accSteps[i]! += k;
         if (!s.stepMs[i]) s.stepMs[i] = ms; // the first estimate, until a window closes
         const why = lab.readout(i).failed;
+        if (ms <= LIVE_STEP_LIMIT_MS) slow[i] = 0;
         if (why) s.failed[i] = why;
-        else if (ms > LIVE_STEP_LIMIT_MS) {
+        else if (ms > LIVE_STEP_LIMIT_MS && ++slow[i]! >= 3) {
           s.suspended[i] = true;
           s.failed[i] = fr()
             ? `${ms.toFixed(0)} ms par pas, trop lent pour tourner en direct (au-delà de ${LIVE_STEP_LIMIT_MS} ms) ; la mesure du coût le chronomètre`
