@@ -55,6 +55,7 @@ impl RagdollWorld {
         }
         let mut joints = Vec::with_capacity(desc.joints.len());
         let mut limits = Vec::with_capacity(desc.joints.len());
+        let mut rapier_limits = Vec::with_capacity(desc.joints.len());
         for j in &desc.joints {
             let mask = match j.kind {
                 JointKind::Ball => JointAxesMask::LOCKED_SPHERICAL_AXES,
@@ -67,7 +68,12 @@ impl RagdollWorld {
             if let Limits::Hinge([lo, hi]) = j.limits {
                 g = g.limits(JointAxis::AngX, [lo as f32, hi as f32]);
             }
-            // impulse ball joints also keep rapier's per-axis limits (see `limits.rs`)
+            // impulse ball joints also keep rapier's per-axis limits (see `limits.rs`: switched
+            // off while the joint is far from them)
+            rapier_limits.push(!matches!(
+                (j.limits, self.params.formulation),
+                (Limits::Ball { .. }, Formulation::Multibody)
+            ));
             if let (Limits::Ball { .. }, Formulation::Impulse) = (j.limits, self.params.formulation)
             {
                 let (lo, hi) = j.limits.boxed();
@@ -134,6 +140,7 @@ impl RagdollWorld {
             bodies,
             joints,
             limits,
+            rapier_limits,
             subtree,
             multibody,
         });

@@ -16,7 +16,9 @@
 //!   joints through than rapier's limits do; together, fewer joints end more than 0.05 rad
 //!   past after 3 s than with rapier's limits alone (`tests/ragdoll.rs`: 12 against 18 of the
 //!   library's and corpus' 668 joints, and 40–85 % fewer in each of five perturbed scenes:
-//!   drops of 0.3 and 0.6 m, 6 and 12 iterations, friction 0.5).
+//!   drops of 0.3 and 0.6 m, 6 and 12 iterations, friction 0.5). rapier's per-axis rows are
+//!   switched off while the joint is far from every limit ([`RAPIER_REACH`]), where they
+//!   cannot act: the same trajectories, bit for bit, at less cost.
 //! - Multibody formulation: rapier limits a multibody ball joint on its integrated angular
 //!   coordinates, which are not these angles at all, so its links carry no rapier limits;
 //!   instead each ball joint has a limit-only impulse joint between the two links whose frame
@@ -36,7 +38,7 @@ use rapier3d::prelude::*;
 
 use super::super::build::clamp_box;
 use super::maths::{axis_angle, dv, joint_frames, pose};
-use super::RagdollWorld;
+use super::{JointHandle, RagdollWorld};
 
 /// The limit-only joint of a ball joint (see the module docs and [`limit_rows`]).
 #[derive(Clone, Copy, Debug)]
@@ -129,6 +131,18 @@ fn limit_rows(
     (rows, n)
 }
 
+/// rapier's own per-axis limit rows of an impulse ball joint are on only while the joint is
+/// within this angle (rad) of one of its limits, plus [`RAPIER_SPIN`] times the angle it turns
+/// in one step at its current relative angular velocity. rapier's row pushes only once its
+/// limit is crossed (the impulse is bounded to zero inside the range) and is rebuilt every
+/// substep, so a joint that cannot reach a limit within the step gets exactly nothing from
+/// it: switching the rows off there changes no result (the same state hashes), and saves
+/// their Jacobians, their atan2 per substep and their solver passes.
+const RAPIER_REACH: f64 = 0.15;
+/// See [`RAPIER_REACH`]: a safety factor on the angle turned in one step (an impact can speed
+/// a joint up within the step).
+const RAPIER_SPIN: f64 = 3.0;
+
 /// Violations deeper than this (rad, along the gradient) pull back along the shortest rotation.
 const DEEP: f64 = 0.2;
 /// The [`LimitRow::bit`] of that row.
@@ -208,6 +222,28 @@ impl RagdollWorld {
                 let w_rel = fp.inverse() * (dv(bc.angvel()) - dv(bp.angvel()));
                 let reach = (LIMIT_REACH + w_rel.length() * dt).min(0.5);
                 let (lo, hi) = jd.limits.boxed();
+                if let JointHandle::Impulse(h) = inst.joints[k] {
+                    // rapier's own per-axis rows only within reach of a limit (see
+                    // `RAPIER_REACH`): far from its limits they cannot act this step
+                    let far = RAPIER_REACH + RAPIER_SPIN * w_rel.length() * dt;
+                    let c = [q.x, q.y, q.z];
+                    let near = (0..3).any(|a| {
+                        let theta = 2.0 * libm::atan2(c[a], q.w);
+                        c[a] * c[a] + q.w * q.w < 1e-12
+                            || theta - lo[a] < far
+                            || hi[a] - theta < far
+                    });
+                    if near != inst.rapier_limits[k] {
+                        if let Some(joint) = self.world.impulse_joints.get_mut(h, false) {
+                            if near {
+                                joint.data.limit_axes |= JointAxesMask::ANG_AXES;
+                            } else {
+                                joint.data.limit_axes.remove(JointAxesMask::ANG_AXES);
+                            }
+                            inst.rapier_limits[k] = near;
+                        }
+                    }
+                }
                 let (rows, n) = limit_rows(q, &lo, &hi, reach, DEEP_STEP);
                 let bits = rows[..n].iter().fold(0u8, |m, r| m | 1 << r.bit);
                 let keep = match lj.at {

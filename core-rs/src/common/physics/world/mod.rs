@@ -71,6 +71,9 @@ struct Instance {
     joints: Vec<JointHandle>,
     /// Per joint: the limit-only impulse joint of a ball joint (`None` for hinges).
     limits: Vec<Option<LimitJoint>>,
+    /// Per joint: whether rapier's own per-axis limits are on the joint now (impulse ball
+    /// joints carry them only near a limit, see `limits.rs`; hinges always; multibody never).
+    rapier_limits: Vec<bool>,
     /// Per joint: the bodies its child carries (the child and its descendants).
     subtree: Vec<Vec<usize>>,
     /// Whether its joints are multibody joints (its formulation when it was added).
