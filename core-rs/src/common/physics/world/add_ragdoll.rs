@@ -132,6 +132,14 @@ impl RagdollWorld {
                     .collect()
             })
             .collect();
+        let project_bounds = desc
+            .joints
+            .iter()
+            .map(|j| {
+                let (lo, hi) = j.limits.boxed();
+                super::projection::project_bounds(&lo, &hi)
+            })
+            .collect();
         let multibody = joints
             .iter()
             .any(|j| matches!(j, JointHandle::Multibody(_)));
@@ -141,6 +149,7 @@ impl RagdollWorld {
             joints,
             limits,
             rapier_limits,
+            project_bounds,
             subtree,
             multibody,
         });

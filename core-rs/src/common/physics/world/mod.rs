@@ -74,6 +74,8 @@ struct Instance {
     /// Per joint: whether rapier's own per-axis limits are on the joint now (impulse ball
     /// joints carry them only near a limit, see `limits.rs`; hinges always; multibody never).
     rapier_limits: Vec<bool>,
+    /// Per joint: [`projection::project_bounds`] of its limit box.
+    project_bounds: Vec<[[f64; 2]; 3]>,
     /// Per joint: the bodies its child carries (the child and its descendants).
     subtree: Vec<Vec<usize>>,
     /// Whether its joints are multibody joints (its formulation when it was added).

@@ -22,6 +22,27 @@ const PROJECT_TOL: f64 = 0.025;
 /// turned out in one go, or the solver pushes it back between steps.
 const PROJECT_STEP: f64 = 1.0;
 
+/// Per axis, bounds on the ratio `q_a / q_w` of a joint rotation (`q_w > 0`) inside which
+/// its angle `2·atan2(q_a, q_w)` lies more than [`PROJECT_TOL`] − 1e-6 rad from the limit box's
+/// outside: a joint with every ratio strictly inside is certainly not projected, without
+/// its three `atan2`. The 1e-6 rad margin is many orders above the rounding of `atan2` and
+/// `tan`, so the test never skips a joint the exact measure would project.
+pub(super) fn project_bounds(lo: &[f64; 3], hi: &[f64; 3]) -> [[f64; 2]; 3] {
+    let tol = PROJECT_TOL - 1e-6;
+    let half = std::f64::consts::FRAC_PI_2;
+    let mut b = [[0.0; 2]; 3];
+    for a in 0..3 {
+        let (l, h) = (0.5 * (lo[a] - tol), 0.5 * (hi[a] + tol));
+        // past a half-turn the ratio is no longer monotonic in the angle: never skip there
+        b[a] = if l > -half && h < half && l < h {
+            [libm::tan(l), libm::tan(h)]
+        } else {
+            [f64::INFINITY, f64::NEG_INFINITY]
+        };
+    }
+    b
+}
+
 /// Multibody joints are projected only while every body of their ragdoll turns slower than
 /// this (rad/s): a joint turned in the middle of an impact keeps its velocity and comes back
 /// out faster. Projected through impacts, the corpus' thin test rod (twist inertia 1/1000 of
@@ -71,6 +92,11 @@ impl RagdollWorld {
                 let (fp, fc, q) = joint_frames(bp, bc, jd);
                 if multibody.is_some() && !at_rest {
                     continue;
+                }
+                let b = &inst.project_bounds[k];
+                let ratio = [q.x / q.w, q.y / q.w, q.z / q.w];
+                if q.w > 0.0 && (0..3).all(|a| b[a][0] < ratio[a] && ratio[a] < b[a][1]) {
+                    continue; // certainly within PROJECT_TOL (see `project_bounds`)
                 }
                 if inst.desc.limit_violation(k, q) <= PROJECT_TOL {
                     continue;
