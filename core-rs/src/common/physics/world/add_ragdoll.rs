@@ -6,7 +6,7 @@ use glam::{DQuat, DVec3, Vec3};
 use rapier3d::prelude::*;
 
 use super::super::build::{JointKind, Limits, RagdollDesc};
-use super::filter::tag;
+use super::filter::{filter_joints, tag};
 use super::limits::LimitJoint;
 use super::maths::pose;
 use super::{Formulation, Instance, JointHandle, RagdollWorld};
@@ -48,7 +48,6 @@ impl RagdollWorld {
                 .friction(self.params.friction as f32)
                 .restitution(self.params.restitution as f32)
                 .user_data(tag(r, i))
-                .active_hooks(ActiveHooks::FILTER_CONTACT_PAIRS)
                 .build();
             self.world.insert_collider(col, Some(h));
             bodies.push(h);
@@ -111,9 +110,7 @@ impl RagdollWorld {
                 },
             });
         }
-        self.filter
-            .tables
-            .push((desc.len(), desc.no_collide.clone()));
+        filter_joints(&mut self.world.impulse_joints, desc, &bodies);
         let subtree = desc
             .joints
             .iter()

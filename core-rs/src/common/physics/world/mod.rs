@@ -11,8 +11,8 @@
 //!
 //! One step ([`RagdollWorld::step`]): the ball joints' limit rows are set for the coming step
 //! (`limits.rs`), the multibody links get their damping torques (`damping.rs`), rapier steps
-//! with the contact filter (`filter.rs`), and joints left past their limits are projected
-//! back (`projection.rs`).
+//! (pairs of `no_collide` bodies are kept apart by the joints of `filter.rs`), and joints left
+//! past their limits are projected back (`projection.rs`).
 //!
 //! Files, one concern each: `params.rs` (world parameters and their ranges), `maths.rs`
 //! (f64 ↔ rapier's f32, joint-rotation helpers), `limits.rs` (ball-joint limit rows),
@@ -39,7 +39,6 @@ use glam::{DQuat, DVec3, Vec3};
 use rapier3d::prelude::*;
 
 use super::build::RagdollDesc;
-use filter::Filter;
 use limits::LimitJoint;
 use maths::{dq, dv};
 
@@ -95,7 +94,6 @@ pub enum Hit {
 pub struct RagdollWorld {
     params: WorldParams,
     world: PhysicsWorld,
-    filter: Filter,
     ragdolls: Vec<Instance>,
     balls: Vec<RigidBodyHandle>,
     obstacles: Vec<RigidBodyHandle>,
@@ -124,7 +122,6 @@ impl RagdollWorld {
         Ok(RagdollWorld {
             params,
             world,
-            filter: Filter { tables: Vec::new() },
             ragdolls: Vec::new(),
             balls: Vec::new(),
             obstacles: Vec::new(),
@@ -192,7 +189,7 @@ impl RagdollWorld {
         for &(h, t, _) in &damping {
             self.world.bodies[h].add_torque(t, true);
         }
-        self.world.step_with_events(&self.filter, &());
+        self.world.step_with_events(&(), &());
         for &(h, _, user) in &damping {
             let rb = &mut self.world.bodies[h];
             rb.reset_torques(false);
