@@ -110,10 +110,12 @@ impl RagdollWorld {
         world.gravity = Vec3::new(0.0, -(params.gravity as f32), 0.0);
         world.integration_parameters.dt = params.dt as f32;
         world.integration_parameters.num_solver_iterations = params.iterations;
-        let ground =
-            world.insert_body(RigidBodyBuilder::fixed().translation(Vec3::new(0.0, -0.5, 0.0)));
+        // the ground plane y = 0 as a half-space: its contact with a capsule is two
+        // point–plane tests, where the 400 m × 1 m box it replaces took a polygonal-feature
+        // contact per ragdoll body and step (8 % of the instructions of 100 ragdolls)
+        let ground = world.insert_body(RigidBodyBuilder::fixed());
         world.insert_collider(
-            ColliderBuilder::cuboid(200.0, 0.5, 200.0)
+            ColliderBuilder::halfspace(rapier3d::na::Unit::new_unchecked(Vec3::Y))
                 .friction(params.friction as f32)
                 .restitution(params.restitution as f32)
                 .build(),
