@@ -87,11 +87,13 @@ impl RagdollWorld {
             // ball joints keep rapier's per-axis limits as well, see `limits.rs`)
             limits.push(match j.limits {
                 Limits::Ball { .. } => {
-                    let lj = GenericJointBuilder::new(JointAxesMask::empty())
+                    // disabled while it has no rows (see `update_limits`)
+                    let mut lj = GenericJointBuilder::new(JointAxesMask::empty())
                         .local_frame1(pose(j.anchor_parent, j.frame_parent))
                         .local_frame2(pose(j.anchor_child, j.frame_child))
                         .contacts_enabled(false)
                         .build();
+                    lj.set_enabled(false);
                     Some(LimitJoint {
                         handle: self.world.impulse_joints.insert(b1, b2, lj, true),
                         at: None,

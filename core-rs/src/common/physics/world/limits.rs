@@ -265,6 +265,10 @@ impl RagdollWorld {
                 };
                 let data = &mut joint.data;
                 data.limit_axes = JointAxesMask::empty();
+                // without rows the joint is disabled: the solver then skips it altogether
+                // (an enabled joint without rows still took its share of the joint assembly
+                // and of every substep's joint pass)
+                data.set_enabled(n > 0);
                 if n == 0 {
                     lj.at = None;
                     continue;
