@@ -32,7 +32,8 @@ pub const HELP: &str = "\
                      [--seconds S] [--out FILE]
       ms per step of each method against n (best of three timings of at least S/3 s each,
       default S = 0.3), and the log-log slope of each between n = 25 and n = 200; for the
-      dense method, the mass matrix's and the Cholesky solve's shares.
+      dense method, the mass matrix's and the Cholesky solve's shares. A method that runs
+      away is timed over the steps it took, and its row says why it stopped (`failed`).
   pantin articulated dynamics --mechanism chain:N|tree:N [--joint hinge|ball] [--seed S]
                      [--states K] [--gravity G]
       The model (bodies, joints, inertias) and, at K seeded random states, the joint
@@ -200,33 +201,46 @@ fn parse_list<T: std::str::FromStr>(s: &str, what: &str) -> R<Vec<T>> {
 /// whips its free end within half a second, and symplectic Euler at the default dt blows up
 /// there (ABA stopped at step 507 in one run; the chain is chaotic, so CRBA's roundoff, on another
 /// trajectory, did not), and the cost per step does not depend on the state.
-pub fn time_method(model: &Model, method: Method, budget: f64) -> Result<f64, String> {
+///
+/// A run that stops (a runaway) is timed over the steps it took; its reason comes back with
+/// the time (`None` when not even the warm-up's two steps went through).
+pub fn time_method(
+    model: &Model,
+    method: Method,
+    budget: f64,
+) -> Result<(Option<f64>, Option<String>), String> {
     const RUN: u64 = 300;
     let config = Config::default();
     let mut best = f64::INFINITY;
+    let mut failed = None;
     for _ in 0..3 {
         let (mut steps, mut spent) = (0u64, 0.0f64);
-        while spent < budget {
+        while spent < budget && failed.is_none() {
             let mut lab = Lab::new(model.clone(), config.clone(), &[method])?;
             lab.step_run(0, 2); // warm-up: first allocations
+            let start = lab.runs[0].steps;
             let t = Instant::now();
-            let mut done = 0u64;
             let mut batch = 1u64;
-            while done < RUN && t.elapsed().as_secs_f64() < budget {
-                let b = batch.min(RUN - done);
+            while lab.runs[0].steps - start < RUN
+                && lab.runs[0].failed.is_none()
+                && t.elapsed().as_secs_f64() < budget
+            {
+                let b = batch.min(RUN - (lab.runs[0].steps - start));
                 lab.step_run(0, b);
-                done += b;
                 batch *= 2;
             }
             spent += t.elapsed().as_secs_f64();
-            steps += done;
-            if let Some(e) = &lab.runs[0].failed {
-                return Err(e.clone());
-            }
+            steps += lab.runs[0].steps - start;
+            failed = lab.runs[0].failed.clone();
         }
-        best = best.min(spent * 1e3 / steps as f64);
+        if steps > 0 {
+            best = best.min(spent * 1e3 / steps as f64);
+        }
+        if failed.is_some() {
+            break;
+        }
     }
-    Ok(best)
+    Ok((best.is_finite().then_some(best), failed))
 }
 
 /// The dense method's step split in two (ms): the mass matrix and bias (CRBA and RNEA,
@@ -321,9 +335,11 @@ fn cmd_bench(o: &Options) -> R<()> {
         for &n in &ns {
             let mech = Mechanism::parse(&format!("{kind}:{n}")).map_err(usage_error)?;
             let model = Model::mechanism(&mech, ball, 9.81);
-            let ms = time_method(&model, m, seconds / 3.0).map_err(run_error)?;
-            pts.push((n, ms));
-            let mut row = json!({"method": m.name(), "n": n, "nv": model.nv, "ms_per_step": ms});
+            let (ms, failed) = time_method(&model, m, seconds / 3.0).map_err(run_error)?;
+            if let Some(ms) = ms {
+                pts.push((n, ms));
+            }
+            let mut row = json!({"method": m.name(), "n": n, "nv": model.nv, "ms_per_step": ms, "failed": failed});
             if m == Method::Crba {
                 let (matrix, factor) = time_dense_parts(&model, seconds / 6.0);
                 row["ms_mass_matrix"] = json!(matrix);

@@ -15,7 +15,9 @@ fn slopes(ball: bool, methods: &[Method]) -> Vec<f64> {
     for _round in 0..5 {
         for (k, &m) in methods.iter().enumerate() {
             for (j, model) in models.iter().enumerate() {
-                let ms = time_method(model, m, 0.004).unwrap();
+                let (ms, failed) = time_method(model, m, 0.004).unwrap();
+                assert!(failed.is_none(), "{failed:?}");
+                let ms = ms.unwrap();
                 best[k][j] = best[k][j].min(ms);
             }
         }
