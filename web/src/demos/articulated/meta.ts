@@ -10,7 +10,7 @@ const opt = (value: string, en: string, fr = en) => ({ value, label: { en, fr } 
 export const meta: DemoMeta = {
   id: 'articulated',
   chapter: 7,
-  slides: '24',
+  slides: '23',
   title: { en: 'Articulated bodies: ABA and Baraff', fr: 'Corps articulés : ABA et Baraff' },
   summary: {
     en: 'Featherstone’s articulated-body algorithm and Baraff’s linear-time Lagrange multipliers, written out and run side by side with the dense O(n³) solve and rapier’s joints: energy, joint drift and cost against n.',
