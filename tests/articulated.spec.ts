@@ -1,10 +1,11 @@
 // Chapter articulated in the browser: the default methods run side by side and fill the plots,
 // WASM gives the native CLI's state for each of the five methods (same hash), ball chains, trees
 // and a clip's skeleton run, Baraff's joints drift apart without stabilisation and not with it, a run
-// that fails stops alone with its message, URL values are clamped, and the cost against n is
-// measured with its log-log slopes.
+// that fails stops alone with its message, URL values are clamped, the cost against n is
+// measured with its log-log slopes, and a student's own BVH becomes the skeleton (the native
+// CLI's state on it) while a malformed one names its line and the previous lab runs on.
 import { execFileSync } from 'node:child_process';
-import { existsSync, statSync } from 'node:fs';
+import { existsSync, readFileSync, statSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import type { Page } from '@playwright/test';
@@ -12,6 +13,14 @@ import { test, expect, load, openPaused, noErrors } from './fixtures';
 
 const ROOT = fileURLToPath(new URL('..', import.meta.url));
 const METHODS = ['aba', 'baraff', 'crba', 'rapier-multibody', 'rapier-impulse'];
+const CORPUS = join(process.env.PANTIN_SHARED ?? join(ROOT, '..', 'shared'), 'data', 'mocap');
+/** A small CMU clip of the corpus (93 kB, 31 joints, 125 frames; MANIFEST.txt). */
+const STUDENT_BVH = join(CORPUS, 'cmu3dsmax_jumping_jacks_30fps.bvh');
+
+function corpus(path: string): string {
+  if (!existsSync(path)) throw new Error(`BVH corpus file ${path} not found (set PANTIN_SHARED)`);
+  return readFileSync(path, 'utf8');
+}
 
 function pantinCli(args: string[]): Record<string, unknown> {
   const exes = ['debug', 'release'].map((p) => join(ROOT, 'target', p, 'pantin')).filter(existsSync);
@@ -33,6 +42,15 @@ interface Readout {
 }
 
 const readouts = (page: Page) => page.evaluate(() => window.pantin.call('readouts')) as Promise<Readout[]>;
+
+interface Info {
+  label: string;
+  bodies: number;
+  nv: number;
+  buildError: string;
+  file: string | null;
+}
+const info = (page: Page) => page.evaluate(() => window.pantin.call('info')) as Promise<Info>;
 
 test('the default methods run side by side, fill the plots and draw, in both languages', async ({ page, watch }) => {
   await load(page, './?demo=articulated');
@@ -202,5 +220,114 @@ test('the cost against n is measured and drawn, with log-log slopes per method',
   expect(r.slopes.aba!).toBeLessThan(1.6);
   expect(r.slopes.crba!).toBeGreaterThan(1.6);
   await page.screenshot({ path: join(ROOT, 'test-results', 'articulated-cost.png'), fullPage: true });
+  noErrors(watch);
+});
+
+test("a student's BVH (action and file input) becomes the skeleton, runs every method, equals the native CLI", async ({
+  page,
+  watch,
+}) => {
+  const text = corpus(STUDENT_BVH);
+  await load(page, './?demo=articulated');
+  await openPaused(page, 'articulated');
+  expect(await page.evaluate(([t, n]) => window.pantin.call('loadBvh', t, n), [text, 'jacks.bvh'])).toBe(true);
+  const i = await info(page);
+  expect(i.file).toBe('jacks.bvh');
+  expect(i.label).toContain('jacks.bvh');
+  expect(i.bodies).toBeGreaterThan(10);
+  expect(i.buildError).toBe('');
+  // the mechanism switched to the skeleton; the file is not in the URL, the page says a link gives the library clip
+  expect((await page.evaluate(() => window.pantin.params())).mechanism).toBe('skeleton');
+  expect(page.url()).toContain('mechanism=skeleton');
+  expect(page.url()).not.toContain('jacks');
+  await expect(page.locator('.articulated-panel [data-k=status]')).toContainText('jacks.bvh');
+  await expect(page.locator('.articulated-panel [data-file="jacks.bvh"]')).toContainText('library clip only');
+  expect(await page.evaluate(() => window.pantin.step(300))).toBe(300);
+  for (const r of await readouts(page)) {
+    expect(r.failed, r.method).toBe('');
+    expect(r.steps, r.method).toBe(300);
+    expect(Number.isFinite(r.energyDrift), r.method).toBe(true);
+  }
+  const native = pantinCli([
+    'articulated',
+    'run',
+    '--mechanism',
+    `bvh:${STUDENT_BVH}`,
+    '--method',
+    'aba',
+    '--steps',
+    '300',
+  ]);
+  expect(native.steps).toBe(300);
+  expect(await page.evaluate(() => window.pantin.call('hash', 'aba'))).toBe(native.hash);
+  // a reset keeps the file's skeleton
+  await page.evaluate(() => window.pantin.reset());
+  expect((await info(page)).file).toBe('jacks.bvh');
+
+  // the real file input: the same skeleton under another name, read locally with its progress bar
+  await openPaused(page, 'articulated');
+  await page
+    .locator('.articulated-panel input[type=file]')
+    .setInputFiles({ name: 'my_jacks.bvh', mimeType: 'text/plain', buffer: Buffer.from(text) });
+  await expect.poll(async () => (await info(page)).file).toBe('my_jacks.bvh');
+  await expect(page.locator('.articulated-panel progress')).toBeHidden();
+  expect(await page.evaluate(() => window.pantin.step(100))).toBe(100);
+  for (const r of await readouts(page)) expect(r.failed, r.method).toBe('');
+  const native100 = pantinCli([
+    'articulated',
+    'run',
+    '--mechanism',
+    `bvh:${STUDENT_BVH}`,
+    '--method',
+    'aba',
+    '--steps',
+    '100',
+  ]);
+  expect(await page.evaluate(() => window.pantin.call('hash', 'aba'))).toBe(native100.hash);
+  // choosing a library clip replaces the file
+  await page.evaluate(() => window.pantin.set('clip', 'walk'));
+  await expect.poll(async () => (await info(page)).label).toContain('walk');
+  expect((await info(page)).file).toBeNull();
+  noErrors(watch);
+});
+
+test('a malformed BVH names its line; the previous mechanism keeps running', async ({ page, watch }) => {
+  const lines = corpus(STUDENT_BVH).split('\n');
+  const first = lines.findIndex((l) => l.startsWith('Frame Time')) + 1; // 0-based index of frame 0's line
+  const values = lines[first + 3]!.trim().split(/\s+/);
+  values[2] = '1.5x';
+  lines[first + 3] = values.join(' ');
+  const bad = lines.join('\n');
+  const line = `line ${first + 4},`;
+  await load(page, './?demo=articulated');
+  await openPaused(page, 'articulated');
+  await page.evaluate(() => window.pantin.step(50));
+  // through the file input
+  await page
+    .locator('.articulated-panel input[type=file]')
+    .setInputFiles({ name: 'bad.bvh', mimeType: 'text/plain', buffer: Buffer.from(bad) });
+  await expect.poll(async () => (await info(page)).buildError).toContain(line);
+  let i = await info(page);
+  expect(i.buildError).toContain('bad.bvh');
+  expect(i.buildError).toContain('previous mechanism');
+  expect(i.label).toBe('chain:5 hinge');
+  expect(i.file).toBeNull();
+  await expect(page.locator('.articulated-panel [data-k=status]')).toContainText(line);
+  await expect(page.locator('.notice', { hasText: line }).first()).toBeVisible();
+  expect((await page.evaluate(() => window.pantin.params())).mechanism).toBe('chain');
+  // the chain was not rebuilt and goes on
+  expect(await page.evaluate(() => window.pantin.time())).toBeCloseTo(0.05, 9);
+  expect(await page.evaluate(() => window.pantin.step(50))).toBe(50);
+  expect(await page.evaluate(() => window.pantin.time())).toBeCloseTo(0.1, 9);
+  // through the action
+  expect(await page.evaluate((t) => window.pantin.call('loadBvh', t, 'bad2.bvh'), bad)).toBe(false);
+  i = await info(page);
+  expect(i.buildError).toContain('bad2.bvh');
+  expect(i.buildError).toContain(line);
+  expect(i.label).toBe('chain:5 hinge');
+  for (const r of await readouts(page)) {
+    expect(r.failed, r.method).toBe('');
+    expect(r.steps, r.method).toBe(100);
+  }
   noErrors(watch);
 });

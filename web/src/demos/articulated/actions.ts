@@ -1,6 +1,7 @@
 // The automation actions of the chapter (pantin.call(name, ...args)).
 import type { DemoInstance } from '../../app/types';
 import type { CostOptions, CostResult } from './cost';
+import type { Loader } from './loading';
 import type { Panel } from './panel';
 import { readouts, type ArtState } from './state';
 
@@ -17,6 +18,7 @@ export function articulatedActions(
   panel: Panel,
   cost: CostRunner,
   highlight: (k: number) => void,
+  loader: Loader,
 ): Actions {
   /** A run by core method name or index (default: the solid one). */
   const run = (m: unknown): number => {
@@ -37,14 +39,24 @@ export function articulatedActions(
     q: (m: unknown) => Array.from(s.lab?.q(run(m)) ?? []),
     qd: (m: unknown) => Array.from(s.lab?.qd(run(m)) ?? []),
     com: (m: unknown) => Array.from(s.lab?.com(run(m)) ?? []),
-    /** The mechanism: label, bodies, dof, body names; the last build error ('' if none). */
+    /**
+     * The mechanism: label, bodies, dof, body names; the last build error ('' if none); the name
+     * of the student's file the skeleton comes from (null: a library clip, or not a skeleton).
+     */
     info: () => ({
       label: s.lab?.label() ?? '',
       bodies: s.lab?.bodies() ?? 0,
       nv: s.lab?.nv() ?? 0,
       names: s.lab?.body_names() ?? [],
       buildError: s.buildError,
+      file: s.labFile,
     }),
+    /**
+     * Builds the skeleton of BVH text as the student's own file named `name` (as a local file
+     * would: the mechanism becomes skeleton, the file is not in the URL); false on error, with
+     * the message (naming the BVH line) in info().buildError and the previous lab running on.
+     */
+    loadBvh: (text: unknown, name: unknown) => loader.loadText(String(text), String(name ?? 'clip.bvh')),
     /** Why each run stopped ('' while it runs). */
     failures: () => [...s.failed],
     /** Simulated seconds per wall second over the last second (null when not advancing). */

@@ -1,15 +1,17 @@
 // Chapter 7: articulated bodies. One mechanism (a pendulum chain, a binary tree, or a clip's
-// skeleton hanging from its root) run side by side by Featherstone's ABA, Baraff's multipliers,
+// skeleton, or the skeleton of the student's own BVH, hanging from its root) run side by side by Featherstone's ABA, Baraff's multipliers,
 // the dense CRBA + Cholesky solve and rapier's two joint formulations, all in the Rust core
 // (ArticulatedLabJs, WASM). The page times each run's steps, plots energy, joint drift and step
 // time, measures cost against n, and draws the runs over each other. Its parts: the state
-// (state.ts), the lab's life (scene.ts), the panel and plots (panel.ts), the cost measurement
-// (cost.ts), the drawing (draw.ts) and the automation actions (actions.ts).
+// (state.ts), the lab's life (scene.ts), the student's BVH (loading.ts), the panel and plots
+// (panel.ts), the cost measurement (cost.ts), the drawing (draw.ts) and the automation actions
+// (actions.ts).
 import type { DemoContext, DemoInstance, DemoState, ParamValue } from '../../app/types';
 import { loadCore } from '../../app/wasm';
 import { articulatedActions, type CostRunner } from './actions';
 import { measureCost, type CostResult } from './cost';
 import { drawScene } from './draw';
+import { createLoader } from './loading';
 import { createPanel } from './panel';
 import { createScene } from './scene';
 import { initialState, readouts, type Core } from './state';
@@ -18,8 +20,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   const core: Core = await loadCore();
   const P = ctx.params;
   const s = initialState();
-  /** The BVH text of the current lab's clip (kept for a reset without a fetch). */
-  const clip = { text: '' };
+  /** The clip of the current lab, name and BVH text (kept for a reset without a fetch). */
+  const clip = { text: '', name: '' };
   let disposed = false;
   let lastCost: CostResult | null = null;
   let costRunning: Promise<CostResult> | null = null;
@@ -32,6 +34,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     reset: () => window.pantin.reset(),
     cost: () => void cost.run({ joint: P.joint === 'ball' ? 'ball' : 'hinge' }, true),
     highlight,
+    open: (f, name) => void loader.loadFile(f, name),
   });
   const cost: CostRunner = {
     run(o, plot) {
@@ -55,6 +58,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     last: () => lastCost,
   };
   const scene = createScene(ctx, core, s, panel, clip);
+  const loader = createLoader(ctx, s, panel, scene);
 
   ctx.renderer.camera.yaw = 0;
   ctx.renderer.camera.pitch = 0.15;
@@ -67,10 +71,13 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       scene.step(n);
     },
     reset() {
-      // the same parameters, the same clip: rebuilt at once
-      scene.build(clip.text);
+      // the same parameters, the same clip (a library clip or the student's file): rebuilt at once
+      scene.build(clip.text, clip.name, { file: s.labFile !== null });
     },
-    paramChanged(_key: string, _value: ParamValue) {
+    paramChanged(key: string, _value: ParamValue) {
+      if (loader.switching()) return; // the student's file set the mechanism: its lab is built
+      // choosing a library clip replaces the student's file
+      if (key === 'clip') s.file = null;
       // every parameter of the chapter resets; chains and trees build at once, a skeleton after its clip
       if (P.mechanism === 'skeleton') void scene.rebuild();
       else {
@@ -102,7 +109,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     setState() {
       throw new Error('articulated: the state lives in the core; reset, or change a parameter');
     },
-    actions: articulatedActions(s, panel, cost, highlight),
+    actions: articulatedActions(s, panel, cost, highlight, loader),
     dispose() {
       disposed = true;
       panel.dispose();

@@ -1,5 +1,7 @@
-// The panel under the plots (status, failures, the read-out table, the cost measurement), the
-// four plots (energy, joint drift, step time, cost against n) and the legend over the scene.
+// The panel under the plots (status, failures, the read-out table, the student's BVH picker, the
+// cost measurement), the four plots (energy, joint drift, step time, cost against n) and the
+// legend over the scene.
+import { bvhPicker, type BvhPicker } from '../../app/bvh-file';
 import type { DemoContext, Plot } from '../../app/types';
 import { COST_METHODS, SLOPE_FROM, SLOPE_TO, type CostResult } from './cost';
 import { METHODS, methodInfo, readouts, type ArtState } from './state';
@@ -9,7 +11,9 @@ export const DRIFT_FLOOR = 1e-12;
 
 export interface Panel {
   el<T extends HTMLElement>(k: string): T;
-  /** Status line, failures and the read-out table. */
+  /** The student's BVH: a file picker with progress, and drops on the canvas. */
+  picker: BvhPicker;
+  /** Status line, the student's file, failures and the read-out table. */
   update(): void;
   /** The failure boxes (one per stopped run, with a reset button). */
   failures(): void;
@@ -28,11 +32,14 @@ export interface Panel {
 }
 
 const fmtE = (x: number) => (Number.isFinite(x) ? x.toExponential(2) : '—');
+/** Text for innerHTML: labels and errors carry the names of the student's files. */
+const esc = (t: string) =>
+  t.replace(/[&<>"']/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;', "'": '&#39;' })[c]!);
 
 export function createPanel(
   ctx: DemoContext,
   s: ArtState,
-  on: { reset(): void; cost(): void; highlight(k: number): void },
+  on: { reset(): void; cost(): void; highlight(k: number): void; open(file: Blob, name: string): void },
 ): Panel {
   const fr = () => ctx.lang() === 'fr';
   const L = (t: { en: string; fr: string }) => t[ctx.lang()];
@@ -44,12 +51,16 @@ export function createPanel(
     <div data-k="status"></div>
     <div data-k="failures"></div>
     <table data-k="table"></table>
+    <div data-k="picker"></div>
+    <div data-k="file" class="small"></div>
     <div style="margin-top:8px"><button data-k="cost"></button> <span data-k="costState" class="small"></span></div>
     <div data-k="slopes" class="small"></div>`;
   ctx.info.appendChild(box);
   const el = <T extends HTMLElement>(k: string) => box.querySelector(`[data-k="${k}"]`) as T;
   el('cost').textContent = fr() ? 'Mesurer le coût selon n' : 'Measure cost against n';
   el('cost').addEventListener('click', () => on.cost());
+  const picker = bvhPicker(ctx.canvas, ctx.lang, on.open);
+  el('picker').replaceWith(picker.element);
 
   // the legend over the scene: a swatch per run; a click makes that run the solid one
   const legendEl = document.createElement('div');
@@ -150,8 +161,8 @@ export function createPanel(
             ? ` — ${(100 * rt).toFixed(0)} % du temps réel`
             : ` — ${(100 * rt).toFixed(0)} % of real time`;
     st.className = '';
-    st.innerHTML = `<b>${lab.label()}</b>: ${lab.bodies()} ${fr() ? 'corps' : 'bodies'}, ${lab.nv()} dof, h = ${(1000 * Number(ctx.params.dt)).toPrecision(3)} ms${speed}${
-      s.buildError ? `<div class="bad">${s.buildError}</div>` : ''
+    st.innerHTML = `<b>${esc(lab.label())}</b>: ${lab.bodies()} ${fr() ? 'corps' : 'bodies'}, ${lab.nv()} dof, h = ${(1000 * Number(ctx.params.dt)).toPrecision(3)} ms${speed}${
+      s.buildError ? `<div class="bad">${esc(s.buildError)}</div>` : ''
     }`;
   }
 
@@ -279,13 +290,31 @@ export function createPanel(
       (r.skipped.length ? `<div class="warn">${r.skipped.join('; ')}</div>` : '');
   }
 
+  /** Which skeleton the student's file gives, and what a link reproduces. */
+  function file() {
+    const P = ctx.params;
+    const f = s.labFile;
+    const text = f
+      ? fr()
+        ? `Squelette de votre fichier ${f} (lu ici, jamais envoyé). Un lien ne reproduit que le clip de la bibliothèque (${String(P.clip)}) : un fichier local ne peut pas être dans l’URL. Choisir un clip de la bibliothèque remplace le fichier.`
+        : `Skeleton of your file ${f} (read here, never uploaded). A link reproduces the library clip only (${String(P.clip)}): a local file cannot be in the URL. Choosing a library clip replaces the file.`
+      : fr()
+        ? 'Votre propre BVH devient le mécanisme (squelette suspendu à sa racine). Un lien ne reproduit que le clip de la bibliothèque : un fichier local ne peut pas être dans l’URL.'
+        : 'Your own BVH becomes the mechanism (its skeleton hanging from its root). A link reproduces the library clip only: a local file cannot be in the URL.';
+    const host = el('file');
+    if (host.textContent !== text) host.textContent = text;
+    host.dataset.file = f ?? '';
+  }
+
   function update() {
     status();
+    file();
     table();
   }
 
   return {
     el,
+    picker,
     update,
     failures,
     record,
@@ -294,7 +323,10 @@ export function createPanel(
     legend,
     realTime,
     plotPoints: () => JSON.parse(JSON.stringify(points)) as Record<string, Record<string, number>>,
-    dispose: () => legendEl.remove(),
+    dispose: () => {
+      picker.dispose();
+      legendEl.remove();
+    },
   };
 }
 

@@ -3,28 +3,48 @@
 import type { DemoContext } from '../../app/types';
 import { fitCamera } from './draw';
 import type { Panel } from './panel';
-import { clipTextFor, LIVE_STEP_LIMIT_MS, methodInfo, STEP_WINDOW_MS, type ArtState, type Core } from './state';
+import { clipFor, LIVE_STEP_LIMIT_MS, methodInfo, paramsJson, STEP_WINDOW_MS, type ArtState, type Core } from './state';
+
+/** How to build a lab other than from the parameters as they are. */
+export interface BuildOptions {
+  /** Builds this mechanism whatever the parameter says (a student's file is a skeleton). */
+  mechanism?: 'skeleton';
+  /** The text is the student's file (s.file), not a library clip. */
+  file?: boolean;
+  /** The message of a failed build, given the core's and whether a previous lab stays. */
+  failure?: (message: string, kept: boolean) => string;
+}
 
 export interface Scene {
-  /** Rebuilds the lab from the parameters (fetches the clip first for a skeleton). */
+  /** Rebuilds the lab from the parameters (fetches the clip first for a skeleton, or takes the student's file). */
   rebuild(): Promise<boolean>;
-  /** Builds the lab now from the given BVH text; false (the old lab kept) on error. */
-  build(text: string): boolean;
+  /** Builds the lab now from the given BVH text and clip name; false (the old lab kept) on error. */
+  build(text: string, name?: string, o?: BuildOptions): boolean;
   /** Advances every running run n steps. */
   step(n: number): void;
 }
 
-export function createScene(ctx: DemoContext, core: Core, s: ArtState, panel: Panel, clip: { text: string }): Scene {
+export function createScene(
+  ctx: DemoContext,
+  core: Core,
+  s: ArtState,
+  panel: Panel,
+  clip: { text: string; name: string },
+): Scene {
   const P = ctx.params;
   const fr = () => ctx.lang() === 'fr';
 
-  function build(text: string): boolean {
+  function build(text: string, name = String(P.clip), o: BuildOptions = {}): boolean {
     let lab;
     try {
-      lab = new core.ArticulatedLabJs(JSON.stringify(P), String(P.clip), text);
+      lab = new core.ArticulatedLabJs(paramsJson(P, o.mechanism ? { mechanism: o.mechanism } : {}), name, text);
     } catch (e) {
       const msg = e instanceof Error ? e.message : String(e);
-      s.buildError = s.lab ? `${msg} (${fr() ? 'le mécanisme précédent reste' : 'the previous mechanism stays'})` : msg;
+      s.buildError = o.failure
+        ? o.failure(msg, s.lab !== null)
+        : s.lab
+          ? `${msg} (${fr() ? 'le mécanisme précédent reste' : 'the previous mechanism stays'})`
+          : msg;
       ctx.notice(s.buildError);
       panel.update();
       return false;
@@ -43,6 +63,8 @@ export function createScene(ctx: DemoContext, core: Core, s: ArtState, panel: Pa
     s.highlight = Math.min(s.highlight, Math.max(0, s.methods.length - 1));
     s.buildError = '';
     clip.text = text;
+    clip.name = name;
+    s.labFile = o.file ? name : null;
     panel.clearPlots();
     panel.record();
     panel.failures();
@@ -54,9 +76,9 @@ export function createScene(ctx: DemoContext, core: Core, s: ArtState, panel: Pa
 
   async function rebuild(): Promise<boolean> {
     const seq = ++s.buildSeq;
-    let text = '';
+    let c: { name: string; text: string; file: boolean };
     try {
-      text = await clipTextFor(P);
+      c = await clipFor(P, s);
     } catch (e) {
       s.buildError = e instanceof Error ? e.message : String(e);
       ctx.notice(s.buildError);
@@ -64,7 +86,7 @@ export function createScene(ctx: DemoContext, core: Core, s: ArtState, panel: Pa
       return false;
     }
     if (seq !== s.buildSeq) return false; // a newer rebuild started meanwhile: it wins
-    return build(text);
+    return build(c.text, c.name, { file: c.file });
   }
 
   /** Announces runs that stopped since the last call; pauses the page when every run failed. */

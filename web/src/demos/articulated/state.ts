@@ -70,6 +70,15 @@ export interface ArtState {
   buildError: string;
   /** Counts builds: a build that a newer one overtook drops its result. */
   buildSeq: number;
+  /**
+   * The student's own BVH (read locally, never uploaded): the skeleton mechanism's clip while
+   * set, until a library clip is chosen. Not in the URL: a link reproduces the library clip.
+   */
+  file: { name: string; text: string } | null;
+  /** The name of the student's file the current lab was built from (null: not from a file). */
+  labFile: string | null;
+  /** Counts local file reads: a read that a newer one overtook drops its result. */
+  loadSeq: number;
 }
 
 export function initialState(): ArtState {
@@ -86,6 +95,9 @@ export function initialState(): ArtState {
     highlight: 0,
     buildError: '',
     buildSeq: 0,
+    file: null,
+    labFile: null,
+    loadSeq: 0,
   };
 }
 
@@ -94,9 +106,11 @@ export function paramsJson(P: ParamValues, over: Record<string, unknown> = {}): 
   return JSON.stringify({ ...P, ...over });
 }
 
-/** The BVH text of the library clip, for the skeleton mechanism ('' otherwise). */
-export async function clipTextFor(P: ParamValues): Promise<string> {
-  return P.mechanism === 'skeleton' ? (await libraryClip(String(P.clip))).text : '';
+/** The clip of a skeleton (name, BVH text): the student's file if loaded, else the library clip; text '' otherwise. */
+export async function clipFor(P: ParamValues, s: ArtState): Promise<{ name: string; text: string; file: boolean }> {
+  if (P.mechanism !== 'skeleton') return { name: String(P.clip), text: '', file: false };
+  if (s.file) return { ...s.file, file: true };
+  return { name: String(P.clip), text: (await libraryClip(String(P.clip))).text, file: false };
 }
 
 /** Every run's read-out. */
