@@ -112,7 +112,9 @@ export async function run(ctx) {
         const a = nat(m, n);
         const w = wasm(m, n);
         if (w?.skipped) failed.push(`WASM chain:${n} ${joint} ${m}: ${w.skipped}`);
-        if (!a) continue;
+        // a native run that stopped is a row of `pantin articulated bench` with its reason
+        if (a?.failed) failed.push(`native chain:${n} ${joint} ${m}: ${a.failed}`);
+        if (!a?.ms_per_step) continue;
         if (w && w.nv && w.nv !== a.nv) throw new Error(`${m} n=${n}: WASM has ${w.nv} dof, native ${a.nv}`);
         const cs = `chain:${n} ${joint}, ${m}`;
         rows.push({

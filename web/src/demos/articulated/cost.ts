@@ -115,8 +115,19 @@ function timePoint(
     }
     const perStep = Math.max(ms / batch, 1e-5);
     batch = Math.max(1, Math.min(MAX_STEPS_PER_LAB - 1, Math.round(budget / 5 / perStep)));
+    // each of five repetitions sums batches until it holds at least 2 ms (and a fifth of the
+    // budget): the page's clock ticks every 0.1 ms, so one short batch can read 0
+    const perRep = Math.max(2, budget / 5);
     let best = Infinity;
-    for (let rep = 0; rep < 5 && !lab.readout(0).failed; rep++) best = Math.min(best, timed(batch) / batch);
+    for (let rep = 0; rep < 5 && !lab.readout(0).failed; rep++) {
+      let ms = 0;
+      let k = 0;
+      while (ms < perRep && !lab.readout(0).failed) {
+        ms += timed(batch);
+        k += batch;
+      }
+      if (ms > 0) best = Math.min(best, ms / k);
+    }
     return { ms: best, steps, nv: lab.nv(), failed: lab.readout(0).failed };
   } finally {
     lab.free();
