@@ -1,6 +1,7 @@
-// Chapter 7: articulated bodies. One mechanism (a pendulum chain, a binary tree, or a clip's
-// skeleton, or the skeleton of the student's own BVH, hanging from its root) run side by side by Featherstone's ABA, Baraff's multipliers,
-// the dense CRBA + Cholesky solve and rapier's two joint formulations, all in the Rust core
+// Chapter 7: articulated bodies. One mechanism (a pendulum chain, a binary tree, or the
+// skeleton of a library clip or of the student's own BVH, hanging from its root) run side by
+// side by Featherstone's ABA, Baraff's multipliers, the dense CRBA + Cholesky solve and
+// rapier's two joint formulations, all in the Rust core
 // (ArticulatedLabJs, WASM). The page times each run's steps, plots energy, joint drift and step
 // time, measures cost against n, and draws the runs over each other. Its parts: the state
 // (state.ts), the lab's life (scene.ts), the student's BVH (loading.ts), the panel and plots
