@@ -1,7 +1,8 @@
 // Chapter articulated in the browser: the default methods run side by side and fill the plots,
 // WASM gives the native CLI's state for each of the five methods (same hash), ball chains, trees
 // and a clip's skeleton run, Baraff's joints drift apart without stabilisation and not with it, a run
-// that fails stops alone with its message, URL values are clamped, the cost against n is
+// that fails stops alone with its message, a method far too slow for the live view is suspended
+// at its first step, URL values are clamped, the cost against n is
 // measured with its log-log slopes, and a student's own BVH becomes the skeleton (the native
 // CLI's state on it) while a malformed one names its line and the previous lab runs on.
 import { execFileSync } from 'node:child_process';
@@ -181,6 +182,26 @@ test('a run that fails stops alone, with its message and a reset; the others go 
   await box.locator('button').click();
   await expect(box).toHaveCount(0);
   expect((await readouts(page)).every((r) => r.failed === '' && r.steps <= 100)).toBe(true);
+  noErrors(watch);
+});
+
+test('a method far too slow to run live is suspended at its first step, not after a frozen chunk', async ({
+  page,
+  watch,
+}) => {
+  await load(page, './?demo=articulated');
+  // rapier's multibody on 150 ball links takes about a second a step; ABA a few microseconds
+  await openPaused(page, 'articulated', { links: 150, joint: 'ball', baraff: false, crba: false });
+  await page.evaluate(() => window.pantin.step(17)); // one chunk: 1/60 s at h = 1 ms
+  const rs = (await readouts(page)) as (Readout & { suspended: boolean })[];
+  const mb = rs.find((r) => r.method === 'rapier-multibody')!;
+  expect(mb.suspended).toBe(true);
+  expect(mb.steps).toBe(1);
+  const failures = (await page.evaluate(() => window.pantin.call('failures'))) as string[];
+  expect(failures[rs.indexOf(mb)]).toMatch(/ms per step, too slow to run live/);
+  const aba = rs.find((r) => r.method === 'aba')!;
+  expect(aba.suspended).toBe(false);
+  expect(aba.steps).toBe(17);
   noErrors(watch);
 });
 

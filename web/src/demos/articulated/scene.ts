@@ -112,6 +112,27 @@ export function createScene(
   /** Consecutive chunks over the live limit, per run (one slow chunk may be a pause of the page). */
   let slow: number[] = [];
 
+  /** Steps run i by k steps, timed; records the time and a failure; returns ms per step. */
+  function timeSteps(lab: NonNullable<ArtState['lab']>, i: number, k: number): number {
+    const t0 = performance.now();
+    lab.step_run(i, k);
+    const ms = (performance.now() - t0) / k;
+    s.accMs[i]! += ms * k;
+    s.accSteps[i]! += k;
+    if (!s.stepMs[i]) s.stepMs[i] = ms; // the first estimate, until a window closes
+    const why = lab.readout(i).failed;
+    if (why) s.failed[i] = why;
+    return ms;
+  }
+
+  /** Takes run i out of the live view: too slow to step at the display rate. */
+  function suspend(i: number, ms: number) {
+    s.suspended[i] = true;
+    s.failed[i] = fr()
+      ? `${ms.toFixed(0)} ms par pas, trop lent pour tourner en direct (au-delà de ${LIVE_STEP_LIMIT_MS} ms) ; la mesure du coût le chronomètre`
+      : `${ms.toFixed(0)} ms per step, too slow to run live (above ${LIVE_STEP_LIMIT_MS} ms); the cost measurement times it`;
+  }
+
   function step(n: number) {
     const lab = s.lab;
     if (!lab) return;
@@ -123,21 +144,21 @@ export function createScene(
       const k = Math.min(left, every);
       for (let i = 0; i < s.methods.length; i++) {
         if (s.failed[i]) continue;
-        const t0 = performance.now();
-        lab.step_run(i, k);
-        const ms = (performance.now() - t0) / k;
-        s.accMs[i]! += ms * k;
-        s.accSteps[i]! += k;
-        if (!s.stepMs[i]) s.stepMs[i] = ms; // the first estimate, until a window closes
-        const why = lab.readout(i).failed;
-        if (ms <= LIVE_STEP_LIMIT_MS) slow[i] = 0;
-        if (why) s.failed[i] = why;
-        else if (ms > LIVE_STEP_LIMIT_MS && ++slow[i]! >= 3) {
-          s.suspended[i] = true;
-          s.failed[i] = fr()
-            ? `${ms.toFixed(0)} ms par pas, trop lent pour tourner en direct (au-delà de ${LIVE_STEP_LIMIT_MS} ms) ; la mesure du coût le chronomètre`
-            : `${ms.toFixed(0)} ms per step, too slow to run live (above ${LIVE_STEP_LIMIT_MS} ms); the cost measurement times it`;
+        let todo = k;
+        if (!s.stepMs[i]) {
+          // a run's first step is timed alone: one that takes seconds a step (rapier's
+          // multibody on 100+ ball links) is suspended before a whole chunk freezes the tab
+          const ms1 = timeSteps(lab, i, 1);
+          todo -= 1;
+          if (!s.failed[i] && ms1 > 2 * LIVE_STEP_LIMIT_MS) {
+            suspend(i, ms1);
+            continue;
+          }
         }
+        if (todo <= 0 || s.failed[i]) continue;
+        const ms = timeSteps(lab, i, todo);
+        if (ms <= LIVE_STEP_LIMIT_MS) slow[i] = 0;
+        if (!s.failed[i] && ms > LIVE_STEP_LIMIT_MS && ++slow[i]! >= 3) suspend(i, ms);
       }
       left -= k;
       const now = performance.now();
