@@ -384,6 +384,11 @@ impl Baraff {
     /// The joints' drift: the largest anchor separation (m) and hinge axis misalignment (rad).
     pub fn drift(&mut self, model: &Model, s: &MaxState) -> (f64, f64) {
         self.assemble(model, s);
+        self.row_drift()
+    }
+
+    /// [`Baraff::drift`] of the rows last assembled (by a step or a projection).
+    pub fn row_drift(&self) -> (f64, f64) {
         let (mut lin, mut ang) = (0.0f64, 0.0f64);
         for r in &self.rows {
             lin = lin.max(DVec3::new(r.c[0], r.c[1], r.c[2]).length());
@@ -396,8 +401,14 @@ impl Baraff {
 }
 
 /// Joint torques (generalized forces `tau`, ball torques in the child frame) and the joint
-/// damping as equal and opposite world torques on each joint's two bodies; `f` gets them added.
-pub fn joint_torques(model: &Model, s: &MaxState, tau: &[f64], f: &mut [(DVec3, DVec3)]) {
+/// damping `damping` (the model's, or 0) as equal and opposite world torques on each joint's two bodies; `f` gets them added.
+pub fn joint_torques(
+    model: &Model,
+    s: &MaxState,
+    tau: &[f64],
+    damping: f64,
+    f: &mut [(DVec3, DVec3)],
+) {
     for (i, b) in model.bodies.iter().enumerate() {
         let rc = DMat3::from_quat(s.rot[i]);
         let wp = b.parent.map(|p| s.w[p]).unwrap_or(DVec3::ZERO);
@@ -409,7 +420,7 @@ pub fn joint_torques(model: &Model, s: &MaxState, tau: &[f64], f: &mut [(DVec3, 
                     .map(|p| DMat3::from_quat(s.rot[p]))
                     .unwrap_or(DMat3::IDENTITY);
                 let a = rp * (b.tree * axis);
-                let tq = tau.get(b.v_index).copied().unwrap_or(0.0) - model.damping * a.dot(wrel);
+                let tq = tau.get(b.v_index).copied().unwrap_or(0.0) - damping * a.dot(wrel);
                 a * tq
             }
             Joint::Ball => {
@@ -419,7 +430,7 @@ pub fn joint_torques(model: &Model, s: &MaxState, tau: &[f64], f: &mut [(DVec3, 
                 } else {
                     DVec3::ZERO
                 };
-                rc * tl - wrel * model.damping
+                rc * tl - wrel * damping
             }
         };
         f[i].1 += t;

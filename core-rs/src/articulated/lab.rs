@@ -270,7 +270,7 @@ impl Lab {
                 Runner::Reduced(s) => s.step(model, dt),
                 Runner::Max(s) => {
                     let r = s.step(model, dt);
-                    let d = s.drift(model);
+                    let d = s.max_drift;
                     run.max_drift = (run.max_drift.0.max(d.0), run.max_drift.1.max(d.1));
                     r
                 }
@@ -331,12 +331,8 @@ impl Lab {
         let model = &self.model;
         match &mut self.runs[k].runner {
             Runner::Max(s) => s.drift(model),
-            Runner::Rapier(s) if !s.multibody => {
-                let st = s.max_state();
-                let mut b = super::baraff::Baraff::new(model);
-                b.drift(model, &st)
-            }
-            _ => (0.0, 0.0),
+            Runner::Rapier(s) => s.drift(model),
+            Runner::Reduced(_) => (0.0, 0.0),
         }
     }
 

@@ -7,7 +7,7 @@
 use glam::{DMat3, DQuat, DVec3, Mat3, Quat, Vec3};
 use rapier3d::prelude::*;
 
-use super::baraff::{joint_torques, reduced_from_max, MaxState};
+use super::baraff::{joint_torques, reduced_from_max, Baraff, MaxState};
 use super::dynamics::BodyWorld;
 use super::model::{Joint, Model};
 use super::sim::{ground_wrenches, Ground};
@@ -40,6 +40,8 @@ pub struct RapierSim {
     pub ground: Option<Ground>,
     world_bodies: Vec<BodyWorld>,
     f: Vec<(DVec3, DVec3)>,
+    /// Impulse joints: Baraff's rows, to measure their drift.
+    rows: Option<Baraff>,
 }
 
 impl RapierSim {
@@ -106,6 +108,7 @@ impl RapierSim {
             ground: None,
             world_bodies: Vec::with_capacity(model.bodies.len()),
             f: vec![(DVec3::ZERO, DVec3::ZERO); model.bodies.len()],
+            rows: (!multibody).then(|| Baraff::new(model)),
         })
     }
 
@@ -138,7 +141,7 @@ impl RapierSim {
             super::sim::bodies_of(model, &s, &mut self.world_bodies);
             ground_wrenches(model, &self.world_bodies, &g, &mut self.f);
         }
-        joint_torques(model, &s, &[], &mut self.f);
+        joint_torques(model, &s, &[], model.damping, &mut self.f);
         for (h, (force, torque)) in self.bodies.iter().zip(&self.f) {
             let rb = &mut self.world.bodies[*h];
             rb.reset_forces(false);
@@ -147,10 +150,17 @@ impl RapierSim {
             rb.add_torque(v3(*torque), false);
         }
         self.world.step();
+        super::sim::check_max_state(&self.max_state())
+    }
+
+    /// The joints' drift (m, rad) measured by Baraff's constraint rows: impulse joints drift,
+    /// multibody joints cannot (0).
+    pub fn drift(&mut self, model: &Model) -> (f64, f64) {
         let s = self.max_state();
-        let flat = |v: &Vec<DVec3>| v.iter().flat_map(|x| x.to_array()).collect::<Vec<f64>>();
-        let (x, v, w) = (flat(&s.x), flat(&s.v), flat(&s.w));
-        super::sim::check_rates(x.iter().chain(&v).chain(&w), w.iter())
+        match &mut self.rows {
+            Some(b) => b.drift(model, &s),
+            None => (0.0, 0.0),
+        }
     }
 
     pub fn bodies(&self, model: &Model) -> Vec<BodyWorld> {

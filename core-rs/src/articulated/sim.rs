@@ -184,7 +184,10 @@ impl ReducedSim {
             }
             Integrator::Rk4 => self.rk4(model, h)?,
         }
-        check_rates(self.q.iter().chain(&self.qd), self.qd.iter())
+        check_rates(
+            self.q.iter().chain(&self.qd).copied(),
+            self.qd.iter().copied(),
+        )
     }
 
     fn rk4(&mut self, model: &Model, h: f64) -> Result<(), String> {
@@ -287,10 +290,46 @@ pub struct MaxSim {
     /// Baumgarte's rate β (1/s).
     pub beta: f64,
     pub ground: Option<Ground>,
+    /// The largest joint drift (m, rad) seen at the start of a step, from the constraint rows
+    /// the step assembles anyway.
+    pub max_drift: (f64, f64),
+    work: MaxWork,
+}
+
+/// Baraff's solver and the per-body scratch of [`MaxSim`] (no allocation per step).
+#[derive(Clone, Debug)]
+struct MaxWork {
     solver: Baraff,
     f: Vec<(DVec3, DVec3)>,
     acc: Vec<(DVec3, DVec3)>,
     world: Vec<BodyWorld>,
+}
+
+impl MaxWork {
+    /// Body accelerations at state `s` into `self.acc`: the ground, joint torques and
+    /// damping, gravity, and the constraints (with `stab`).
+    fn accel(
+        &mut self,
+        model: &Model,
+        s: &MaxState,
+        ground: Option<Ground>,
+        stab: Stabilise,
+        beta: f64,
+    ) -> Result<(), String> {
+        match ground {
+            Some(g) => {
+                bodies_of(model, s, &mut self.world);
+                ground_wrenches(model, &self.world, &g, &mut self.f);
+            }
+            None => self
+                .f
+                .iter_mut()
+                .for_each(|x| *x = (DVec3::ZERO, DVec3::ZERO)),
+        }
+        joint_torques(model, s, &[], model.damping, &mut self.f);
+        self.solver
+            .accelerations(model, s, &self.f, stab, beta, &mut self.acc)
+    }
 }
 
 impl MaxSim {
@@ -308,38 +347,32 @@ impl MaxSim {
             stabilise,
             beta,
             ground: None,
-            solver: Baraff::new(model),
-            f: vec![(DVec3::ZERO, DVec3::ZERO); n],
-            acc: vec![(DVec3::ZERO, DVec3::ZERO); n],
-            world: Vec::with_capacity(n),
+            max_drift: (0.0, 0.0),
+            work: MaxWork {
+                solver: Baraff::new(model),
+                f: vec![(DVec3::ZERO, DVec3::ZERO); n],
+                acc: vec![(DVec3::ZERO, DVec3::ZERO); n],
+                world: Vec::with_capacity(n),
+            },
         }
     }
 
-    fn accel(&mut self, model: &Model, s: &MaxState, tau: &[f64]) -> Result<(), String> {
-        match self.ground {
-            Some(g) => {
-                bodies_of(model, s, &mut self.world);
-                ground_wrenches(model, &self.world, &g, &mut self.f);
-            }
-            None => self
-                .f
-                .iter_mut()
-                .for_each(|x| *x = (DVec3::ZERO, DVec3::ZERO)),
-        }
-        joint_torques(model, s, tau, &mut self.f);
-        self.solver
-            .accelerations(model, s, &self.f, self.stabilise, self.beta, &mut self.acc)
+    /// Notes the drift of the rows just assembled for the state at the start of a step.
+    fn note_drift(&mut self) {
+        let d = self.work.solver.row_drift();
+        self.max_drift = (self.max_drift.0.max(d.0), self.max_drift.1.max(d.1));
     }
 
     pub fn step(&mut self, model: &Model, h: f64) -> Result<(), String> {
         match self.integrator {
             Integrator::SemiImplicitEuler => {
-                let s = self.state.clone();
-                self.accel(model, &s, &[])?;
+                let (ground, stab, beta) = (self.ground, self.stabilise, self.beta);
+                self.work.accel(model, &self.state, ground, stab, beta)?;
+                self.note_drift();
                 let st = &mut self.state;
-                for i in 0..st.x.len() {
-                    st.v[i] += self.acc[i].0 * h;
-                    st.w[i] += self.acc[i].1 * h;
+                for (i, a) in self.work.acc.iter().enumerate() {
+                    st.v[i] += a.0 * h;
+                    st.w[i] += a.1 * h;
                     st.x[i] += st.v[i] * h;
                     st.rot[i] = (quat_exp(st.w[i] * h) * st.rot[i]).normalize();
                 }
@@ -365,13 +398,17 @@ impl MaxSim {
                             s.w[i] = s0.w[i] + dw * c;
                         }
                     }
-                    self.accel(model, &s, &[])?;
+                    self.work
+                        .accel(model, &s, self.ground, self.stabilise, self.beta)?;
+                    if stage == 0 {
+                        self.note_drift();
+                    }
                     kx.push(
                         (0..n)
                             .map(|i| (s.v[i], quat_rate(s.rot[i], s.w[i])))
                             .collect(),
                     );
-                    kv.push(self.acc.clone());
+                    kv.push(self.work.acc.clone());
                 }
                 let st = &mut self.state;
                 let w6 = h / 6.0;
@@ -387,12 +424,9 @@ impl MaxSim {
             }
         }
         if self.stabilise == Stabilise::Post {
-            self.solver.project(model, &mut self.state)?;
+            self.work.solver.project(model, &mut self.state)?;
         }
-        let st = &self.state;
-        let flat = |v: &Vec<DVec3>| v.iter().flat_map(|x| x.to_array()).collect::<Vec<f64>>();
-        let (x, v, w) = (flat(&st.x), flat(&st.v), flat(&st.w));
-        check_rates(x.iter().chain(&v).chain(&w), w.iter())
+        check_max_state(&self.state)
     }
 
     pub fn bodies(&self, model: &Model) -> Vec<BodyWorld> {
@@ -403,8 +437,7 @@ impl MaxSim {
 
     /// The joints' drift (m, rad).
     pub fn drift(&mut self, model: &Model) -> (f64, f64) {
-        let s = self.state.clone();
-        self.solver.drift(model, &s)
+        self.work.solver.drift(model, &self.state)
     }
 
     /// Joint coordinates read from the bodies.
@@ -417,15 +450,13 @@ impl MaxSim {
     /// The joint accelerations at the current state for joint torques `tau` (no damping, no
     /// ground, no stabilisation: for comparisons with the reduced methods).
     pub fn qdd_now(&mut self, model: &Model, tau: &[f64], qd: &[f64]) -> Result<Vec<f64>, String> {
-        let s = self.state.clone();
-        let mut f = vec![(DVec3::ZERO, DVec3::ZERO); model.bodies.len()];
-        let mut m = model.clone();
-        m.damping = 0.0;
-        joint_torques(&m, &s, tau, &mut f);
-        self.solver
-            .accelerations(model, &s, &f, Stabilise::None, 0.0, &mut self.acc)?;
+        let w = &mut self.work;
+        w.f.iter_mut().for_each(|x| *x = (DVec3::ZERO, DVec3::ZERO));
+        joint_torques(model, &self.state, tau, 0.0, &mut w.f);
+        w.solver
+            .accelerations(model, &self.state, &w.f, Stabilise::None, 0.0, &mut w.acc)?;
         let mut qdd = vec![0.0; model.nv];
-        joint_accelerations(model, &s, &self.acc, qd, &mut qdd);
+        joint_accelerations(model, &self.state, &w.acc, qd, &mut qdd);
         Ok(qdd)
     }
 }
@@ -434,11 +465,10 @@ impl MaxSim {
 pub const MAX_RATE: f64 = 1e4;
 
 /// A state is stopped when a value is not finite or a rotation rate exceeds [`MAX_RATE`].
-pub fn check_rates<'a>(
-    all: impl Iterator<Item = &'a f64>,
-    rates: impl Iterator<Item = &'a f64>,
+pub fn check_rates(
+    mut all: impl Iterator<Item = f64>,
+    rates: impl Iterator<Item = f64>,
 ) -> Result<(), String> {
-    let mut all = all;
     if all.any(|x| !x.is_finite()) {
         return Err("the state is no longer finite".into());
     }
@@ -449,6 +479,16 @@ pub fn check_rates<'a>(
         ));
     }
     Ok(())
+}
+
+/// [`check_rates`] of a maximal state (every coordinate; the angular velocities as rates).
+pub fn check_max_state(s: &MaxState) -> Result<(), String> {
+    let all =
+        s.x.iter()
+            .chain(&s.v)
+            .chain(&s.w)
+            .flat_map(|v| v.to_array());
+    check_rates(all, s.w.iter().flat_map(|v| v.to_array()))
 }
 
 /// `dq/dt = ½ (ω, 0) ⊗ q` for a world angular velocity.
