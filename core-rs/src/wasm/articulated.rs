@@ -109,6 +109,13 @@ impl ArticulatedLabJs {
         ]))
     }
 
+    /// Why run k stopped ('' while it runs): cheap, unlike [`ArticulatedLabJs::readout`]
+    /// (which computes the energy and the drift).
+    pub fn failed(&self, k: usize) -> Result<String, JsError> {
+        let k = self.run(k)?;
+        Ok(self.lab.runs[k].failed.clone().unwrap_or_default())
+    }
+
     /// Run k's capsules: per body the two end points (world, m) and the radius, 7 numbers.
     pub fn capsules(&mut self, k: usize) -> Result<Vec<f64>, JsError> {
         let k = self.run(k)?;

@@ -105,11 +105,10 @@ function timePoint(
   try {
     const budget = o.budgetMs ?? 60;
     const first = timed(1);
-    if (first > (o.skipAboveMs ?? SKIP_ABOVE_MS))
-      return { ms: first, steps, nv: lab.nv(), failed: lab.readout(0).failed };
+    if (first > (o.skipAboveMs ?? SKIP_ABOVE_MS)) return { ms: first, steps, nv: lab.nv(), failed: lab.failed(0) };
     let batch = 1;
     let ms = timed(batch);
-    while (ms < 1 && batch < 256 && !lab.readout(0).failed) {
+    while (ms < 1 && batch < 256 && !lab.failed(0)) {
       batch *= 2;
       ms = timed(batch);
     }
@@ -119,16 +118,16 @@ function timePoint(
     // budget): the page's clock ticks every 0.1 ms, so one short batch can read 0
     const perRep = Math.max(2, budget / 5);
     let best = Infinity;
-    for (let rep = 0; rep < 5 && !lab.readout(0).failed; rep++) {
+    for (let rep = 0; rep < 5 && !lab.failed(0); rep++) {
       let ms = 0;
       let k = 0;
-      while (ms < perRep && !lab.readout(0).failed) {
+      while (ms < perRep && !lab.failed(0)) {
         ms += timed(batch);
         k += batch;
       }
       if (ms > 0) best = Math.min(best, ms / k);
     }
-    return { ms: best, steps, nv: lab.nv(), failed: lab.readout(0).failed };
+    return { ms: best, steps, nv: lab.nv(), failed: lab.failed(0) };
   } finally {
     lab.free();
   }

@@ -120,7 +120,7 @@ export function createScene(
     s.accMs[i]! += ms * k;
     s.accSteps[i]! += k;
     if (!s.stepMs[i]) s.stepMs[i] = ms; // the first estimate, until a window closes
-    const why = lab.readout(i).failed;
+    const why = lab.failed(i);
     if (why) s.failed[i] = why;
     return ms;
   }
