@@ -37,6 +37,46 @@ export function loadFailure(what: string, message: string, kept: boolean, lang: 
   return `${what}: ${message}${kept ? (lang === 'fr' ? ' — le clip précédent est conservé' : ' — the previous clip is kept') : ''}`;
 }
 
+/** Largest BVH file a chapter that builds a ragdoll from it reads (the mocap chapter streams more). */
+export const MAX_BVH_BYTES = 32e6;
+
+/**
+ * Reads a picked or dropped BVH file into text for a chapter that builds from it: a file over
+ * {@link MAX_BVH_BYTES} is refused (pointing to the mocap chapter), reading shows on `progress`,
+ * and `null` comes back, with nothing reported, when a newer load started meanwhile
+ * (`current() !== seq`: it wins). A refusal or a read failure goes to `fail` and gives `null`.
+ */
+export async function readBvhFile(
+  file: Blob,
+  progress: HTMLProgressElement,
+  lang: Lang,
+  seq: number,
+  current: () => number,
+  fail: (message: string) => void,
+): Promise<string | null> {
+  if (file.size > MAX_BVH_BYTES) {
+    fail(
+      lang === 'fr'
+        ? `${(file.size / 1e6).toFixed(0)} Mo : au-delà de ${MAX_BVH_BYTES / 1e6} Mo, ouvrez-le au chapitre mocap`
+        : `${(file.size / 1e6).toFixed(0)} MB: above ${MAX_BVH_BYTES / 1e6} MB, open it in the mocap chapter`,
+    );
+    return null;
+  }
+  progress.hidden = false;
+  progress.value = 0;
+  try {
+    const text = await readText(file, (bytes, total) => {
+      if (seq === current()) progress.value = total > 0 ? bytes / total : 1;
+    });
+    return seq === current() ? text : null;
+  } catch (e) {
+    if (seq === current()) fail(e instanceof Error ? e.message : String(e));
+    return null;
+  } finally {
+    if (seq === current()) progress.hidden = true;
+  }
+}
+
 export interface BvhPicker {
   /** The picker's rows (label, file input, progress bar), to put in the chapter's panel. */
   element: HTMLElement;

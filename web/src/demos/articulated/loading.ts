@@ -1,14 +1,11 @@
 // The student's own BVH as the skeleton: text (the automation action) or a local file (picker or
 // drop on the canvas, read here with progress, never uploaded). A good file switches the mechanism
 // to its skeleton; a malformed one is reported with its line and the previous lab keeps running.
-import { loadFailure, readText } from '../../app/bvh-file';
+import { loadFailure, readBvhFile } from '../../app/bvh-file';
 import type { DemoContext } from '../../app/types';
 import type { Panel } from './panel';
 import type { Scene } from './scene';
 import type { ArtState } from './state';
-
-/** Local files above this size are refused: the model is built from the text on the main thread (bytes). */
-const MAX_FILE_BYTES = 32e6;
 
 export interface Loader {
   /** Builds the skeleton of the BVH text named `name`; false (the previous lab kept) on error. */
@@ -62,29 +59,20 @@ export function createLoader(ctx: DemoContext, s: ArtState, panel: Panel, scene:
 
   async function loadFile(file: Blob, name: string): Promise<boolean> {
     const seq = ++s.loadSeq;
-    const progress = panel.picker.progress;
-    if (file.size > MAX_FILE_BYTES) {
-      fail(
-        name,
-        fr()
-          ? `${(file.size / 1e6).toFixed(0)} Mo : au-delà de ${MAX_FILE_BYTES / 1e6} Mo, ouvrez-le au chapitre mocap`
-          : `${(file.size / 1e6).toFixed(0)} MB: above ${MAX_FILE_BYTES / 1e6} MB, open it in the mocap chapter`,
-      );
-      return false;
-    }
-    progress.hidden = false;
-    progress.value = 0;
+    const text = await readBvhFile(
+      file,
+      panel.picker.progress,
+      ctx.lang(),
+      seq,
+      () => s.loadSeq,
+      (m) => fail(name, m),
+    );
+    if (text === null || !s.lab) return false; // refused, failed, overtaken by a newer load, or the page went
     try {
-      const text = await readText(file, (bytes, total) => {
-        if (seq === s.loadSeq) progress.value = total > 0 ? bytes / total : 1;
-      });
-      if (seq !== s.loadSeq || !s.lab) return false; // a newer load started meanwhile (it wins), or the page went
       return loadText(text, name);
     } catch (e) {
-      if (seq === s.loadSeq) fail(name, e instanceof Error ? e.message : String(e));
+      fail(name, e instanceof Error ? e.message : String(e));
       return false;
-    } finally {
-      if (seq === s.loadSeq) progress.hidden = true;
     }
   }
 

@@ -1,13 +1,10 @@
 // Loading a clip (library name, BVH text or local file) into a new tracker; failures keep the old.
-import { loadFailure, readText } from '../../app/bvh-file';
+import { loadFailure, readBvhFile } from '../../app/bvh-file';
 import { libraryClip } from '../../app/motions';
 import type { DemoContext } from '../../app/types';
 import { fitCamera } from './draw';
 import type { Panel } from './panel';
 import { applyParams, type ClipInfo, type Core, type PdState } from './state';
-
-/** Local files above this size are refused: the ragdoll is built from the text on the main thread (bytes). */
-const MAX_FILE_BYTES = 32e6;
 
 export interface Loader {
   /** Builds the ragdoll and its controller for the BVH text; the previous one stays on failure. */
@@ -65,23 +62,16 @@ export function createLoader(ctx: DemoContext, core: Core, s: PdState, panel: Pa
 
   async function loadFile(file: Blob, name: string): Promise<boolean> {
     const seq = ++s.loadSeq;
-    const progress = panel.picker.progress;
-    if (file.size > MAX_FILE_BYTES) {
-      fail(
-        name,
-        fr()
-          ? `${(file.size / 1e6).toFixed(0)} Mo : au-delà de ${MAX_FILE_BYTES / 1e6} Mo, ouvrez-le au chapitre mocap`
-          : `${(file.size / 1e6).toFixed(0)} MB: above ${MAX_FILE_BYTES / 1e6} MB, open it in the mocap chapter`,
-      );
-      return false;
-    }
-    progress.hidden = false;
-    progress.value = 0;
+    const text = await readBvhFile(
+      file,
+      panel.picker.progress,
+      ctx.lang(),
+      seq,
+      () => s.loadSeq,
+      (m) => fail(name, m),
+    );
+    if (text === null) return false; // refused, failed, or overtaken by a newer load (it wins)
     try {
-      const text = await readText(file, (bytes, total) => {
-        if (seq === s.loadSeq) progress.value = total > 0 ? bytes / total : 1;
-      });
-      if (seq !== s.loadSeq) return false; // a newer load started meanwhile: it wins
       return build(
         text,
         {
@@ -92,10 +82,8 @@ export function createLoader(ctx: DemoContext, core: Core, s: PdState, panel: Pa
         name,
       );
     } catch (e) {
-      if (seq === s.loadSeq) fail(name, e instanceof Error ? e.message : String(e));
+      fail(name, e instanceof Error ? e.message : String(e));
       return false;
-    } finally {
-      if (seq === s.loadSeq) progress.hidden = true;
     }
   }
 
