@@ -5,12 +5,11 @@
 // at its first step, URL values are clamped, the cost against n is
 // measured with its log-log slopes, and a student's own BVH becomes the skeleton (the native
 // CLI's state on it) while a malformed one names its line and the previous lab runs on.
-import { execFileSync } from 'node:child_process';
-import { existsSync, readFileSync, statSync } from 'node:fs';
+import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import type { Page } from '@playwright/test';
-import { test, expect, load, openPaused, noErrors } from './fixtures';
+import { test, expect, load, openPaused, noErrors, pantinCli } from './fixtures';
 
 const ROOT = fileURLToPath(new URL('..', import.meta.url));
 const METHODS = ['aba', 'baraff', 'crba', 'rapier-multibody', 'rapier-impulse'];
@@ -21,13 +20,6 @@ const STUDENT_BVH = join(CORPUS, 'cmu3dsmax_jumping_jacks_30fps.bvh');
 function corpus(path: string): string {
   if (!existsSync(path)) throw new Error(`BVH corpus file ${path} not found (set PANTIN_SHARED)`);
   return readFileSync(path, 'utf8');
-}
-
-function pantinCli(args: string[]): Record<string, unknown> {
-  const exes = ['debug', 'release'].map((p) => join(ROOT, 'target', p, 'pantin')).filter(existsSync);
-  if (!exes.length) throw new Error('native CLI target/debug/pantin is missing: run cargo build --bin pantin');
-  const exe = exes.sort((a, b) => statSync(b).mtimeMs - statSync(a).mtimeMs)[0]!;
-  return JSON.parse(execFileSync(exe, args, { encoding: 'utf8', maxBuffer: 64 << 20 }));
 }
 
 interface Readout {

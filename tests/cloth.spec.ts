@@ -1,18 +1,10 @@
 // Chapter cloth in the browser: grab-and-drag through the automation API (and the pointer),
 // a non-blank picture, explosion detection, and WASM trajectories equal to the native CLI's.
-import { execFileSync } from 'node:child_process';
-import { existsSync, statSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { test, expect, load, openPaused, noErrors } from './fixtures';
+import { test, expect, load, openPaused, noErrors, pantinCli } from './fixtures';
 
 const ROOT = fileURLToPath(new URL('..', import.meta.url));
-function pantinCli(args: string[]): Record<string, unknown> {
-  const exes = ['debug', 'release'].map((p) => join(ROOT, 'target', p, 'pantin')).filter(existsSync);
-  if (!exes.length) throw new Error('native CLI target/debug/pantin is missing: run cargo build --bin pantin');
-  const exe = exes.sort((a, b) => statSync(b).mtimeMs - statSync(a).mtimeMs)[0]!;
-  return JSON.parse(execFileSync(exe, args, { encoding: 'utf8', maxBuffer: 64 << 20 }));
-}
 
 test('dragging a vertex through the automation API moves it; the canvas is not blank', async ({ page, watch }) => {
   await load(page, './?demo=cloth');

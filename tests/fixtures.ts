@@ -1,5 +1,9 @@
 // Shared Playwright fixture: a page whose console errors, page errors and non-local requests
 // are collected, plus helpers that drive demos only through window.pantin.
+import { execFileSync } from 'node:child_process';
+import { existsSync, statSync } from 'node:fs';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
 import { test as base, expect, type Page } from '@playwright/test';
 
 export interface Watch {
@@ -50,4 +54,15 @@ export async function openPaused(page: Page, id: string, params: Record<string, 
 export function noErrors(w: Watch): void {
   expect(w.pageErrors, 'page errors').toEqual([]);
   expect(w.consoleErrors, 'console errors').toEqual([]);
+}
+
+const REPO = fileURLToPath(new URL('..', import.meta.url));
+
+/** Runs the native CLI the browser is compared with (the newer of target/debug and
+ * target/release) and parses the JSON it prints. */
+export function pantinCli(args: string[]): Record<string, unknown> {
+  const exes = ['debug', 'release'].map((p) => join(REPO, 'target', p, 'pantin')).filter(existsSync);
+  if (!exes.length) throw new Error('native CLI target/debug/pantin is missing: run cargo build --bin pantin');
+  const exe = exes.sort((a, b) => statSync(b).mtimeMs - statSync(a).mtimeMs)[0]!;
+  return JSON.parse(execFileSync(exe, args, { encoding: 'utf8', maxBuffer: 64 << 20 }));
 }
