@@ -88,13 +88,13 @@ from __future__ import annotations
 import importlib.metadata
 import json
 import math
-import os
 import subprocess
-import sys
 import tempfile
 from pathlib import Path
 
 import numpy as np
+
+from ..common.bullet import direct_client
 
 #: the time step of :meth:`BulletMechanism.forward` (s): a power of two, so that qd + dt·qdd is
 #: undone by one division; any dt gives the same qdd (the step's velocity update is explicit)
@@ -289,18 +289,7 @@ def urdf(model: dict) -> str:
 def connect(dt: float = FD_DT, iterations: int = 0):
     """A DIRECT pybullet client (its own, so that several can live side by side): no gravity yet,
     time step ``dt``, ``iterations`` solver iterations, no sub-steps."""
-    import pybullet
-    import pybullet_utils.bullet_client as bc
-
-    # pybullet's C code prints "argv[0]=" on stdout when it connects: keep stdout for the JSON
-    sys.stdout.flush()
-    saved = os.dup(1)
-    os.dup2(2, 1)
-    try:
-        p = bc.BulletClient(connection_mode=pybullet.DIRECT)
-    finally:
-        os.dup2(saved, 1)
-        os.close(saved)
+    p = direct_client()
     p.setPhysicsEngineParameter(fixedTimeStep=dt, numSolverIterations=iterations, numSubSteps=0)
     return p
 

@@ -54,15 +54,15 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import struct
 import subprocess
-import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
+from ..common.bullet import direct_client
 
 GRID_SPACING_M = 1.5
 DROP_HEIGHT_M = 1.0
@@ -393,18 +393,7 @@ class Ragdolls:
 
 def new_world(dt: float, iterations: int):
     """A DIRECT pybullet client with gravity along -Y, a ground plane y = 0, matched solver."""
-    import pybullet
-    import pybullet_utils.bullet_client as bc
-
-    # pybullet's C code prints "argv[0]=" on stdout when it connects: keep stdout for the JSON
-    sys.stdout.flush()
-    saved = os.dup(1)
-    os.dup2(2, 1)
-    try:
-        p = bc.BulletClient(connection_mode=pybullet.DIRECT)
-    finally:
-        os.dup2(saved, 1)
-        os.close(saved)
+    p = direct_client()
     p.setGravity(0, -GRAVITY, 0)
     p.setPhysicsEngineParameter(fixedTimeStep=dt, numSolverIterations=iterations, numSubSteps=0)
     return p
