@@ -81,7 +81,7 @@ test('a 2048² grid is drawn through every 4th grid point and covers what the 51
 
 test('a brush stroke adds the expected volume; outside the grid it is ignored', async ({ page, watch }) => {
   await load(page, './?demo=shallow_water');
-  await openPaused(page, 'shallow_water', { preset: 'lake', grid: 64, scheme: 'conservative' });
+  await openPaused(page, 'shallow_water', { preset: 'lake', grid: 64, scheme: 'volume' });
   const dx = 8 / 64;
   const before = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
   const [bx, by, r, amount] = [3.1, 4.2, 0.7, 0.15];
@@ -211,7 +211,7 @@ test('open sides: a dropdown and a URL param select them (a bad value is reporte
     await openPaused(page, 'shallow_water', {
       preset: 'drop',
       grid: 64,
-      scheme: 'conservative',
+      scheme: 'volume',
       auto_dt: false,
       dt: 0.01,
       boundary,
@@ -221,7 +221,7 @@ test('open sides: a dropdown and a URL param select them (a bad value is reporte
     const b = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
     drift[boundary] = volume(b, 1) / volume(a, 1) - 1;
   }
-  // walls: the conservative scheme keeps the volume; open: the waves that left took water with them
+  // walls: the volume scheme keeps the volume; open: the waves that left took water with them
   expect(Math.abs(drift.walls!)).toBeLessThan(1e-5);
   expect(drift.open!).toBeLessThan(-1e-4);
   const bad = await page.evaluate(() =>
@@ -260,11 +260,11 @@ test('NaN in the fields pauses the demo, explains and offers a reset', async ({ 
 // Tolerances: those of core-rs/tests/water_oracle.rs (scaled by max η and √(a·max η)).
 const tolAt = (n: number) => (n <= 1 ? 1e-6 : n <= 10 ? 1e-5 : 1e-4);
 for (const name of ['drop_bump', 'dam_break', 'flood_island', 'wave_open']) {
-  test(`browser WGSL matches the OpenCL oracle: ${name}, both schemes, 1/10/200 steps`, async ({ page, watch }) => {
+  test(`browser WGSL matches the OpenCL oracle: ${name}, every scheme, 1/10/200 steps`, async ({ page, watch }) => {
     const s = scenario(name);
     await load(page, './?demo=shallow_water');
     await openPaused(page, 'shallow_water', { grid: 64 });
-    for (const scheme of ['slides', 'conservative']) {
+    for (const scheme of ['slides', 'volume', 'momentum']) {
       await page.evaluate((sc) => window.pantin.call('loadScenario', sc), { ...s, scheme });
       let done = 0;
       for (const n of s.checkpoints as number[]) {
@@ -292,3 +292,26 @@ for (const name of ['drop_bump', 'dam_break', 'flood_island', 'wave_open']) {
     noErrors(watch);
   });
 }
+
+test('each preset opens with its scheme; a link that names one keeps it; old names still open', async ({
+  page,
+  watch,
+}) => {
+  await load(page, './?demo=shallow_water&preset=dam_break&grid=64');
+  expect(await page.evaluate(() => window.pantin.params().scheme)).toBe('momentum');
+  // the link stays short: the preset's own scheme is not written into it
+  expect(await page.evaluate(() => window.pantin.url())).not.toMatch(/scheme=/);
+  // choosing a preset sets its scheme
+  await page.evaluate(() => window.pantin.set('preset', 'drop'));
+  expect(await page.evaluate(() => window.pantin.params().scheme)).toBe('slides');
+  await page.evaluate(() => window.pantin.set('preset', 'flood'));
+  expect(await page.evaluate(() => window.pantin.params().scheme)).toBe('momentum');
+  // a scheme named in the link wins over the preset's, and goes into the link
+  await openPaused(page, 'shallow_water', { preset: 'dam_break', grid: 64, scheme: 'volume' });
+  expect(await page.evaluate(() => window.pantin.params().scheme)).toBe('volume');
+  expect(await page.evaluate(() => window.pantin.url())).toMatch(/scheme=volume/);
+  await openPaused(page, 'shallow_water', { preset: 'drop', grid: 64, scheme: 'conservative' });
+  expect(await page.evaluate(() => window.pantin.params().scheme)).toBe('volume');
+  expect((await page.evaluate(() => window.pantin.notices())).join(' ')).toMatch(/conservative.*volume/);
+  noErrors(watch);
+});

@@ -21,7 +21,7 @@
 typedef struct {
     uint nx;           // cells along x
     uint ny;           // cells along y
-    uint scheme;       // 0 slides, 1 conservative
+    uint scheme;       // 0 slides, 1 volume, 2 momentum
     uint auto_dt;      // 1: dt = stats[S_DT], 0: dt = P->dt
     float dx;          // cell size (m)
     float dt;          // time step (s); with auto_dt, the largest step allowed
@@ -39,8 +39,8 @@ typedef struct {
 
 #define S_DT 4
 #define DRY 1e-4f
-// Rows per work item of the strip kernels (height_velocity_slides, height_conservative,
-// velocity_conservative): work item (i, t) handles rows j = ROWS*t .. ROWS*t + ROWS - 1 (ROWS of
+// Rows per work item of the strip kernels (height_velocity_slides, height_volume,
+// velocity_volume): work item (i, t) handles rows j = ROWS*t .. ROWS*t + ROWS - 1 (ROWS of
 // the WGSL; launch them on (nx+1) x ceil((ny+1)/ROWS) work items, the others on (nx+1) x (ny+1)).
 #define ROWS 4u
 
@@ -167,8 +167,8 @@ __kernel void advect_slides(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __glo
     }
 }
 
-// advect_conservative - advects v only and copies eta (its fluxes move the water).
-__kernel void advect_conservative(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
+// advect_volume - advects v only and copies eta (its fluxes move the water).
+__kernel void advect_volume(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
     const uint i = get_global_id(0), j = get_global_id(1);
     const float s = step_dt(P, stats) / P->dx;
     store_advected_faces(P, v1, v2, v1b, v2b, stencil(P, v1, v2, i, j), i, j, s, dims(P));
@@ -204,9 +204,9 @@ static float flux_y(PP P, __global const float* eta2, __global const float* v1b,
     return u * eta2[up * P->nx + i] * outflow_limit(P, v1b, v2b, i, up, s);
 }
 
-// height_conservative - upwinded fluxes, eta >= 0, up the work item's strip of rows (the flux
+// height_volume - upwinded fluxes, eta >= 0, up the work item's strip of rows (the flux
 // through the face between two rows computed once).
-__kernel void height_conservative(PP P, F eta, F eta2, F v1b, F v2b, __global const float* stats) {
+__kernel void height_volume(PP P, F eta, F eta2, F v1b, F v2b, __global const float* stats) {
     const uint i = get_global_id(0), j0 = get_global_id(1) * ROWS;
     if (i >= P->nx) return;
     const float s = step_dt(P, stats) / P->dx;
@@ -232,7 +232,7 @@ static float face_velocity(PP P, float vb, float hl, float hr, float el, float e
 // Open boundary (P->boundary = 1): Sommerfeld radiation condition dv/dt + c dv/dn = 0 for the
 // normal velocity on a boundary face, c = sqrt(a d) over the depth d of the cell inside, upwind:
 // v_b <- (v_b - r (v_b - v_in)) keep, r = min(1, sqrt(a d) dt / dx), v_in on the next face
-// inwards; shut (conservative scheme, dry cell inside) lets nothing through (open_rate,
+// inwards; shut (volume scheme, dry cell inside) lets nothing through (open_rate,
 // open_face of the WGSL).
 static float open_rate(PP P, float d, float dt) {
     return fmin(1.0f, sqrt(P->a * fmax(d, 0.0f)) * dt / P->dx);
@@ -307,10 +307,10 @@ __kernel void height_velocity_slides(PP P, F g, F eta, F v1, F v2, F eta2, F v1b
     for (uint k = 0u; k < ROWS; k++) r = hv_slides_row(P, g, eta, v1, v2, eta2, v1b, v2b, r, i, j + k, dt, keep);
 }
 
-// velocity_conservative - slide "v1 += -dt a dh/dx, v2 += -dt a dh/dy" on the interior faces
+// velocity_volume - slide "v1 += -dt a dh/dx, v2 += -dt a dh/dy" on the interior faces
 // with the wet/dry rules, and the reflecting walls, up the work item's strip (eta and g of the
 // cell below are the previous row's).
-__kernel void velocity_conservative(PP P, F g, F eta, F v1, F v2, F v1b, F v2b, __global const float* stats) {
+__kernel void velocity_volume(PP P, F g, F eta, F v1, F v2, F v1b, F v2b, __global const float* stats) {
     const uint i = get_global_id(0), j0 = get_global_id(1) * ROWS;
     const float dt = step_dt(P, stats);
     const float keep = fmax(0.0f, 1.0f - P->damping * dt);
@@ -330,6 +330,128 @@ __kernel void velocity_conservative(PP P, F g, F eta, F v1, F v2, F v1b, F v2b, 
         store_faces(P, v1, v2, i, j, u, w, ou, ow, h, ex + g[cx], hy, e, ex, ey, dt, keep, true);
         ey = e;
         hy = h;
+    }
+}
+
+// --- Scheme 2 "momentum": Stelling & Duinmeijer (2003), explicit, first order (see the WGSL):
+// fluxes_momentum (eta2 = eta * outflow limit, v1b, v2b = v1, v2), height_momentum (eta from
+// the upwinded fluxes v * eta2, in place), velocity_momentum (momentum-conservative advection,
+// pressure gradient of the new surface, wet/dry by the upwind depth, the sides).
+
+#define DRY_MOMENTUM 1e-6f
+
+// fluxes_momentum - eta2 = eta * beta (outflow_limit of the current velocities), old v kept.
+__kernel void fluxes_momentum(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
+    const uint i = get_global_id(0), j = get_global_id(1);
+    if (i < P->nx && j < P->ny) {
+        const uint c = j * P->nx + i;
+        eta2[c] = eta[c] * outflow_limit(P, v1, v2, i, j, step_dt(P, stats) / P->dx);
+    }
+    if (i <= P->nx && j < P->ny) {
+        const uint k = j * (P->nx + 1u) + i;
+        v1b[k] = v1[k];
+    }
+    if (i < P->nx && j <= P->ny) {
+        const uint k = j * P->nx + i;
+        v2b[k] = v2[k];
+    }
+}
+
+// Volume flux through x-face (i, j) of the momentum scheme: v1b times eta2 of the upwind cell;
+// 0 on the walls, the cell inside upwind on an open side.
+static float flux_x_momentum(PP P, __global const float* eta2, __global const float* v1b, uint i, uint j) {
+    if ((i == 0u || i >= P->nx) && P->boundary == 0u) return 0.0f;
+    const float u = v1b[j * (P->nx + 1u) + i];
+    const uint up = (u > 0.0f && i > 0u) ? i - 1u : min(i, P->nx - 1u);
+    return u * eta2[j * P->nx + up];
+}
+
+// Volume flux through y-face (i, j), as flux_x_momentum.
+static float flux_y_momentum(PP P, __global const float* eta2, __global const float* v2b, uint i, uint j) {
+    if ((j == 0u || j >= P->ny) && P->boundary == 0u) return 0.0f;
+    const float u = v2b[j * P->nx + i];
+    const uint up = (u > 0.0f && j > 0u) ? j - 1u : min(j, P->ny - 1u);
+    return u * eta2[up * P->nx + i];
+}
+
+// height_momentum - eta <- max(eta - dt/dx (F1[i+1] - F1[i] + F2[j+1] - F2[j]), 0), in place.
+__kernel void height_momentum(PP P, F eta, F eta2, F v1b, F v2b, __global const float* stats) {
+    const uint i = get_global_id(0), j = get_global_id(1);
+    if (i >= P->nx || j >= P->ny) return;
+    const float s = step_dt(P, stats) / P->dx;
+    const uint c = j * P->nx + i;
+    const float net = (flux_x_momentum(P, eta2, v1b, i + 1u, j) - flux_x_momentum(P, eta2, v1b, i, j))
+        + (flux_y_momentum(P, eta2, v2b, i, j + 1u) - flux_y_momentum(P, eta2, v2b, i, j));
+    eta[c] = fmax(eta[c] - s * net, 0.0f);
+}
+
+// Momentum-conservative advection of the velocity u of a face (momentum_advection of the WGSL).
+static float momentum_advection(PP P, float u, float qa, float qb, float ua, float ub, float qc, float qd, float uc, float ud, float hbar) {
+    if (hbar <= DRY_MOMENTUM) return 0.0f;
+    const float num = (qb * (ub - u) - qa * (ua - u)) + (qd * (ud - u) - qc * (uc - u));
+    return num / (P->dx * hbar);
+}
+
+// New velocity of an interior face (momentum_face of the WGSL): 0 when its upwind cell is dry.
+static float momentum_face(PP P, float vb, float hl, float hr, float el, float er, float dt, float keep) {
+    const float v = (vb - dt * P->a * (hr - hl) / P->dx) * keep;
+    const float up = v > 0.0f ? el : er;
+    return up <= DRY_MOMENTUM ? 0.0f : v;
+}
+
+// velocity_momentum - the x-face and y-face (i, j): interior faces by momentum_advection and
+// momentum_face; the sides 0 (walls) or open_face of the old velocity.
+__kernel void velocity_momentum(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
+    const uint i = get_global_id(0), j = get_global_id(1);
+    const uint nx = P->nx, ny = P->ny, w = nx + 1u;
+    const float dt = step_dt(P, stats);
+    const float keep = fmax(0.0f, 1.0f - P->damping * dt);
+    const bool open = P->boundary == 1u;
+    if (i <= nx && j < ny) {
+        const uint k = j * w + i;
+        const float u = v1b[k];
+        float out = 0.0f;
+        if (i > 0u && i < nx) {
+            const float qa = (flux_x_momentum(P, eta2, v1b, i - 1u, j) + flux_x_momentum(P, eta2, v1b, i, j)) * 0.5f;
+            const float qb = (flux_x_momentum(P, eta2, v1b, i, j) + flux_x_momentum(P, eta2, v1b, i + 1u, j)) * 0.5f;
+            const float ua = qa > 0.0f ? v1b[k - 1u] : u;
+            const float ub = qb > 0.0f ? u : v1b[k + 1u];
+            const float qc = (flux_y_momentum(P, eta2, v2b, i - 1u, j) + flux_y_momentum(P, eta2, v2b, i, j)) * 0.5f;
+            const float qd = (flux_y_momentum(P, eta2, v2b, i - 1u, j + 1u) + flux_y_momentum(P, eta2, v2b, i, j + 1u)) * 0.5f;
+            const float uc = qc > 0.0f ? v1b[(max(j, 1u) - 1u) * w + i] : u;
+            const float ud = qd > 0.0f ? u : v1b[min(j + 1u, ny - 1u) * w + i];
+            const uint cl = j * nx + i - 1u;
+            const float el = eta[cl], er = eta[cl + 1u];
+            const float vb = u - dt * momentum_advection(P, u, qa, qb, ua, ub, qc, qd, uc, ud, (el + er) * 0.5f);
+            out = momentum_face(P, vb, el + g[cl], er + g[cl + 1u], el, er, dt, keep);
+        } else if (open) {
+            const float d = eta[j * nx + min(i, nx - 1u)];
+            out = open_face(u, v1b[i == 0u ? k + 1u : k - 1u], open_rate(P, d, dt), keep, d <= DRY_MOMENTUM);
+        }
+        v1[k] = out;
+    }
+    if (i < nx && j <= ny) {
+        const uint k = j * nx + i;
+        const float u = v2b[k];
+        float out = 0.0f;
+        if (j > 0u && j < ny) {
+            const float qa = (flux_y_momentum(P, eta2, v2b, i, j - 1u) + flux_y_momentum(P, eta2, v2b, i, j)) * 0.5f;
+            const float qb = (flux_y_momentum(P, eta2, v2b, i, j) + flux_y_momentum(P, eta2, v2b, i, j + 1u)) * 0.5f;
+            const float ua = qa > 0.0f ? v2b[k - nx] : u;
+            const float ub = qb > 0.0f ? u : v2b[k + nx];
+            const float qc = (flux_x_momentum(P, eta2, v1b, i, j - 1u) + flux_x_momentum(P, eta2, v1b, i, j)) * 0.5f;
+            const float qd = (flux_x_momentum(P, eta2, v1b, i + 1u, j - 1u) + flux_x_momentum(P, eta2, v1b, i + 1u, j)) * 0.5f;
+            const float uc = qc > 0.0f ? v2b[j * nx + max(i, 1u) - 1u] : u;
+            const float ud = qd > 0.0f ? u : v2b[j * nx + min(i + 1u, nx - 1u)];
+            const uint cb = (j - 1u) * nx + i;
+            const float eb = eta[cb], et = eta[cb + nx];
+            const float vb = u - dt * momentum_advection(P, u, qa, qb, ua, ub, qc, qd, uc, ud, (eb + et) * 0.5f);
+            out = momentum_face(P, vb, eb + g[cb], et + g[cb + nx], eb, et, dt, keep);
+        } else if (open) {
+            const float d = eta[min(j, ny - 1u) * nx + i];
+            out = open_face(u, v2b[j == 0u ? k + nx : k - nx], open_rate(P, d, dt), keep, d <= DRY_MOMENTUM);
+        }
+        v2[k] = out;
     }
 }
 

@@ -37,7 +37,7 @@ const vars = (process.env.V ?? 'old:1,new:4').split(',').map((v) => {
 const passes =
   SCHEME === 0
     ? ['advect_slides', 'height_velocity_slides']
-    : ['advect_conservative', 'height_conservative', 'velocity_conservative'];
+    : ['advect_volume', 'height_volume', 'velocity_volume'];
 const only = process.env.PASS ? [process.env.PASS] : passes;
 const PORT = process.env.PANTIN_BENCH_PORT ?? '4332';
 const www = mkdtempSync(join(tmpdir(), 'shallow_water-interleave-'));

@@ -48,7 +48,11 @@ def timed(fn, seconds: float) -> tuple[int, float]:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m validation.shallow_water.bench")
     ap.add_argument("--n", type=int, default=256)
-    ap.add_argument("--scheme", default="slides", help="slides or conservative (course: old name of slides)")
+    ap.add_argument(
+        "--scheme",
+        default="slides",
+        help="slides, volume or momentum (old names: course = slides, conservative = volume)",
+    )
     ap.add_argument("--seconds", type=float, default=2.0)
     ap.add_argument("--numpy", action="store_true")
     a = ap.parse_args(argv)

@@ -17,7 +17,10 @@ def add_arguments(wa: argparse.ArgumentParser) -> None:
     wa.add_argument("--scenario", required=True, help="scenario JSON file (README: Scenario files)")
     wa.add_argument("--steps", type=int, help="steps (default: the file's; replaces its checkpoints)")
     wa.add_argument("--checkpoints", help="comma-separated step counts at which to write the fields")
-    wa.add_argument("--scheme", help="slides or conservative (course: old name of slides; default: the file's)")
+    wa.add_argument(
+        "--scheme",
+        help="slides, volume or momentum (old names: course = slides, conservative = volume; default: the file's)",
+    )
     wa.add_argument("--boundary", choices=["walls", "open"], help="walls or open (default: the file's)")
     wa.add_argument("--numpy", action="store_true", help="run the numpy reference instead of OpenCL")
     wa.add_argument("--out", required=True, help="output folder: step_<n>/{eta,g,v1,v2}.npy, result.json")

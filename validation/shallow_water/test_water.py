@@ -62,8 +62,9 @@ def test_opencl_matches_numpy_and_the_goldens(pocl, name, scheme, report):
     np.testing.assert_allclose(st[0], ref[0], rtol=1e-5)
 
 
-def test_conservative_scheme_conserves_volume_and_positivity_on_opencl(pocl):
-    s = W.load_scenario(WS.SCENARIOS / "flood_island.json").with_scheme("conservative")
+@pytest.mark.parametrize("scheme", ["volume", "momentum"])
+def test_flux_schemes_conserve_volume_and_positivity_on_opencl(pocl, scheme):
+    s = W.load_scenario(WS.SCENARIOS / "flood_island.json").with_scheme(scheme)
     r = W.ClWater(pocl, s)
     v0 = float(s.eta.astype(np.float64).sum())
     for _ in range(10):
@@ -75,8 +76,9 @@ def test_conservative_scheme_conserves_volume_and_positivity_on_opencl(pocl):
     assert np.abs(f["v1"]).max() > 0.05, "the flood did not move"
 
 
-def test_auto_dt_and_brush_on_opencl(pocl):
-    s = W.load_scenario(WS.SCENARIOS / "dam_break.json").with_scheme("conservative")
+@pytest.mark.parametrize("scheme", ["volume", "momentum"])
+def test_auto_dt_and_brush_on_opencl(pocl, scheme):
+    s = W.load_scenario(WS.SCENARIOS / "dam_break.json").with_scheme(scheme)
     s.auto_dt, s.cfl, s.dt = True, 0.4, 0.05
     r = W.ClWater(pocl, s)
     r.step(50)
@@ -170,15 +172,16 @@ def test_cli_writes_the_shared_output_layout(tmp_path):
     assert bad.returncode == 1 and "cannot read" in bad.stderr
 
 
-def test_old_scheme_name_course_still_means_slides(tmp_path):
-    # "course" was the slides' scheme's name until it was renamed: scenario files and both
-    # command lines still take it, and report the new name
-    assert W.scheme_code("course") == W.scheme_code("slides") == 0
+@pytest.mark.parametrize("old, new", sorted(W.SCHEME_ALIASES.items()))
+def test_old_scheme_names_still_mean_their_scheme(tmp_path, old, new):
+    # "course" was the slides' scheme's name, "conservative" the volume scheme's: scenario files
+    # and both command lines still take them, and report the new name
+    assert W.scheme_code(old) == W.scheme_code(new)
     d = json.loads((WS.SCENARIOS / "drop_bump.json").read_text())
-    d["scheme"] = "course"
+    d["scheme"] = old
     d["fields"] = {k: str(WS.SCENARIOS / f) for k, f in d["fields"].items()}
     (tmp_path / "old.json").write_text(json.dumps(d))
-    assert W.load_scenario(tmp_path / "old.json").scheme == 0
+    assert W.load_scenario(tmp_path / "old.json").scheme == W.scheme_code(new)
     scen = str(WS.SCENARIOS / "drop_bump.json")
     runs = {
         "oracle": [sys.executable, "-m", "validation", "shallow_water", "--numpy"],
@@ -186,11 +189,11 @@ def test_old_scheme_name_course_still_means_slides(tmp_path):
     }
     for who, cmd in runs.items():
         got = {}
-        for scheme in ("course", "slides"):
+        for scheme in (old, new):
             out = tmp_path / f"{who}_{scheme}"
             args = ["--scenario", scen, "--scheme", scheme, "--steps", "3", "--out", str(out)]
             r = subprocess.run([*cmd, *args], cwd=ROOT, capture_output=True, text=True)
             assert r.returncode == 0, f"{who} --scheme {scheme}: {r.stderr}"
-            assert json.loads((out / "result.json").read_text())["scheme"] == "slides", who
+            assert json.loads((out / "result.json").read_text())["scheme"] == new, who
             got[scheme] = np.load(out / "step_3" / "eta.npy")
-        assert np.array_equal(got["course"], got["slides"]), who
+        assert np.array_equal(got[old], got[new]), who

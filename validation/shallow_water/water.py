@@ -32,14 +32,17 @@ _WATER, _STATS = KERNELS["modules"]["water"], KERNELS["modules"]["stats"]
 #: Scheme codes (``Params.scheme``), indexed by code.
 SCHEMES = tuple(s["name"] for s in KERNELS["schemes"])
 #: Old scheme names still accepted by :func:`scheme_code` (old → current): "course" was the
-#: slides' scheme until it was renamed (it read as "coarse").
-SCHEME_ALIASES = {"course": "slides"}
+#: slides' scheme until it was renamed (it read as "coarse"); "conservative" was the volume
+#: scheme's until the momentum scheme came (it conserves the volume, not the momentum).
+SCHEME_ALIASES = {old: s["name"] for s in KERNELS["schemes"] for old in s["old_names"]}
 #: Boundary codes (``Params.boundary``): reflecting walls (default) or open (absorbing).
 BOUNDARIES = ("walls", "open")
 #: Format tag of a scenario file.
 FORMAT = "pantin.water/1"
-#: Dry threshold of the conservative scheme (``DRY`` in water.wgsl), m.
+#: Dry threshold of the volume scheme (``DRY`` in water.wgsl), m.
 DRY = np.float32(1e-4)
+#: Dry threshold of the momentum scheme (``DRY_MOMENTUM`` in water.wgsl), m.
+DRY_MOMENTUM = np.float32(1e-6)
 #: Names of the 8 values of the ``stats`` buffer (stats.wgsl).
 STATS = tuple(v["name"] for v in KERNELS["stats"]["values"])
 
@@ -334,6 +337,8 @@ def step_numpy(p: np.ndarray, g, eta, v1, v2):
     dx, a, damping = F(p["dx"][0]), F(p["a"][0]), F(p["damping"][0])
     dt = F(stats_numpy(p, eta, v1, v2)[4]) if p["auto_dt"][0] else F(p["dt"][0])
     s = dt / dx
+    if scheme == 2:
+        return _step_momentum(p, g, eta, v1, v2, dt)
     # advect — slide "advect(η), advect(v1), advect(v2)": at a face centre p the face's own
     # velocity is its stored value and the other component the bilinear mean of its four
     # neighbours (sample there, as water.wgsl's advect_v1/advect_v2); at a cell centre both are
@@ -354,34 +359,7 @@ def step_numpy(p: np.ndarray, g, eta, v1, v2):
         eta_new = eta2 - eta2 * div * dt
     else:
         eta2 = eta.copy()
-        out_speed = (
-            np.maximum(v1b[:, 1:], F(0))
-            + np.maximum(-v1b[:, :-1], F(0))
-            + np.maximum(v2b[1:, :], F(0))
-            + np.maximum(-v2b[:-1, :], F(0))
-        )
-        o = s * out_speed
-        with np.errstate(divide="ignore"):
-            beta = np.where(o > F(1), F(1) / np.where(o > F(1), o, F(1)), F(1)).astype(F)
-        fx = np.zeros((ny, nx + 1), F)
-        u = v1b[:, 1:nx]
-        upx = np.where(u > 0, np.arange(0, nx - 1)[None, :], np.arange(1, nx)[None, :])
-        rows = np.arange(ny)[:, None]
-        fx[:, 1:nx] = u * eta2[rows, upx] * beta[rows, upx]
-        fy = np.zeros((ny + 1, nx), F)
-        w = v2b[1:ny, :]
-        upy = np.where(w > 0, np.arange(0, ny - 1)[:, None], np.arange(1, ny)[:, None])
-        cols = np.arange(nx)[None, :]
-        fy[1:ny, :] = w * eta2[upy, cols] * beta[upy, cols]
-        if open_sides:
-            # the upwind cell of a side's face is the cell inside (the one outside equals it)
-            for f, k, c in (
-                (fx, (slice(None), 0), (slice(None), 0)),
-                (fx, (slice(None), nx), (slice(None), nx - 1)),
-                (fy, (0, slice(None)), (0, slice(None))),
-                (fy, (ny, slice(None)), (ny - 1, slice(None))),
-            ):
-                f[k] = (v1b if f is fx else v2b)[k] * eta2[c] * beta[c]
+        fx, fy = _upwind_fluxes(eta2, v1b, v2b, open_sides, _outflow_limit(s, v1b, v2b))
         net = (fx[:, 1:] - fx[:, :-1]) + (fy[1:, :] - fy[:-1, :])
         eta_new = np.maximum(eta2 - s * net, F(0))
     # velocity — slide "v ← v − Δt·a·(h_r − h_l)/dx", damping, wet/dry rules
@@ -418,6 +396,123 @@ def step_numpy(p: np.ndarray, g, eta, v1, v2):
         v1n[:, nx] = open_face(v1b[:, nx], v1b[:, nx - 1], depth[:, nx - 1])
         v2n[0, :] = open_face(v2b[0, :], v2b[1, :], depth[0, :])
         v2n[ny, :] = open_face(v2b[ny, :], v2b[ny - 1, :], depth[ny - 1, :])
+    return eta_new.astype(F), v1n.astype(F), v2n.astype(F), dt
+
+
+def _outflow_limit(s, v1, v2):
+    """1 / max(1, s·Σ outgoing face speeds) per cell: no cell sends out more than it holds."""
+    out_speed = (
+        np.maximum(v1[:, 1:], F(0))
+        + np.maximum(-v1[:, :-1], F(0))
+        + np.maximum(v2[1:, :], F(0))
+        + np.maximum(-v2[:-1, :], F(0))
+    )
+    o = s * out_speed
+    with np.errstate(divide="ignore"):
+        return np.where(o > F(1), F(1) / np.where(o > F(1), o, F(1)), F(1)).astype(F)
+
+
+def _upwind_fluxes(depth, v1, v2, open_sides, beta=None):
+    """Volume fluxes per unit length (m²/s) on the x- and y-faces: v times the depth of the
+    upwind cell (times that cell's outflow limit ``beta`` if given); 0 on walls, the cell inside
+    upwind on open sides."""
+    ny, nx = depth.shape
+    up_depth = (lambda a, k: a[k] * beta[k]) if beta is not None else (lambda a, k: a[k])  # noqa: E731
+    fx = np.zeros((ny, nx + 1), F)
+    u = v1[:, 1:nx]
+    upx = np.where(u > 0, np.arange(0, nx - 1)[None, :], np.arange(1, nx)[None, :])
+    rows = np.arange(ny)[:, None]
+    fx[:, 1:nx] = u * up_depth(depth, (rows, upx))
+    fy = np.zeros((ny + 1, nx), F)
+    w = v2[1:ny, :]
+    upy = np.where(w > 0, np.arange(0, ny - 1)[:, None], np.arange(1, ny)[:, None])
+    cols = np.arange(nx)[None, :]
+    fy[1:ny, :] = w * up_depth(depth, (upy, cols))
+    if open_sides:
+        fx[:, 0] = v1[:, 0] * up_depth(depth, (slice(None), 0))
+        fx[:, nx] = v1[:, nx] * up_depth(depth, (slice(None), nx - 1))
+        fy[0, :] = v2[0, :] * up_depth(depth, (0, slice(None)))
+        fy[ny, :] = v2[ny, :] * up_depth(depth, (ny - 1, slice(None)))
+    return fx, fy
+
+
+def _momentum_advection(u, qa, qb, ua, ub, qc, qd, uc, ud, hbar, dx):
+    """Stelling & Duinmeijer's momentum-conservative advection (u·∇)u at a face: the upwinded
+    momentum fluxes q̄·u* through the four sides of the face's control volume, less u times
+    their divergence, over the mean depth h̄ (0 where h̄ is dry)."""
+    num = (qb * (ub - u) - qa * (ua - u)) + (qd * (ud - u) - qc * (uc - u))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        adv = num / (dx * hbar)
+    return np.where(hbar > DRY_MOMENTUM, adv, F(0)).astype(F)
+
+
+def _step_momentum(p, g, eta, v1, v2, dt):
+    """Scheme 2 "momentum" (Stelling & Duinmeijer 2003, explicit, first order): the fluxes
+    (fluxes_momentum), η from their divergence (height_momentum), then v from the
+    momentum-conservative advection and the new surface gradient (velocity_momentum)."""
+    ny, nx = eta.shape
+    open_sides = int(p["boundary"][0]) == 1
+    dx, a, damping = F(p["dx"][0]), F(p["a"][0]), F(p["damping"][0])
+    s = dt / dx
+    half = F(0.5)
+    # fluxes_momentum: the depth each cell can give, η·β (β its outflow limit); height_momentum
+    # and velocity_momentum then share the fluxes v·(η·β)_upwind
+    avail = eta * _outflow_limit(s, v1, v2)
+    fx, fy = _upwind_fluxes(avail, v1, v2, open_sides)
+    net = (fx[:, 1:] - fx[:, :-1]) + (fy[1:, :] - fy[:-1, :])
+    eta_new = np.maximum(eta - s * net, F(0))
+    h = eta_new + g
+    keep = np.maximum(F(0), F(1) - damping * dt)
+    v1n = v1.copy()
+    v2n = v2.copy()
+    # x-faces i = 1 … nx − 1 of every row j
+    u = v1[:, 1:nx]
+    qa = (fx[:, 0 : nx - 1] + fx[:, 1:nx]) * half
+    qb = (fx[:, 1:nx] + fx[:, 2 : nx + 1]) * half
+    ua = np.where(qa > 0, v1[:, 0 : nx - 1], u)
+    ub = np.where(qb > 0, u, v1[:, 2 : nx + 1])
+    qc = (fy[:-1, 0 : nx - 1] + fy[:-1, 1:nx]) * half
+    qd = (fy[1:, 0 : nx - 1] + fy[1:, 1:nx]) * half
+    below = np.concatenate([u[:1], u[:-1]])  # row max(j, 1) − 1
+    above = np.concatenate([u[1:], u[-1:]])  # row min(j + 1, ny − 1)
+    uc = np.where(qc > 0, below, u)
+    ud = np.where(qd > 0, u, above)
+    hbar = (eta_new[:, :-1] + eta_new[:, 1:]) * half
+    vb = u - dt * _momentum_advection(u, qa, qb, ua, ub, qc, qd, uc, ud, hbar, dx)
+    vx = (vb - dt * a * (h[:, 1:] - h[:, :-1]) / dx) * keep
+    up = np.where(vx > 0, eta_new[:, :-1], eta_new[:, 1:])
+    v1n[:, 1:nx] = np.where(up <= DRY_MOMENTUM, F(0), vx)
+    # y-faces j = 1 … ny − 1 of every column i
+    w = v2[1:ny, :]
+    qa = (fy[0 : ny - 1, :] + fy[1:ny, :]) * half
+    qb = (fy[1:ny, :] + fy[2 : ny + 1, :]) * half
+    wa = np.where(qa > 0, v2[0 : ny - 1, :], w)
+    wb = np.where(qb > 0, w, v2[2 : ny + 1, :])
+    qc = (fx[0 : ny - 1, :-1] + fx[1:ny, :-1]) * half
+    qd = (fx[0 : ny - 1, 1:] + fx[1:ny, 1:]) * half
+    left = np.concatenate([w[:, :1], w[:, :-1]], axis=1)  # column max(i, 1) − 1
+    right = np.concatenate([w[:, 1:], w[:, -1:]], axis=1)  # column min(i + 1, nx − 1)
+    wc = np.where(qc > 0, left, w)
+    wd = np.where(qd > 0, w, right)
+    hbar = (eta_new[:-1, :] + eta_new[1:, :]) * half
+    vb = w - dt * _momentum_advection(w, qa, qb, wa, wb, qc, qd, wc, wd, hbar, dx)
+    vy = (vb - dt * a * (h[1:, :] - h[:-1, :]) / dx) * keep
+    up = np.where(vy > 0, eta_new[:-1, :], eta_new[1:, :])
+    v2n[1:ny, :] = np.where(up <= DRY_MOMENTUM, F(0), vy)
+    # the sides: walls, or the open sides' radiation condition on the old velocities, shut
+    # where the cell inside is dry (as the volume scheme)
+    v1n[:, 0] = v1n[:, nx] = 0
+    v2n[0, :] = v2n[ny, :] = 0
+    if open_sides:
+
+        def open_face(vb, vin, d):
+            r = np.minimum(F(1), np.sqrt(a * np.maximum(d, F(0))) * dt / dx)
+            return np.where(d <= DRY_MOMENTUM, F(0), (vb - r * (vb - vin)) * keep)
+
+        v1n[:, 0] = open_face(v1[:, 0], v1[:, 1], eta_new[:, 0])
+        v1n[:, nx] = open_face(v1[:, nx], v1[:, nx - 1], eta_new[:, nx - 1])
+        v2n[0, :] = open_face(v2[0, :], v2[1, :], eta_new[0, :])
+        v2n[ny, :] = open_face(v2[ny, :], v2[ny - 1, :], eta_new[ny - 1, :])
     return eta_new.astype(F), v1n.astype(F), v2n.astype(F), dt
 
 
@@ -473,7 +568,7 @@ class ClWater:
             for e in m["entries"]:
                 self.kernels[e["name"]] = (e, getattr(progs[module], e["name"]), args[e["name"]])
         # a step (see water.wgsl): slides advect_slides, height_velocity_slides (fused);
-        # conservative advect_conservative, height_conservative, velocity_conservative
+        # conservative advect_volume, height_volume, velocity_volume
         self.passes = KERNELS["schemes"][s.scheme]["passes"]
 
     def set_params(self, p: np.ndarray) -> None:

@@ -74,7 +74,15 @@ pub struct ParamDef {
     pub doc: &'static str,
     /// Enums: old option names still accepted, (old, current), so shared links keep working.
     pub aliases: &'static [(&'static str, &'static str)],
+    /// Enums: a default that depends on another enum parameter of the table, (that parameter,
+    /// [(its value, this parameter's default then)]); its values not listed give `default`.
+    /// Setting that parameter sets this one to its default for the new value (a preset that
+    /// picks its scheme), and a link that does not name this one gets that default.
+    pub default_by: Option<DefaultBy>,
 }
+
+/// See [`ParamDef::default_by`].
+pub type DefaultBy = (&'static str, &'static [(&'static str, &'static str)]);
 
 impl ParamDef {
     /// A float on a linear slider.
@@ -100,6 +108,7 @@ impl ParamDef {
             resets: false,
             doc,
             aliases: &[],
+            default_by: None,
         }
     }
 
@@ -125,6 +134,7 @@ impl ParamDef {
             resets: false,
             doc,
             aliases: &[],
+            default_by: None,
         }
     }
 
@@ -145,6 +155,7 @@ impl ParamDef {
             resets: false,
             doc,
             aliases: &[],
+            default_by: None,
         }
     }
 
@@ -158,6 +169,7 @@ impl ParamDef {
             resets: false,
             doc,
             aliases: &[],
+            default_by: None,
         }
     }
 
@@ -176,6 +188,7 @@ impl ParamDef {
             resets: false,
             doc,
             aliases: &[],
+            default_by: None,
         }
     }
 
@@ -191,6 +204,17 @@ impl ParamDef {
         aliases: &'static [(&'static str, &'static str)],
     ) -> ParamDef {
         self.aliases = aliases;
+        self
+    }
+
+    /// The same, with a default that depends on the enum parameter `param` (see
+    /// [`ParamDef::default_by`]).
+    pub const fn with_default_by(
+        mut self,
+        param: &'static str,
+        values: &'static [(&'static str, &'static str)],
+    ) -> ParamDef {
+        self.default_by = Some((param, values));
         self
     }
 
@@ -330,6 +354,16 @@ impl ParamDef {
         m.insert("default".into(), default);
         m.insert("resets".into(), json!(self.resets));
         m.insert("doc".into(), json!(self.doc));
+        if let Some((param, values)) = self.default_by {
+            let v: Map<String, Value> = values
+                .iter()
+                .map(|(k, d)| (k.to_string(), json!(d)))
+                .collect();
+            m.insert(
+                "default_by".into(),
+                json!({ "param": param, "values": Value::Object(v) }),
+            );
+        }
         Value::Object(m)
     }
 }
@@ -380,6 +414,31 @@ pub fn validate(chapter: &str, table: &[ParamDef]) -> Result<(), String> {
                 ))
             }
         }
+        if let Some((param, values)) = p.default_by {
+            let own = match p.kind {
+                Kind::Enum { options } => options,
+                _ => {
+                    return Err(format!(
+                        "{chapter}: {} has a default_by but is not an enum",
+                        p.name
+                    ))
+                }
+            };
+            let Some(Kind::Enum { options: theirs }) = find(table, param).map(|q| q.kind) else {
+                return Err(format!(
+                    "{chapter}: {}'s default follows {param}, not an enum of the table",
+                    p.name
+                ));
+            };
+            for (v, d) in values {
+                if !theirs.contains(v) || !own.contains(d) {
+                    return Err(format!(
+                        "{chapter}: {}'s default for {param} = {v} is {d}: not options",
+                        p.name
+                    ));
+                }
+            }
+        }
     }
     Ok(())
 }
@@ -396,6 +455,29 @@ mod tests {
             let v: Value = serde_json::from_str(&table_json(id, table)).unwrap();
             assert_eq!(v["params"].as_array().unwrap().len(), table.len());
         }
+    }
+
+    #[test]
+    fn a_default_that_follows_a_preset_is_checked_and_exported() {
+        const PRESETS: [&str; 2] = ["a", "b"];
+        const SCHEMES: [&str; 2] = ["x", "y"];
+        let preset = ParamDef::choice("preset", &PRESETS, "a", "Preset");
+        let good = ParamDef::choice("scheme", &SCHEMES, "x", "Scheme")
+            .with_default_by("preset", &[("b", "y")]);
+        validate("t", &[preset, good]).unwrap();
+        let j = good.json();
+        assert_eq!(j["default_by"]["param"], "preset");
+        assert_eq!(j["default_by"]["values"]["b"], "y");
+        let bad = ParamDef::choice("scheme", &SCHEMES, "x", "Scheme")
+            .with_default_by("preset", &[("c", "y")]);
+        assert!(validate("t", &[preset, bad])
+            .unwrap_err()
+            .contains("preset = c"));
+        let orphan = ParamDef::choice("scheme", &SCHEMES, "x", "Scheme")
+            .with_default_by("level", &[("a", "y")]);
+        assert!(validate("t", &[preset, orphan])
+            .unwrap_err()
+            .contains("not an enum"));
     }
 
     #[test]

@@ -17,11 +17,11 @@ use crate::common::gpu::GpuContext;
 /// Help text of the subcommand (printed by `pantin help`).
 pub const HELP: &str = "\
   pantin shallow_water --scenario FILE [--steps N] [--checkpoints A,B,..]
-                       [--scheme slides|conservative] [--boundary walls|open] [--auto-dt true|false] [--out DIR]
+                       [--scheme slides|volume|momentum] [--boundary walls|open] [--auto-dt true|false] [--out DIR]
       Runs a scenario (README \"Scenario files\") through web/src/demos/shallow_water/*.wgsl on
       the wgpu adapter; writes DIR/step_<n>/{eta,g,v1,v2}.npy at each checkpoint and
       DIR/result.json; prints the summary JSON. Defaults: the file's steps, checkpoints, scheme,
-      boundary. `--scheme course` (the old name of slides) is still accepted.
+      boundary. The old names `course` (slides) and `conservative` (volume) are still accepted.
   pantin shallow_water --bench [--n N] [--scheme S] [--seconds T]
       Times N×N (default 256) drop-in-a-pool steps and a copy kernel on the same adapter; prints
       steps/s, Mcell-steps/s, bytes/cell/step and the fraction of copy bandwidth.

@@ -30,9 +30,10 @@ pub const STATS_WGSL: &str = include_str!("../../../web/src/demos/shallow_water/
 pub const KERNELS_JSON: &str = include_str!("../../../web/src/demos/shallow_water/kernels.json");
 
 /// Scheme names, indexed by `Params::scheme`.
-pub const SCHEMES: [&str; 2] = ["slides", "conservative"];
+pub const SCHEMES: [&str; 3] = ["slides", "volume", "momentum"];
 /// Old scheme names still accepted by [`scenario::scheme_code`] (old, current): "course" was the
-/// slides' scheme until it was renamed (it read as "coarse").
-pub const SCHEME_ALIASES: [(&str, &str); 1] = [("course", "slides")];
+/// slides' scheme until it was renamed (it read as "coarse"); "conservative" was the volume
+/// scheme's until the momentum scheme came (it conserves the volume, not the momentum).
+pub const SCHEME_ALIASES: [(&str, &str); 2] = [("course", "slides"), ("conservative", "volume")];
 /// Boundary names of the scenario format, indexed by `Params::boundary`.
 pub const BOUNDARIES: [&str; 2] = ["walls", "open"];

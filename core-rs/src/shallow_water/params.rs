@@ -5,6 +5,17 @@ use crate::common::params::ParamDef;
 
 const PRESET_OPTIONS: [&str; 6] = ["drop", "dam_break", "lake", "channel", "flood", "bowl"];
 const BRUSH_OPTIONS: [&str; 3] = ["water", "raise", "lower"];
+/// The scheme each preset opens with: the slides' scheme for the slides' waves (the drop, the
+/// channel), the momentum scheme where bores, dry fronts and shores matter (the slides' scheme
+/// has no wet/dry rule, and the volume scheme's bores run too slowly).
+const PRESET_SCHEMES: [(&str, &str); 6] = [
+    ("drop", "slides"),
+    ("dam_break", "momentum"),
+    ("lake", "momentum"),
+    ("channel", "slides"),
+    ("flood", "momentum"),
+    ("bowl", "momentum"),
+];
 
 /// The shallow_water chapter's parameters, as the page's panel and the URL show them (the only
 /// definition of their names, units, ranges and defaults; labels are in
@@ -21,7 +32,14 @@ pub const PARAMS: &[ParamDef] = &[
     )
     .with_step(64.0)
     .resetting(),
-    ParamDef::choice("scheme", &SCHEMES, "conservative", "Scheme").with_aliases(&SCHEME_ALIASES),
+    ParamDef::choice(
+        "scheme",
+        &SCHEMES,
+        "slides",
+        "Scheme: each preset opens with its own (slides: drop, channel; momentum: the others)",
+    )
+    .with_aliases(&SCHEME_ALIASES)
+    .with_default_by("preset", &PRESET_SCHEMES),
     ParamDef::choice(
         "boundary",
         &BOUNDARIES,

@@ -443,7 +443,7 @@ pub struct Params {
     pub nx: u32,
     /// Cells along y.
     pub ny: u32,
-    /// 0 slides, 1 conservative.
+    /// 0 slides, 1 volume, 2 momentum.
     pub scheme: u32,
     /// 1: the GPU chooses dt each step.
     pub auto_dt: u32,
@@ -729,8 +729,8 @@ impl<'c> WaterGpu<'c> {
     /// Bytes read and written per cell per step by the step's passes (and the reductions with
     /// `auto_dt`): the sum of their `bytes_per_cell` in kernels.json, which counts 4 bytes per
     /// f32 access, each face or cell once per kernel that touches it (neighbour reads assumed
-    /// to hit the cache). Slides: advect 24 + height and velocity fused 28; conservative:
-    /// advect 24 + height 16 + velocity 24; auto dt adds 12.
+    /// to hit the cache). Slides: advect 24 + height and velocity fused 28; volume: advect 24 +
+    /// height 16 + velocity 24; momentum: fluxes 24 + height 20 + velocity 28; auto dt adds 12.
     pub fn bytes_per_cell_step(scheme: u32, auto_dt: bool) -> f64 {
         interface()
             .and_then(|i| i.bytes_per_cell_step(scheme, auto_dt))

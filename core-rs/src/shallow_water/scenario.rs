@@ -117,7 +117,7 @@ pub struct Scenario {
     pub dx: f32,
     /// Time step (s); with `auto_dt`, the largest step allowed.
     pub dt: f32,
-    /// 0 slides, 1 conservative.
+    /// 0 slides, 1 volume, 2 momentum.
     pub scheme: u32,
     /// The box's sides: 0 "walls" (reflecting, the default), 1 "open" (absorbing).
     pub boundary: u32,
@@ -147,7 +147,11 @@ pub fn scheme_code(s: &str) -> Result<u32, String> {
         .iter()
         .position(|&n| n == name)
         .map(|i| i as u32)
-        .or_else(|| s.parse::<u32>().ok().filter(|&c| c < 2))
+        .or_else(|| {
+            s.parse::<u32>()
+                .ok()
+                .filter(|&c| (c as usize) < SCHEMES.len())
+        })
         .ok_or_else(|| format!("scheme: '{s}' is not one of {}", SCHEMES.join(", ")))
 }
 
@@ -182,7 +186,7 @@ fn count(d: &Value, key: &str, default: Option<u64>, lo: u64) -> Result<u64, Str
 
 impl Scenario {
     /// A scenario with the given fields: nx × ny cells of dx (m), fixed step dt (s), `scheme`
-    /// (0 slides, 1 conservative), and the format's defaults for everything else (a = 9.81,
+    /// (0 slides, 1 volume, 2 momentum), and the format's defaults for everything else (a = 9.81,
     /// no damping, no auto dt, C = 0.5, no steps or checkpoints).
     pub fn with_fields(
         nx: usize,
@@ -263,11 +267,7 @@ impl Scenario {
         let scheme = match d.get("scheme") {
             None => 0,
             Some(Value::String(s)) => scheme_code(s)?,
-            Some(v) => {
-                return Err(format!(
-                    "scheme: {v} must be \"slides\" or \"conservative\""
-                ))
-            }
+            Some(v) => return Err(format!("scheme: {v} must be one of {}", SCHEMES.join(", "))),
         };
         let boundary = match d.get("boundary") {
             None => 0,

@@ -12,7 +12,7 @@ use naga::{AddressSpace, Expression, Literal, ScalarKind, ShaderStage, StorageAc
 use pantin_core::common::gpu::BindingKind;
 use pantin_core::shallow_water::runner::kernels::{Dispatch, Interface, Module, Val};
 use pantin_core::shallow_water::runner::{interface, stat, Params, WaterGpu};
-use pantin_core::shallow_water::{KERNELS_JSON, SCHEMES, STATS_WGSL, WATER_WGSL};
+use pantin_core::shallow_water::{KERNELS_JSON, SCHEMES, SCHEME_ALIASES, STATS_WGSL, WATER_WGSL};
 
 fn iface() -> &'static Interface {
     interface().unwrap_or_else(|e| panic!("{e}"))
@@ -283,6 +283,25 @@ fn kernels_json_is_consistent_with_itself_and_the_rust_names() {
     }
     let names: Vec<&str> = i.schemes.iter().map(|s| s.name.as_str()).collect();
     assert_eq!(names, SCHEMES, "scheme codes");
+    // the old names that the params table and scenario::scheme_code accept are kernels.json's
+    let v: serde_json::Value = serde_json::from_str(KERNELS_JSON).unwrap();
+    let mut old: Vec<(String, String)> = Vec::new();
+    for s in v["schemes"].as_array().unwrap() {
+        for o in s["old_names"].as_array().unwrap() {
+            old.push((
+                o.as_str().unwrap().into(),
+                s["name"].as_str().unwrap().into(),
+            ));
+        }
+    }
+    let ours: Vec<(String, String)> = SCHEME_ALIASES
+        .iter()
+        .map(|&(o, n)| (o.into(), n.into()))
+        .collect();
+    assert_eq!(
+        ours, old,
+        "SCHEME_ALIASES and the old_names of kernels.json"
+    );
     let at = |n: &str| i.stats_values.iter().position(|v| v == n);
     assert_eq!(i.water.constant("S_DT"), Ok(at("dt_auto").unwrap() as u32));
     for (name, index) in [
@@ -298,9 +317,10 @@ fn kernels_json_is_consistent_with_itself_and_the_rust_names() {
     }
     assert_eq!(i.stats_values.len(), 8, "WaterGpu::stats returns 8 values");
     // the bandwidth figures of `pantin shallow_water --bench`, the browser and the oracle's bench
-    // (docs/benchmarks.md): slides 24 + 28, conservative 24 + 16 + 24, auto dt + 12
+    // (docs/benchmarks.md): slides 24 + 28, volume 24 + 16 + 24, momentum 24 + 20 + 28, auto dt + 12
     assert_eq!(WaterGpu::bytes_per_cell_step(0, false), 52.0);
     assert_eq!(WaterGpu::bytes_per_cell_step(1, false), 64.0);
+    assert_eq!(WaterGpu::bytes_per_cell_step(2, false), 72.0);
     assert_eq!(WaterGpu::bytes_per_cell_step(0, true), 64.0);
     assert_eq!(WaterGpu::bytes_per_cell_step(1, true), 76.0);
 }

@@ -1,6 +1,6 @@
 //! Native wgpu (the browser's WGSL through wgpu) against the OpenCL oracle, on the committed
-//! scenarios of validation/shallow_water/scenarios/ (wave_open with open sides) for both schemes, after 1, 10
-//! and 200 steps.
+//! scenarios of validation/shallow_water/scenarios/ (wave_open with open sides) for every scheme, after 1,
+//! 10 and 200 steps.
 //!
 //! The oracle's results are the golden files validation/shallow_water/scenarios/golden/<name>/<scheme>/
 //! written by `python -m validation.shallow_water.scenarios` (pytest checks that the oracle still
@@ -16,7 +16,8 @@
 //! 1 step (wave_open, the open-boundary scenario: 4.6e-7, the √ of the radiation condition);
 //! after 200 steps ≤ 2e-6 relative everywhere except the slides scheme on flood_island (4e-5)
 //! and wave_open (8e-6): without wet/dry rules the slides scheme accelerates water down the
-//! dry slopes, where rounding differences grow fastest.
+//! dry slopes, where rounding differences grow fastest. The momentum scheme: ≤ 1.2e-6 after 200 steps
+//! (first measured 2026-12-20).
 
 use std::path::{Path, PathBuf};
 
@@ -84,6 +85,6 @@ fn native_wgpu_matches_the_opencl_oracle_on_every_committed_scenario() {
             }
         }
     }
-    assert_eq!(checked, 4 * 2 * 3 * 3);
+    assert_eq!(checked, 4 * SCHEMES.len() * 3 * 3);
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }

@@ -7,6 +7,7 @@ use std::path::Path;
 use pantin_core::common::gpu::GpuContext;
 use pantin_core::shallow_water::runner::{stat, WaterGpu};
 use pantin_core::shallow_water::scenario::{Fields, Scenario};
+use pantin_core::shallow_water::SCHEMES;
 
 fn context() -> GpuContext {
     GpuContext::new().unwrap_or_else(|e| panic!("this test needs a wgpu adapter: {e}"))
@@ -127,11 +128,14 @@ fn lake(bump: f32, scheme: u32) -> Scenario {
 #[test]
 fn lake_at_rest_stays_at_rest_for_1000_steps() {
     let ctx = context();
-    // the slides scheme over a submerged bump; conservative over the same and over an island (g = 1.4 m)
+    // the slides scheme over a submerged bump; volume and momentum over the same and over an
+    // island (g = 1.4 m)
     for (bump, scheme, name) in [
         (0.5, 0, "slides, submerged bump"),
-        (0.5, 1, "conservative, submerged bump"),
-        (1.4, 1, "conservative, emerging bump"),
+        (0.5, 1, "volume, submerged bump"),
+        (1.4, 1, "volume, emerging bump"),
+        (0.5, 2, "momentum, submerged bump"),
+        (1.4, 2, "momentum, emerging bump"),
     ] {
         let s = lake(bump, scheme);
         assert!(bump < 1.0 || s.fields.eta.contains(&0.0));
@@ -152,12 +156,16 @@ fn lake_at_rest_stays_at_rest_for_1000_steps() {
 }
 
 #[test]
-fn conservative_scheme_conserves_volume_and_keeps_depth_non_negative() {
+fn volume_and_momentum_schemes_conserve_volume_and_keep_depth_non_negative() {
     let ctx = context();
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../validation/shallow_water/scenarios");
-    for name in ["flood_island", "dam_break", "drop_bump"] {
-        let mut s = Scenario::load(&dir.join(format!("{name}.json"))).unwrap();
-        s.scheme = 1;
+    for (scheme, file) in [1, 2]
+        .into_iter()
+        .flat_map(|c| ["flood_island", "dam_break", "drop_bump"].map(|n| (c, n)))
+    {
+        let name = format!("{} {file}", SCHEMES[scheme as usize]);
+        let mut s = Scenario::load(&dir.join(format!("{file}.json"))).unwrap();
+        s.scheme = scheme;
         let v0 = s.fields.volume(s.dx as f64);
         let mut w = WaterGpu::new(&ctx, &s).unwrap();
         let mut min_depth = f32::INFINITY;
@@ -212,7 +220,7 @@ fn wave_leaving_the_box(ctx: &GpuContext, scheme: u32, boundary: u32) -> (f64, f
 #[test]
 fn a_wave_leaves_an_open_box_and_reflects_off_walls() {
     let ctx = context();
-    for (scheme, name) in [(0, "slides"), (1, "conservative")] {
+    for (scheme, name) in [(0, "slides"), (1, "volume"), (2, "momentum")] {
         let (walls, walls_left) = wave_leaving_the_box(&ctx, scheme, 0);
         let (open, open_left) = wave_leaving_the_box(&ctx, scheme, 1);
         eprintln!(
@@ -243,10 +251,10 @@ fn a_wave_leaves_an_open_box_and_reflects_off_walls() {
 fn auto_dt_dam_break_stays_finite_and_bounded_for_5000_steps() {
     let ctx = context();
     let (nx, ny, dx) = (48, 16, 0.1_f32);
-    for scheme in [0, 1] {
+    for scheme in [0, 1, 2] {
         let mut f = Fields::zeros(nx, ny);
         for q in 0..nx * ny {
-            // dam at x = 1.6 m: 1 m of water behind it, 0.1 m (slides) or dry (conservative)
+            // dam at x = 1.6 m: 1 m of water behind it, 0.1 m (slides) or dry (volume, momentum)
             let low = if scheme == 0 { 0.1 } else { 0.0 };
             f.eta[q] = if centre(q, nx, dx).0 < 1.6 { 1.0 } else { low };
         }
@@ -288,8 +296,11 @@ fn auto_dt_dam_break_stays_finite_and_bounded_for_5000_steps() {
             w.time
         );
         assert!(w.time > 1.0, "auto dt collapsed: t = {}", w.time);
-        if scheme == 1 {
-            assert!(drift.abs() <= 1e-5);
+        if scheme > 0 {
+            assert!(
+                drift.abs() <= 1e-5,
+                "scheme {scheme}: volume drift {drift:e}"
+            );
         }
     }
 }

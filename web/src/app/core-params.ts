@@ -2,7 +2,7 @@
 // served by `chapterParams(id)` through wasm-bindgen); the demo's meta.ts only labels them.
 // resolveParams() joins the two and refuses any difference, in either direction, so a name,
 // a range or an option cannot be spelled twice.
-import type { DemoMeta, ParamLabel, ParamSpec, ResolvedMeta } from './types';
+import type { DefaultBy, DemoMeta, ParamLabel, ParamSpec, ResolvedMeta } from './types';
 import { loadCore } from './wasm';
 
 /** One row of the core's table (`ParamDef::json` in core-rs/src/common/params.rs). */
@@ -18,6 +18,8 @@ export interface CoreParam {
   /** Enums: old option names still accepted (old → current). */
   aliases?: Record<string, string>;
   default: number | boolean | string;
+  /** Enums: a default that follows another enum parameter (see ParamSpec.defaultBy). */
+  default_by?: DefaultBy;
   resets: boolean;
   doc: string;
 }
@@ -66,6 +68,7 @@ export function resolveParams(id: string, labels: ParamLabel[], table: CoreParam
       options,
       resets: c.resets,
       doc: c.doc,
+      defaultBy: c.default_by,
     });
   }
   // the panel keeps the page's order (its folders), which the labels give

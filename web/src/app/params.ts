@@ -62,10 +62,30 @@ export function coerce(spec: ParamSpec, raw: unknown): Coerced {
   }
 }
 
+/** The default of `spec` given the other values (its defaultBy, if any, else its default). */
+export function defaultOf(spec: ParamSpec, values: ParamValues): ParamValue {
+  const by = spec.defaultBy;
+  return (by && by.values[String(values[by.param])]) ?? spec.default;
+}
+
 export function defaults(specs: ParamSpec[]): ParamValues {
   const out: ParamValues = {};
   for (const s of specs) out[s.key] = s.default;
+  for (const s of specs) out[s.key] = defaultOf(s, out);
   return out;
+}
+
+/** After `key` changed in `values`: sets the parameters whose default follows it to their
+ * default for its new value; returns their keys. */
+export function followDefaults(specs: ParamSpec[], values: ParamValues, key: string): string[] {
+  const changed: string[] = [];
+  for (const s of specs) {
+    if (s.defaultBy?.param !== key) continue;
+    const v = defaultOf(s, values);
+    if (values[s.key] !== v) changed.push(s.key);
+    values[s.key] = v;
+  }
+  return changed;
 }
 
 /** Read the demo parameters from a query string (or a plain object); unknown keys are reported. */
@@ -75,6 +95,7 @@ export function fromQuery(
   reserved: string[] = ['demo', 'lang'],
 ): { values: ParamValues; notices: string[] } {
   const values = defaults(specs);
+  const given = new Set<string>();
   const notices: string[] = [];
   const entries: [string, unknown][] = query instanceof URLSearchParams ? [...query.entries()] : Object.entries(query);
   const byKey = new Map(specs.map((s) => [s.key, s]));
@@ -87,8 +108,11 @@ export function fromQuery(
     }
     const c = coerce(spec, raw);
     values[k] = c.value;
+    given.add(k);
     if (c.notice) notices.push(c.notice);
   }
+  // a value that the link does not give, and whose default follows one it gives
+  for (const s of specs) if (!given.has(s.key) && s.defaultBy) values[s.key] = defaultOf(s, values);
   return { values, notices };
 }
 
@@ -98,7 +122,7 @@ export function toQuery(demo: string, specs: ParamSpec[], values: ParamValues, l
   q.set('demo', demo);
   for (const s of specs) {
     const v = values[s.key];
-    if (v === undefined || v === s.default) continue;
+    if (v === undefined || v === defaultOf(s, values)) continue;
     q.set(s.key, typeof v === 'boolean' ? (v ? '1' : '0') : typeof v === 'number' ? String(v) : v); // String(): shortest exact round trip
   }
   if (lang !== 'en') q.set('lang', lang);

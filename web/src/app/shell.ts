@@ -6,7 +6,7 @@ import { Renderer } from '../gpu';
 import { renderMath } from './formulas';
 import { lang, t, tr } from './i18n';
 import { ParamPanel } from './panel';
-import { coerce, toQuery } from './params';
+import { coerce, followDefaults, toQuery } from './params';
 import { PlotHost } from './plots';
 import type { DemoInstance, DemoModule, ParamValue, ParamValues, ResolvedMeta, Text } from './types';
 
@@ -201,7 +201,10 @@ export class DemoPage {
     const c = coerce(spec, raw);
     if (c.notice) this.notice(c.notice, true);
     this.params[key] = c.value;
+    // parameters whose default follows this one (a preset's scheme) take it first
+    const follow = followDefaults(this.meta.params, this.params, key);
     this.panel.sync();
+    for (const k of follow) this.demo.paramChanged(k, this.params[k]!);
     this.demo.paramChanged(key, c.value);
     this.onUrl();
     return c.value;

@@ -47,6 +47,16 @@ export interface ParamSpec extends ParamLabel {
   resets?: boolean;
   /** The core's one-line description (English). */
   doc?: string;
+  /** Enum only: a default that follows another enum parameter (`ParamDef::default_by` in the
+   * core): values[its value] when listed, else `default`. Setting that parameter sets this one
+   * to the default for its new value; a link that does not name this one gets that default. */
+  defaultBy?: DefaultBy;
+}
+
+/** See ParamSpec.defaultBy. */
+export interface DefaultBy {
+  param: string;
+  values: Record<string, string>;
 }
 
 export interface DemoMeta {

@@ -1,4 +1,5 @@
 // Scenario files (README "Scenario files"): their shape and the checks before the page runs one.
+import { SCHEME_NAMES, schemeCode } from './schemes';
 import { fieldLength, type FieldName, type SimParams } from './sim';
 
 export interface ScenarioInput {
@@ -35,13 +36,9 @@ export function parseScenario(s: ScenarioInput, limit: { n: number; why: string 
   for (const k of ['dx', 'dt'] as const)
     if (!(Number(s[k]) > 0)) throw new Error(`loadScenario: ${k} = ${String(s[k])} must be > 0`);
   // a scenario without a scheme is the slides' one, as the native runner and the oracle read it
-  const scheme =
-    s.scheme === 'slides' || s.scheme === 'course' || s.scheme === 0 || s.scheme === undefined
-      ? 0
-      : s.scheme === 'conservative' || s.scheme === 1
-        ? 1
-        : -1;
-  if (scheme < 0) throw new Error(`loadScenario: scheme = ${String(s.scheme)} is not slides or conservative`);
+  const scheme = schemeCode(s.scheme ?? 0);
+  if (scheme < 0)
+    throw new Error(`loadScenario: scheme = ${String(s.scheme)} is not one of ${SCHEME_NAMES.join(', ')}`);
   const boundary = s.boundary === undefined || s.boundary === 'walls' ? 0 : s.boundary === 'open' ? 1 : -1;
   if (boundary < 0) throw new Error(`loadScenario: boundary = ${String(s.boundary)} is not walls or open`);
   if (!s.fields.eta) throw new Error('loadScenario: fields.eta is missing (the depth field is required)');

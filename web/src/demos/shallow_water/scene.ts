@@ -1,6 +1,8 @@
 // The shallow-water page's shared state: the solver, its height field, time, statistics, flags.
 import type { DemoContext, ParamValues } from '../../app/types';
 import type { HeightField } from '../../gpu';
+import { Pacer } from './pacing';
+import { SCHEME_NAMES } from './schemes';
 import { maxGrid, type SimParams, type Stats, type WaterSim } from './sim';
 
 /** A state is "runaway" past these: |v| (m/s) and depth (m) far beyond any preset. */
@@ -20,9 +22,8 @@ export interface Scene {
   v0: number;
   lastStats: Stats | null;
   statsPending: boolean;
-  gpuMsPerStep: number;
-  /** Step submissions the GPU has not finished yet. */
-  pending: number;
+  /** How many steps a frame may submit, from the measured GPU time of a step (pacing.ts). */
+  pacer: Pacer;
   scenarioMode: boolean;
   /** Off while benchmarking: the height field's draw shares the GPU queue with the solver. */
   drawField: boolean;
@@ -44,8 +45,7 @@ export function createScene(ctx: DemoContext): Scene {
     v0: 0,
     lastStats: null,
     statsPending: false,
-    gpuMsPerStep: 1,
-    pending: 0,
+    pacer: new Pacer(device),
     scenarioMode: false,
     drawField: true,
     surface: null,
@@ -54,7 +54,7 @@ export function createScene(ctx: DemoContext): Scene {
 
 /** The solver parameters the page's controls give. */
 export const simParams = (P: ParamValues): SimParams => ({
-  scheme: P.scheme === 'slides' ? 0 : 1,
+  scheme: Math.max(0, SCHEME_NAMES.indexOf(String(P.scheme))),
   boundary: P.boundary === 'open' ? 1 : 0,
   autoDt: Boolean(P.auto_dt),
   dt: Number(P.dt),

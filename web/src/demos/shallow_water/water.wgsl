@@ -18,10 +18,14 @@
 //               walls (v1 = 0 on x = 0, L_x; v2 = 0 on y = 0, L_y), or with P.boundary = 1
 //               the open (radiation) condition of open_face                → v1, v2
 // The slides scheme fuses the last two into height_velocity_slides (two passes per step); the
-// conservative one keeps three (its fluxes would cost three times over in a fused pass).
-// Scheme 0 "slides" is the slides' pseudo-code (with its typos fixed); scheme 1
-// "conservative" updates η from upwinded face fluxes (volume conserved, η ≥ 0) and applies
-// the wet/dry rules on the faces.
+// volume one keeps three (its fluxes would cost three times over in a fused pass).
+// Scheme 0 "slides" is the slides' pseudo-code (with its typos fixed); scheme 1 "volume"
+// (named "conservative" until the momentum scheme came) updates η from upwinded face fluxes
+// (volume conserved, η ≥ 0) and applies the wet/dry rules on the faces, but its velocities are
+// still advected semi-Lagrangian: momentum is not conserved, so its bores run too slowly.
+// Scheme 2 "momentum" (Stelling & Duinmeijer's staggered scheme, see "Scheme 2" below) replaces
+// the advection by a momentum-conservative one: fluxes_momentum, height_momentum,
+// velocity_momentum.
 //
 // kernels-cl/shallow_water/water.cl is the OpenCL twin (same names, same argument order);
 // validation/shallow_water/water.py holds the numpy reference. All evaluate the same f32 expressions in the
@@ -40,7 +44,7 @@
 struct Params {
     nx: u32,           // cells along x
     ny: u32,           // cells along y
-    scheme: u32,       // 0 slides, 1 conservative
+    scheme: u32,       // 0 slides, 1 volume, 2 momentum
     auto_dt: u32,      // 1: dt = stats[S_DT] (computed by stats_final), 0: dt = P.dt
     dx: f32,           // cell size (m)
     dt: f32,           // time step (s); with auto_dt, the largest step allowed
@@ -68,13 +72,13 @@ struct Params {
 
 /// Index of the auto time step in `stats` (see stats.wgsl).
 const S_DT: u32 = 4u;
-/// A cell with η at most this (m) is dry (conservative scheme).
+/// A cell with η at most this (m) is dry (volume scheme).
 const DRY: f32 = 1e-4;
-/// Rows per thread of the strip kernels (height_velocity_slides, height_conservative,
-/// velocity_conservative): thread (i, t) handles the faces and cells (i, j) of the strip of rows
+/// Rows per thread of the strip kernels (height_velocity_slides, height_volume,
+/// velocity_volume): thread (i, t) handles the faces and cells (i, j) of the strip of rows
 /// j = ROWS·t … ROWS·t + ROWS − 1 (rows past ny do nothing). Neighbouring rows of a strip share
 /// what they both need (the slides step's new η and the advected v2 between them, the
-/// conservative flux through the face between them), loaded or computed once; on a CPU such as
+/// volume scheme's flux through the face between them), loaded or computed once; on a CPU such as
 /// SwiftShader every storage load is a bounds-checked gather. The other kernels do one row.
 const ROWS: u32 = 4u;
 // The grid kernels run in workgroups of 16 × 16 invocations (chosen by measurement on
@@ -252,8 +256,8 @@ fn advect_slides(@builtin(global_invocation_id) id: vec3<u32>) {
     advect_slides_row(stencil(i, j), i, j, s, dims());
 }
 
-/// Row j of advect_conservative: the two faces, and η of cell (i, j) copied.
-fn advect_conservative_row(q: Stencil, i: u32, j: u32, s: f32, d: Dims) {
+/// Row j of advect_volume: the two faces, and η of cell (i, j) copied.
+fn advect_volume_row(q: Stencil, i: u32, j: u32, s: f32, d: Dims) {
     store_advected_faces(q, i, j, s, d);
     if (i < P.nx && j < P.ny) {
         let c = j * P.nx + i;
@@ -261,17 +265,17 @@ fn advect_conservative_row(q: Stencil, i: u32, j: u32, s: f32, d: Dims) {
     }
 }
 
-/// advect_conservative — advects v only and copies η (its fluxes move the water); one row per
+/// advect_volume — advects v only and copies η (its fluxes move the water); one row per
 /// thread as advect_slides.
 @compute @workgroup_size(16, 16)
-fn advect_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
+fn advect_volume(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
     let j = id.y;
     let s = step_dt() / P.dx;
-    advect_conservative_row(stencil(i, j), i, j, s, dims());
+    advect_volume_row(stencil(i, j), i, j, s, dims());
 }
 
-/// Outflow limiter of cell (i, j) (conservative scheme): 1 / max(1, Δt/dx · Σ outgoing speeds),
+/// Outflow limiter of cell (i, j) (volume scheme): 1 / max(1, Δt/dx · Σ outgoing speeds),
 /// so that the cell never sends out more water than it holds.
 fn outflow_limit(i: u32, j: u32, s: f32) -> f32 {
     let w = P.nx + 1u;
@@ -312,11 +316,11 @@ fn flux_y(i: u32, j: u32, s: f32) -> f32 {
     return u * eta2[up * P.nx + i] * outflow_limit(i, up, s);
 }
 
-/// height_conservative — η ← max(η − Δt/dx·(F1[i+1] − F1[i] + F2[j+1] − F2[j]), 0) with
+/// height_volume — η ← max(η − Δt/dx·(F1[i+1] − F1[i] + F2[j+1] − F2[j]), 0) with
 /// upwinded fluxes, up the thread's strip of rows: the flux through the face between two rows
 /// (F2[j+1] of row j, F2[j] of row j + 1) is computed once.
 @compute @workgroup_size(16, 16)
-fn height_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
+fn height_volume(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
     let j0 = id.y * ROWS;
     if (i >= P.nx) {
@@ -335,7 +339,7 @@ fn height_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
 
 /// New velocity on a face from the surfaces h = η + g behind it (hl) and ahead of it (hr), with
 /// the depths el, er of those two cells: slide "v ← v − Δt·a·(h_r − h_l)/dx", then the damping
-/// factor keep = max(0, 1 − damping·Δt). With wet_dry (conservative scheme), when the cell
+/// factor keep = max(0, 1 − damping·Δt). With wet_dry (volume scheme), when the cell
 /// with the higher surface is dry it exerts no pressure force and nothing flows (v = 0); this
 /// also makes v = 0 between two dry cells.
 fn face_velocity(vb: f32, hl: f32, hr: f32, el: f32, er: f32, dt: f32, keep: f32, wet_dry: bool) -> f32 {
@@ -350,7 +354,7 @@ fn face_velocity(vb: f32, hl: f32, hr: f32, el: f32, er: f32, dt: f32, keep: f32
 ///   v_b ← (v_b − r·(v_b − v_in))·keep,   r = min(1, √(a·d)·Δt/dx),
 /// with v_b the face's advected velocity and v_in that of the next face inwards (same
 /// component, same row or column). A wave reaching the side leaves through it (water flows out
-/// or in) instead of reflecting; r ≤ 1 keeps the update stable. With wet_dry (conservative
+/// or in) instead of reflecting; r ≤ 1 keeps the update stable. With wet_dry (volume
 /// scheme) a dry cell inside (d ≤ DRY) lets nothing through. A thread's x- and y-face on the
 /// sides have the same cell inside, so r (open_rate) is computed once for both.
 fn open_rate(d: f32, dt: f32) -> f32 {
@@ -455,12 +459,12 @@ fn height_velocity_slides(@builtin(global_invocation_id) id: vec3<u32>) {
     r = hv_slides_row(r, i, j + 3u, dt, keep);
 }
 
-/// velocity_conservative — slide "v1 += −Δt·a·∂h/∂x, v2 += −Δt·a·∂h/∂y" on the interior faces,
+/// velocity_volume — slide "v1 += −Δt·a·∂h/∂x, v2 += −Δt·a·∂h/∂y" on the interior faces,
 /// from the new η, with the wet/dry rules, and the boundary faces, up the thread's strip: per
 /// row η and g of cell (ir, jr) and of the cell behind it in x, (ix, jr), are loaded once (same
 /// clamping as hv_slides_row), those of the cell below are the previous row's.
 @compute @workgroup_size(16, 16)
-fn velocity_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
+fn velocity_volume(@builtin(global_invocation_id) id: vec3<u32>) {
     let i = id.x;
     let j0 = id.y * ROWS;
     let dt = step_dt();
@@ -489,6 +493,182 @@ fn velocity_conservative(@builtin(global_invocation_id) id: vec3<u32>) {
         store_faces(i, j, u, w, ou, ow, h, ex + g[cx], hy, e, ex, ey, dt, keep, true);
         ey = e;
         hy = h;
+    }
+}
+
+// --- Scheme 2 "momentum": Stelling & Duinmeijer (2003), explicit, first order -----------------
+// Continuity from upwinded face fluxes q = v·η_up (volume conserved, η ≥ 0), and the velocity
+// advected in momentum-conservative form: at a face, the momentum fluxes q̄·u* through the four
+// sides of its control volume (q̄ the mean of the two volume fluxes there, u* the upwind
+// velocity), less u times their divergence, over the mean depth h̄; so momentum is conserved
+// across a bore and a dam break's shock runs at the right speed. Wet/dry: a face whose upwind
+// cell (after the step) is dry carries nothing (v = 0). Three passes:
+//   fluxes_momentum    eta2 ← η·β (β the outflow limit of the cell), v1b, v2b ← v1, v2
+//   height_momentum    η ← max(η − Δt/dx·Σ fluxes, 0), fluxes v·eta2 of the upwind cell
+//   velocity_momentum  v ← (v − Δt·advection − Δt·a·∇h)·keep from the same fluxes, the new η,
+//                      and the sides (walls, or open_face from the old velocities)
+// The old velocities are kept in v1b, v2b because velocity_momentum reads its neighbours'
+// old velocities while it writes v1, v2.
+
+/// A depth at most this (m) is dry for the momentum scheme: small enough for the thin front of
+/// a dam break onto a dry bed to move (SWASHES's dry dam break is 5 mm deep).
+const DRY_MOMENTUM: f32 = 1e-6;
+
+/// Outflow limiter of cell (i, j) from the current velocities v1, v2 (outflow_limit reads the
+/// advected ones): 1 / max(1, Δt/dx · Σ outgoing speeds).
+fn outflow_limit_now(i: u32, j: u32, s: f32) -> f32 {
+    let w = P.nx + 1u;
+    let out_speed = max(v1[j * w + i + 1u], 0.0) + max(-v1[j * w + i], 0.0)
+        + max(v2[(j + 1u) * P.nx + i], 0.0) + max(-v2[j * P.nx + i], 0.0);
+    let o = s * out_speed;
+    if (o > 1.0) {
+        return 1.0 / o;
+    }
+    return 1.0;
+}
+
+/// fluxes_momentum — what a cell can give, eta2 = η·β, and the old velocities into v1b, v2b.
+@compute @workgroup_size(16, 16)
+fn fluxes_momentum(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    let j = id.y;
+    if (i < P.nx && j < P.ny) {
+        let c = j * P.nx + i;
+        eta2[c] = eta[c] * outflow_limit_now(i, j, step_dt() / P.dx);
+    }
+    if (i <= P.nx && j < P.ny) {
+        let k = j * (P.nx + 1u) + i;
+        v1b[k] = v1[k];
+    }
+    if (i < P.nx && j <= P.ny) {
+        let k = j * P.nx + i;
+        v2b[k] = v2[k];
+    }
+}
+
+/// Volume flux (m²/s) through x-face (i, j), i ≤ nx, of the momentum scheme: v1b times eta2 of
+/// the upwind cell; 0 on the walls, the cell inside upwind on an open side.
+fn flux_x_momentum(i: u32, j: u32) -> f32 {
+    if ((i == 0u || i >= P.nx) && P.boundary == 0u) {
+        return 0.0;
+    }
+    let u = v1b[j * (P.nx + 1u) + i];
+    var up = min(i, P.nx - 1u);
+    if (u > 0.0 && i > 0u) {
+        up = i - 1u;
+    }
+    return u * eta2[j * P.nx + up];
+}
+
+/// Volume flux (m²/s) through y-face (i, j), j ≤ ny, as flux_x_momentum.
+fn flux_y_momentum(i: u32, j: u32) -> f32 {
+    if ((j == 0u || j >= P.ny) && P.boundary == 0u) {
+        return 0.0;
+    }
+    let u = v2b[j * P.nx + i];
+    var up = min(j, P.ny - 1u);
+    if (u > 0.0 && j > 0u) {
+        up = j - 1u;
+    }
+    return u * eta2[up * P.nx + i];
+}
+
+/// height_momentum — η ← max(η − Δt/dx·(F1[i+1] − F1[i] + F2[j+1] − F2[j]), 0); each cell
+/// reads and writes only its own η, so the update is in place.
+@compute @workgroup_size(16, 16)
+fn height_momentum(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    let j = id.y;
+    if (i >= P.nx || j >= P.ny) {
+        return;
+    }
+    let s = step_dt() / P.dx;
+    let c = j * P.nx + i;
+    let net = (flux_x_momentum(i + 1u, j) - flux_x_momentum(i, j)) + (flux_y_momentum(i, j + 1u) - flux_y_momentum(i, j));
+    eta[c] = max(eta[c] - s * net, 0.0);
+}
+
+/// Momentum-conservative advection (u·∇)u of the velocity u of a face: qa, qb the mean volume
+/// fluxes through the sides of its control volume behind and ahead of it along its direction,
+/// ua, ub the upwind velocities there; qc, qd, uc, ud the same across (the corners); hbar the
+/// mean depth of the face's two cells; 0 where hbar is dry.
+fn momentum_advection(u: f32, qa: f32, qb: f32, ua: f32, ub: f32, qc: f32, qd: f32, uc: f32, ud: f32, hbar: f32) -> f32 {
+    if (hbar <= DRY_MOMENTUM) {
+        return 0.0;
+    }
+    let num = (qb * (ub - u) - qa * (ua - u)) + (qd * (ud - u) - qc * (uc - u));
+    return num / (P.dx * hbar);
+}
+
+/// New velocity of an interior face of the momentum scheme: vb (the old velocity less the
+/// advection) less Δt·a·(hr − hl)/dx, damped; 0 when the upwind cell of the new velocity is dry
+/// (el, er the new depths behind and ahead).
+fn momentum_face(vb: f32, hl: f32, hr: f32, el: f32, er: f32, dt: f32, keep: f32) -> f32 {
+    let v = (vb - dt * P.a * (hr - hl) / P.dx) * keep;
+    let up = select(er, el, v > 0.0);
+    return select(v, 0.0, up <= DRY_MOMENTUM);
+}
+
+/// velocity_momentum — the x-face (i, j) and y-face (i, j) of the thread: interior faces by
+/// momentum_advection and momentum_face; the sides 0 (walls) or open_face of the old velocity
+/// (shut where the cell inside is dry).
+@compute @workgroup_size(16, 16)
+fn velocity_momentum(@builtin(global_invocation_id) id: vec3<u32>) {
+    let i = id.x;
+    let j = id.y;
+    let nx = P.nx;
+    let ny = P.ny;
+    let w = nx + 1u;
+    let dt = step_dt();
+    let keep = max(0.0, 1.0 - P.damping * dt);
+    let open = P.boundary == 1u;
+    if (i <= nx && j < ny) {
+        let k = j * w + i;
+        let u = v1b[k];
+        var out = 0.0;
+        if (i > 0u && i < nx) {
+            let qa = (flux_x_momentum(i - 1u, j) + flux_x_momentum(i, j)) * 0.5;
+            let qb = (flux_x_momentum(i, j) + flux_x_momentum(i + 1u, j)) * 0.5;
+            let ua = select(u, v1b[k - 1u], qa > 0.0);
+            let ub = select(v1b[k + 1u], u, qb > 0.0);
+            let qc = (flux_y_momentum(i - 1u, j) + flux_y_momentum(i, j)) * 0.5;
+            let qd = (flux_y_momentum(i - 1u, j + 1u) + flux_y_momentum(i, j + 1u)) * 0.5;
+            let uc = select(u, v1b[(max(j, 1u) - 1u) * w + i], qc > 0.0);
+            let ud = select(v1b[min(j + 1u, ny - 1u) * w + i], u, qd > 0.0);
+            let cl = j * nx + i - 1u;
+            let el = eta[cl];
+            let er = eta[cl + 1u];
+            let vb = u - dt * momentum_advection(u, qa, qb, ua, ub, qc, qd, uc, ud, (el + er) * 0.5);
+            out = momentum_face(vb, el + g[cl], er + g[cl + 1u], el, er, dt, keep);
+        } else if (open) {
+            let d = eta[j * nx + min(i, nx - 1u)];
+            out = open_face(u, v1b[select(k - 1u, k + 1u, i == 0u)], open_rate(d, dt), keep, d <= DRY_MOMENTUM);
+        }
+        v1[k] = out;
+    }
+    if (i < nx && j <= ny) {
+        let k = j * nx + i;
+        let u = v2b[k];
+        var out = 0.0;
+        if (j > 0u && j < ny) {
+            let qa = (flux_y_momentum(i, j - 1u) + flux_y_momentum(i, j)) * 0.5;
+            let qb = (flux_y_momentum(i, j) + flux_y_momentum(i, j + 1u)) * 0.5;
+            let ua = select(u, v2b[k - nx], qa > 0.0);
+            let ub = select(v2b[k + nx], u, qb > 0.0);
+            let qc = (flux_x_momentum(i, j - 1u) + flux_x_momentum(i, j)) * 0.5;
+            let qd = (flux_x_momentum(i + 1u, j - 1u) + flux_x_momentum(i + 1u, j)) * 0.5;
+            let uc = select(u, v2b[j * nx + max(i, 1u) - 1u], qc > 0.0);
+            let ud = select(v2b[j * nx + min(i + 1u, nx - 1u)], u, qd > 0.0);
+            let cb = (j - 1u) * nx + i;
+            let eb = eta[cb];
+            let et = eta[cb + nx];
+            let vb = u - dt * momentum_advection(u, qa, qb, ua, ub, qc, qd, uc, ud, (eb + et) * 0.5);
+            out = momentum_face(vb, eb + g[cb], et + g[cb + nx], eb, et, dt, keep);
+        } else if (open) {
+            let d = eta[min(j, ny - 1u) * nx + i];
+            out = open_face(u, v2b[select(k - nx, k + nx, j == 0u)], open_rate(d, dt), keep, d <= DRY_MOMENTUM);
+        }
+        v2[k] = out;
     }
 }
 
