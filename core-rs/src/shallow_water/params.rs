@@ -3,14 +3,23 @@
 use super::{BOUNDARIES, SCHEMES, SCHEME_ALIASES};
 use crate::common::params::ParamDef;
 
-const PRESET_OPTIONS: [&str; 6] = ["drop", "dam_break", "lake", "channel", "flood", "bowl"];
+const PRESET_OPTIONS: [&str; 7] = [
+    "drop",
+    "dam_break",
+    "dry_dam_break",
+    "lake",
+    "channel",
+    "flood",
+    "bowl",
+];
 const BRUSH_OPTIONS: [&str; 3] = ["water", "raise", "lower"];
 /// The scheme each preset opens with: the slides' scheme for the slides' waves (the drop, the
 /// channel), the momentum scheme where bores, dry fronts and shores matter (the slides' scheme
 /// has no wet/dry rule, and the volume scheme's bores run too slowly).
-const PRESET_SCHEMES: [(&str, &str); 6] = [
+const PRESET_SCHEMES: [(&str, &str); 7] = [
     ("drop", "slides"),
     ("dam_break", "momentum"),
+    ("dry_dam_break", "momentum"),
     ("lake", "momentum"),
     ("channel", "slides"),
     ("flood", "momentum"),

@@ -21,7 +21,8 @@ export const meta: DemoMeta = {
       label: group('preset', 'scène'),
       options: [
         { value: 'drop', label: group('a drop in a pool', 'une goutte dans un bassin') },
-        { value: 'dam_break', label: group('dam break', 'rupture de barrage') },
+        { value: 'dam_break', label: group('dam break (onto 0.3 m of water)', 'rupture de barrage (sur 0,3 m d’eau)') },
+        { value: 'dry_dam_break', label: group('dam break onto a dry bed', 'rupture de barrage sur fond sec') },
         { value: 'lake', label: group('lake at rest over a bump', 'lac au repos sur une bosse') },
         { value: 'channel', label: group('wave in a channel', 'vague dans un canal') },
         { value: 'flood', label: group('flooding a valley', 'inondation d’une vallée') },
@@ -45,7 +46,7 @@ export const meta: DemoMeta = {
         },
         {
           value: 'momentum',
-          label: group('momentum (Stelling & Duinmeijer, shocks)', 'quantité de mouvement (Stelling & Duinmeijer, chocs)'),
+          label: group('momentum (shock-capturing)', 'quantité de mouvement (chocs)'),
         },
       ],
       help: group(

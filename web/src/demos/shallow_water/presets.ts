@@ -4,8 +4,13 @@ import type { Fields } from './sim';
 /** Side of the basin (m), whatever the grid. */
 export const SIDE = 8;
 
-export const PRESETS = ['drop', 'dam_break', 'lake', 'channel', 'flood', 'bowl'] as const;
+export const PRESETS = ['drop', 'dam_break', 'dry_dam_break', 'lake', 'channel', 'flood', 'bowl'] as const;
 export type Preset = (typeof PRESETS)[number];
+
+/** The dam of the dam_break preset: depth hl (m) behind x0 (m), hr in front. */
+export const DAM = { x0: 2.5, hl: 1.5, hr: 0.3 };
+/** The dam of the dry_dam_break preset: depth hl (m) behind x0 (m), dry in front. */
+export const DRY_DAM = { x0: 2, hl: 1 };
 
 /** Fields of a preset; every value is a pure function of (preset, n). */
 export function presetFields(preset: Preset, n: number): Fields {
@@ -25,8 +30,11 @@ export function presetFields(preset: Preset, n: number): Fields {
         case 'drop': // a pool 1 m deep, a Gaussian drop 0.4 m high
           surface = 1 + 0.4 * gauss(x, y, 3, 4.5, 0.15);
           break;
-        case 'dam_break': // 1.5 m behind the dam at x = 2.5 m, 0.3 m in front
-          surface = x < 2.5 ? 1.5 : 0.3;
+        case 'dam_break': // 1.5 m behind the dam at x = 2.5 m, 0.3 m in front (Stoker's solution)
+          surface = x < DAM.x0 ? DAM.hl : DAM.hr;
+          break;
+        case 'dry_dam_break': // 1 m behind the dam at x = 2 m, dry in front (Ritter's solution)
+          surface = x < DRY_DAM.x0 ? DRY_DAM.hl : 0;
           break;
         case 'lake': // still water over a submerged bump and an island that sticks out
           gk = 0.6 * gauss(x, y, 2.8, 4, 0.8) + 1.4 * gauss(x, y, 5.5, 4, 0.4);
