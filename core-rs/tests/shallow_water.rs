@@ -3,6 +3,8 @@
 //! speed: [`physics`]), and the kernel interface declared once in
 //! `web/src/demos/shallow_water/kernels.json` against the WGSL and its packers ([`interface`]).
 
+#[path = "shallow_water/analytic.rs"]
+mod analytic;
 #[path = "shallow_water/interface.rs"]
 mod interface;
 #[path = "shallow_water/oracle.rs"]

@@ -5,13 +5,19 @@ expressions of the kernels) on SWASHES's cases, beside fv1d.py's independent fir
 finite volumes; the tables of error norms, orders, Stoker's shock and plateau and Ritter's front
 are printed in the summary ("oracle numbers"). What each test asserts is what was measured:
 a scheme that fails a case has a test named for the failure, which asserts that it fails.
+
+The core's analytic solutions (core-rs/src/shallow_water/analytic.rs, which the page draws)
+are compared with SWASHES's executable through ``pantin shallow_water analytic``.
 """
 
+import json
 import math
+import subprocess
 
 import numpy as np
 import pytest
 
+from validation.common.pantin import pantin_cli
 from validation.shallow_water import fv1d
 from validation.shallow_water import swashes as S
 
@@ -249,3 +255,38 @@ def test_scheme_keeps_the_lake_over_an_immersed_bump_at_rest(scheme):
         r = run("lake_immersed", scheme, n)
         assert r.norms()["Linf"] <= 16 * EPS32 * level, (n, r.norms())
         assert r.vmax <= 1e-5, (n, r.vmax)
+
+
+# --- the core's analytic solutions (the page's curves) against SWASHES ----------------------
+
+
+def core_profile(case: str, sets: dict, t: float, n: int, length: float) -> dict:
+    cmd = [str(pantin_cli()), "shallow_water", "analytic", "--case", case, "--t", repr(t), "--n", str(n)]
+    cmd += ["--length", repr(length), "--set", ",".join(f"{k}={v!r}" for k, v in sets.items())]
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=60, check=False)
+    assert r.returncode == 0, f"{' '.join(cmd)}: {r.stderr}"
+    return json.loads(r.stdout)
+
+
+@pytest.mark.parametrize("case", ["stoker", "ritter", "thacker"])
+def test_core_analytic_profile_matches_swashes(case, report):
+    n = 400
+    sol = S.solution(S.CASES[case], n)
+    if case == "thacker":
+        h0, a = sol.number("Topography", "h0"), sol.number("Topography", "a")
+        # SWASHES's shoreline starts at ξ = −a − 1/2: the core's eta (the wet centre's offset
+        # at t = 0) is −1/2
+        sets = {"h0": h0, "a": a, "eta": -0.5, "xc": sol.length / 2}
+    else:
+        sets = {"hl": float(sol.h[0]), "x0": sol.number("Position of the dam")}
+        if case == "stoker":
+            sets["hr"] = float(sol.h[-1])
+    out = core_profile(case, sets, sol.time, n, sol.length)
+    np.testing.assert_allclose(out["x"], sol.x, atol=1e-9)
+    diff = float(np.abs(np.array(out["depth"]) - sol.h).max())
+    report(f"swashes core analytic {case:<7} vs SWASHES (nx = {n}): max |Δh| = {diff:.1e} m")
+    assert diff <= 1e-6
+    if case == "thacker":
+        assert out["valid_until"] is None  # the water never reaches the walls of the 4 m box
+    else:
+        assert out["valid_until"] > sol.time

@@ -1,17 +1,20 @@
 //! `pantin shallow_water`: runs a scenario file through the WGSL solver on the native wgpu adapter and
 //! writes the fields at its checkpoints (same layout as `python -m validation shallow_water`), or
-//! times the solver (`--bench`).
+//! times the solver (`--bench`), or prints an analytic solution (`analytic`, no GPU).
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use serde_json::json;
 
+use super::analytic::Solution;
 use super::npy;
 use super::runner::{stat, WaterGpu};
 use super::scenario::{scheme_code, shape_of, Fields, Scenario, FIELD_NAMES};
 use super::{BOUNDARIES, SCHEMES};
-use crate::common::cli::{options_with_flags, run_error, usage, usage_error, CliResult};
+use crate::common::cli::{
+    emit, options, options_with_flags, run_error, usage, usage_error, CliResult,
+};
 use crate::common::gpu::GpuContext;
 
 /// Help text of the subcommand (printed by `pantin help`).
@@ -25,6 +28,14 @@ pub const HELP: &str = "\
   pantin shallow_water --bench [--n N] [--scheme S] [--seconds T]
       Times N×N (default 256) drop-in-a-pool steps and a copy kernel on the same adapter; prints
       steps/s, Mcell-steps/s, bytes/cell/step and the fraction of copy bandwidth.
+  pantin shallow_water analytic --case stoker|ritter|thacker [--set k=v,...] [--t T] [--n N]
+                       [--length L] [--out FILE]
+      An analytic 1D solution (core-rs/src/shallow_water/analytic.rs, what the page draws) at
+      the N (default 200) cell centres (i + 1/2)·L/N of a box of length L (default 8 m) at time
+      T (default 0 s). Parameters (defaults: the page's dam_break, dry_dam_break, bowl): stoker
+      hl, hr, x0; ritter hl, x0; thacker h0, a, eta, xc; each also g. Prints JSON {case,
+      params, t, length, x, depth, valid_until}: valid_until (s) is when the solution stops
+      being the walled box's (a wave reaches a wall), null if never. No GPU needed.
 ";
 
 type R<T> = CliResult<T>;
@@ -56,6 +67,9 @@ fn num<T: std::str::FromStr>(o: &BTreeMap<String, String>, k: &str, d: T) -> R<T
 
 /// Entry point: `args` are the words after `pantin shallow_water`.
 pub fn run(args: &[String]) -> R<()> {
+    if args.first().is_some_and(|a| a == "analytic") {
+        return analytic(&args[1..]);
+    }
     let o = parse_opts(args)?;
     let ctx = GpuContext::new().map_err(run_error)?;
     if o.contains_key("bench") {
@@ -136,6 +150,55 @@ pub fn run(args: &[String]) -> R<()> {
         serde_json::to_string_pretty(&summary).unwrap_or_default()
     );
     Ok(())
+}
+
+/// `pantin shallow_water analytic ...` (see [`HELP`]).
+fn analytic(args: &[String]) -> R<()> {
+    let allowed = ["case", "set", "t", "n", "length", "out"];
+    let o = options(args, &allowed, "shallow_water analytic")?;
+    let Some(case) = o.get("case") else {
+        return usage("shallow_water analytic: --case stoker|ritter|thacker is required");
+    };
+    let mut params = Vec::new();
+    for item in o.get("set").unwrap_or("").split(',').map(str::trim) {
+        if item.is_empty() {
+            continue;
+        }
+        let Some((k, v)) = item.split_once('=') else {
+            return usage(format!("--set: '{item}' is not name=value"));
+        };
+        let x: f64 = v
+            .trim()
+            .parse()
+            .or_else(|_| usage(format!("--set: {k}: '{v}' is not a number")))?;
+        params.push((k.trim(), x));
+    }
+    let sol = Solution::new(case, &params).map_err(usage_error)?;
+    let t: f64 = o.num("t", 0.0)?;
+    let n: usize = o.num("n", 200)?;
+    let length: f64 = o.num("length", 8.0)?;
+    if !(1..=10_000_000).contains(&n) {
+        return usage(format!("--n: {n} must be in 1..=10000000"));
+    }
+    let valid = sol.valid_until(length).map_err(usage_error)?;
+    let dx = length / n as f64;
+    let xs: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5) * dx).collect();
+    let depth = sol.profile(&xs, t).map_err(usage_error)?;
+    let named: serde_json::Map<String, serde_json::Value> = sol
+        .params()
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), json!(v)))
+        .collect();
+    let value = json!({
+        "case": sol.case(),
+        "params": named,
+        "t": t,
+        "length": length,
+        "x": xs,
+        "depth": depth,
+        "valid_until": if valid.is_finite() { json!(valid) } else { serde_json::Value::Null },
+    });
+    emit(&value, o.get("out"))
 }
 
 /// Writes eta, g, v1, v2 as .npy files into `dir` (created).

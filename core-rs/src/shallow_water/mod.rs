@@ -9,6 +9,7 @@
 //! Grid: nx × ny cells of side dx (m). Depth η and ground g at the centres (`j·nx + i`),
 //! v1 on the x-faces (`j·(nx+1) + i`), v2 on the y-faces (`j·nx + i`, ny + 1 rows).
 
+pub mod analytic;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod cli;
 pub mod npy;
