@@ -45,6 +45,7 @@ mod integrators;
 mod mocap;
 mod pd_tracking;
 mod ragdoll;
+mod shallow_water;
 
 pub use articulated::*;
 pub use cloth::*;
@@ -53,3 +54,4 @@ pub use integrators::*;
 pub use mocap::*;
 pub use pd_tracking::*;
 pub use ragdoll::*;
+pub use shallow_water::*;
