@@ -6,7 +6,8 @@ Commands, named by chapter id (the old names still work as aliases):
                  (kernels-cl/integrators/sweep.cl) and write its arrays (.npy) and a JSON
                  summary to --out
   shallow_water  (alias ``water``) run a shallow-water scenario (kernels-cl/shallow_water/*.cl)
-                 and write its fields
+                 and write its fields; ``shallow_water swashes`` prints the schemes' errors
+                 against SWASHES's analytic solutions (markdown)
   ragdoll bench  (alias ``ragdoll-bench``) time the ragdoll of `pantin ragdoll describe`
                  rebuilt in pybullet (Bullet)
   articulated bench

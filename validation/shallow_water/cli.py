@@ -1,6 +1,7 @@
 """``python -m validation shallow_water`` (old name ``water``): a scenario through the OpenCL
 oracle (or numpy), written in the layout of ``pantin water`` (DIR/step_<n>/{eta,g,v1,v2}.npy and
-DIR/result.json)."""
+DIR/result.json); ``python -m validation shallow_water swashes``: the schemes against SWASHES's
+analytic solutions, as markdown tables (swashes.py)."""
 
 from __future__ import annotations
 
@@ -10,11 +11,22 @@ from dataclasses import replace
 from pathlib import Path
 
 from ..common import cl as vcl
+from . import swashes
 from . import water as W
 
 
 def add_arguments(wa: argparse.ArgumentParser) -> None:
-    wa.add_argument("--scenario", required=True, help="scenario JSON file (README: Scenario files)")
+    sub = wa.add_subparsers(dest="water_command", metavar="{swashes}")
+    sw = sub.add_parser(
+        "swashes",
+        help="the schemes (numpy) against SWASHES's analytic solutions: error norms, orders, shocks, fronts",
+        description="Runs each scheme's numpy reference and fv1d on SWASHES's cases at several resolutions "
+        "and prints markdown tables (docs/benchmarks.md): L1, L2, L∞ of the depth error and their orders, "
+        "Stoker's shock and plateau, Ritter's front.",
+    )
+    swashes.add_arguments(sw)
+    sw.set_defaults(func=swashes.main)
+    wa.add_argument("--scenario", help="scenario JSON file (README: Scenario files); required without a subcommand")
     wa.add_argument("--steps", type=int, help="steps (default: the file's; replaces its checkpoints)")
     wa.add_argument("--checkpoints", help="comma-separated step counts at which to write the fields")
     wa.add_argument(
@@ -23,10 +35,13 @@ def add_arguments(wa: argparse.ArgumentParser) -> None:
     )
     wa.add_argument("--boundary", choices=["walls", "open"], help="walls or open (default: the file's)")
     wa.add_argument("--numpy", action="store_true", help="run the numpy reference instead of OpenCL")
-    wa.add_argument("--out", required=True, help="output folder: step_<n>/{eta,g,v1,v2}.npy, result.json")
+    wa.add_argument("--out", help="output folder: step_<n>/{eta,g,v1,v2}.npy, result.json (required with --scenario)")
 
 
 def main(args) -> int:
+    missing = [f"--{k}" for k in ("scenario", "out") if not getattr(args, k)]
+    if missing:
+        raise argparse.ArgumentTypeError(f"shallow_water: {' and '.join(missing)} required (or the swashes subcommand)")
     s = W.load_scenario(args.scenario)
     if args.scheme:
         s = s.with_scheme(args.scheme)

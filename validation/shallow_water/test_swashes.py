@@ -290,3 +290,16 @@ def test_core_analytic_profile_matches_swashes(case, report):
         assert out["valid_until"] is None  # the water never reaches the walls of the 4 m box
     else:
         assert out["valid_until"] > sol.time
+
+
+def test_the_command_prints_the_tables(capsys):
+    from validation import __main__ as cli
+
+    argv = ["shallow_water", "swashes", "--cases", "stoker,lake_immersed", "--schemes", "momentum,fv1d", "--quick"]
+    assert cli.main(argv) == 0
+    out = capsys.readouterr().out
+    assert "| stoker | momentum | 800 |" in out and "| lake_immersed | fv1d | 200 |" in out
+    assert "| momentum | 800 | 6.25" in out  # the shock
+    with pytest.raises(SystemExit) as e:
+        cli.main(["shallow_water", "--out", "o"])  # a scenario run still needs its file
+    assert e.value.code == 2
