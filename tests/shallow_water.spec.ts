@@ -306,16 +306,21 @@ test('each preset opens with its scheme; a link that names one keeps it; old nam
   expect(await page.evaluate(() => window.pantin.params().scheme)).toBe('slides');
   await page.evaluate(() => window.pantin.set('preset', 'flood'));
   expect(await page.evaluate(() => window.pantin.params().scheme)).toBe('momentum');
-  // the dry bed (fixed dt: the page's time is exact only then): the front leaves the dam at
-  // x = 2 m and the volume stays to rounding
-  await openPaused(page, 'shallow_water', { preset: 'dry_dam_break', grid: 64, auto_dt: false, dt: 0.004 });
+  // the dry bed, auto dt: the front leaves the dam at x = 2 m and the volume stays to rounding;
+  // the page's time is the kernels' clock once the reductions have run
+  await openPaused(page, 'shallow_water', { preset: 'dry_dam_break', grid: 64 });
   expect(await page.evaluate(() => window.pantin.params().scheme)).toBe('momentum');
   const before = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
   await page.evaluate(() => window.pantin.step(60));
   const after = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
+  const st = (await page.evaluate(() => window.pantin.call('stats'))) as { time: number; dtAuto: number };
+  const t = await page.evaluate(() => window.pantin.time());
+  expect(t).toBe(st.time);
+  // 60 steps of at most the auto dt of the first one (the flow speeds up)
+  expect(t).toBeGreaterThan(0.05);
+  expect(t).toBeLessThan((60 * 0.4 * (8 / 64)) / Math.sqrt(9.81));
   let front = 0;
   for (let i = 0; i < after.nx; i++) if (after.eta[32 * after.nx + i]! > 1e-3) front = (i + 1) * (8 / after.nx);
-  const t = 60 * 0.004;
   // Ritter: the front runs at 2√(a·h) = 6.3 m/s; a first-order scheme's 1 mm contour lags it
   expect(front).toBeGreaterThan(2 + 0.5 * 6.26 * t);
   expect(front).toBeLessThan(2 + 6.26 * t + 0.25);

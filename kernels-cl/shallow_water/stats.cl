@@ -127,6 +127,5 @@ __kernel void stats_final(PP P, __global const float* partial, __global float* s
         stats[4] = dt;
         stats[5] = s_bad[0];
         stats[6] = s_hmin[0];
-        stats[7] = 0.0f;
     }
 }

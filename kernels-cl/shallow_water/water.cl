@@ -51,6 +51,13 @@ static float step_dt(PP P, __global const float* stats) {
     return P->auto_dt != 0u ? stats[S_DT] : P->dt;
 }
 
+// The last kernel of a step: work item (0, 0) adds the step's dt to the simulated time
+// stats[S_TIME] (add_time of the WGSL).
+#define S_TIME 7
+static void add_time(PP P, F stats) {
+    if (get_global_id(0) == 0 && get_global_id(1) == 0) stats[S_TIME] = stats[S_TIME] + step_dt(P, stats);
+}
+
 // (1 - f) a + f b
 static float lerp1(float a, float b, float f) {
     return (1.0f - f) * a + f * b;
@@ -293,7 +300,7 @@ static Row hv_slides_row(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, Row
 // work item's strip of ROWS rows: per row the new eta of its cell (written) and of the cell
 // behind it in x, the cell below being the previous row's (the first row computes it), then
 // slide "v1 += -dt a dh/dx, v2 += -dt a dh/dy" on its faces and the reflecting walls.
-__kernel void height_velocity_slides(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
+__kernel void height_velocity_slides(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, F stats) {
     const uint i = get_global_id(0), j = get_global_id(1) * ROWS;
     const float dt = step_dt(P, stats);
     const float keep = fmax(0.0f, 1.0f - P->damping * dt);
@@ -305,12 +312,13 @@ __kernel void height_velocity_slides(PP P, F g, F eta, F v1, F v2, F eta2, F v1b
     const float b = v2b[jr * nx + ir];
     Row r = {ey, ey + g[cy], b, v2b[jr * nx + ix], b};
     for (uint k = 0u; k < ROWS; k++) r = hv_slides_row(P, g, eta, v1, v2, eta2, v1b, v2b, r, i, j + k, dt, keep);
+    add_time(P, stats);
 }
 
 // velocity_volume - slide "v1 += -dt a dh/dx, v2 += -dt a dh/dy" on the interior faces
 // with the wet/dry rules, and the reflecting walls, up the work item's strip (eta and g of the
 // cell below are the previous row's).
-__kernel void velocity_volume(PP P, F g, F eta, F v1, F v2, F v1b, F v2b, __global const float* stats) {
+__kernel void velocity_volume(PP P, F g, F eta, F v1, F v2, F v1b, F v2b, F stats) {
     const uint i = get_global_id(0), j0 = get_global_id(1) * ROWS;
     const float dt = step_dt(P, stats);
     const float keep = fmax(0.0f, 1.0f - P->damping * dt);
@@ -331,6 +339,7 @@ __kernel void velocity_volume(PP P, F g, F eta, F v1, F v2, F v1b, F v2b, __glob
         ey = e;
         hy = h;
     }
+    add_time(P, stats);
 }
 
 // --- Scheme 2 "momentum": Stelling & Duinmeijer (2003), explicit, first order (see the WGSL):
@@ -401,7 +410,7 @@ static float momentum_face(PP P, float vb, float hl, float hr, float el, float e
 
 // velocity_momentum - the x-face and y-face (i, j): interior faces by momentum_advection and
 // momentum_face; the sides 0 (walls) or open_face of the old velocity.
-__kernel void velocity_momentum(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, __global const float* stats) {
+__kernel void velocity_momentum(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, F stats) {
     const uint i = get_global_id(0), j = get_global_id(1);
     const uint nx = P->nx, ny = P->ny, w = nx + 1u;
     const float dt = step_dt(P, stats);
@@ -453,6 +462,7 @@ __kernel void velocity_momentum(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v
         }
         v2[k] = out;
     }
+    add_time(P, stats);
 }
 
 // brush: adds amount * max(0, 1 - d^2/r^2) to eta (mode 0, eta >= 0) or g (mode 1).

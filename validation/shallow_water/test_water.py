@@ -84,10 +84,11 @@ def test_auto_dt_and_brush_on_opencl(pocl, scheme):
     r.step(50)
     st = r.read_stats()
     assert 0 < st[4] < 0.05 and st[3] <= 0.4 * 1.0001
-    # numpy agrees on the same auto-dt run
+    # numpy agrees on the same auto-dt run, and the kernels' own clock on its time
     eta, v1, v2, t = W.run_numpy(s, 50)
     np.testing.assert_allclose(r.read()["eta"], eta, atol=1e-6)
     assert abs(r.time - t) < 1e-6
+    assert abs(r.gpu_time() - t) <= 50 * np.finfo(np.float32).eps * t
     before = r.read()["eta"].astype(np.float64).sum()
     r.brush(2.0, 0.8, 0.4, 0.1)
     after = r.read()["eta"].astype(np.float64).sum()

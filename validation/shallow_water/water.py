@@ -632,6 +632,11 @@ class ClWater:
         self._enqueue("brush")
         self.set_params(old)
 
+    def gpu_time(self) -> float:
+        """The simulated time the kernels keep (stats ``time``: an f32 sum of each step's dt,
+        added by its last pass); ``self.time`` is the host's float64 sum of the same steps."""
+        return float(self._stats_buffer()[STATS.index("time")])
+
     def read_stats(self) -> np.ndarray:
         """Runs the reductions on the current state and reads the 8 values."""
         self.enqueue_stats()

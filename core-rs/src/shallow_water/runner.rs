@@ -537,6 +537,8 @@ pub mod stat {
     pub const NON_FINITE: usize = 5;
     /// min η (m).
     pub const HMIN: usize = 6;
+    /// simulated time Σ dt (s), summed in f32 by the last pass of each step.
+    pub const TIME: usize = 7;
 }
 
 /// The shallow-water state on the GPU with its kernels.

@@ -304,6 +304,7 @@ fn kernels_json_is_consistent_with_itself_and_the_rust_names() {
     );
     let at = |n: &str| i.stats_values.iter().position(|v| v == n);
     assert_eq!(i.water.constant("S_DT"), Ok(at("dt_auto").unwrap() as u32));
+    assert_eq!(i.water.constant("S_TIME"), Ok(at("time").unwrap() as u32));
     for (name, index) in [
         ("volume", stat::VOLUME),
         ("vmax", stat::VMAX),
@@ -312,6 +313,7 @@ fn kernels_json_is_consistent_with_itself_and_the_rust_names() {
         ("dt_auto", stat::DT),
         ("non_finite", stat::NON_FINITE),
         ("hmin", stat::HMIN),
+        ("time", stat::TIME),
     ] {
         assert_eq!(at(name), Some(index), "runner::stat of {name}");
     }

@@ -291,8 +291,17 @@ fn auto_dt_dam_break_stays_finite_and_bounded_for_5000_steps() {
             );
         }
         let drift = w.read().unwrap().volume(dx as f64) / v0 - 1.0;
+        // the GPU's own clock (f32 sum of the same dt, one rounding per step) against the
+        // runner's f64 sum of the dt it read back
+        let gpu = w.stats().unwrap()[stat::TIME] as f64;
+        let bound = 5000.0 * f64::from(f32::EPSILON) * w.time;
         eprintln!(
-            "scheme {scheme}: 5000 auto-dt steps, t = {:.2} s, volume drift {drift:.1e}",
+            "scheme {scheme}: 5000 auto-dt steps, t = {:.2} s (GPU clock {gpu:.6} s), volume drift {drift:.1e}",
+            w.time
+        );
+        assert!(
+            (gpu - w.time).abs() <= bound,
+            "scheme {scheme}: GPU time {gpu} vs {}",
             w.time
         );
         assert!(w.time > 1.0, "auto dt collapsed: t = {}", w.time);

@@ -21,11 +21,7 @@ export function waterActions(w: Scene, setup: Setup): NonNullable<DemoInstance['
       };
     },
     /** The GPU reductions of the current state. */
-    stats: async () => {
-      const s = await w.sim.readStats();
-      w.lastStats = s;
-      return s;
-    },
+    stats: () => setup.readStats(),
     /** Any grid and fields (README "Scenario files"): the browser runner of the format. */
     loadScenario: (raw: unknown) => {
       const s = raw as ScenarioInput;

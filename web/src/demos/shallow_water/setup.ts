@@ -1,7 +1,7 @@
 // Building the solver and its height field, loading presets, polling and checking the GPU statistics.
 import { PRESETS, SIDE, presetFields, type Preset } from './presets';
 import type { Readouts } from './readouts';
-import { H_RUNAWAY, simParams, V_RUNAWAY, type Scene } from './scene';
+import { dtUsed, H_RUNAWAY, simParams, V_RUNAWAY, type Scene } from './scene';
 import { WaterSim, type Fields, type SimParams, type Stats } from './sim';
 
 /** The grid side the page asks for, cut to the adapter's limit with a notice. */
@@ -40,6 +40,8 @@ export interface Setup {
   loadPreset(): void;
   /** Reads the GPU statistics (one read at a time), plots them and checks for a blow-up. */
   pollStats(): Promise<Stats | null>;
+  /** Runs the reductions now and reads them (and the kernels' clock into the page's time). */
+  readStats(): Promise<Stats>;
 }
 
 export function createSetup(w: Scene, readouts: Readouts): Setup {
@@ -51,9 +53,8 @@ export function createSetup(w: Scene, readouts: Readouts): Setup {
     w.statsPending = true;
     const mine = w.sim;
     try {
-      const s = await mine.readStats();
+      const s = await readStats();
       if (mine !== w.sim) return w.lastStats; // rebuilt meanwhile
-      w.lastStats = s;
       if (w.v0 === 0) w.v0 = s.volume;
       readouts.push(s);
       checkExplosion(w, s);
@@ -61,6 +62,18 @@ export function createSetup(w: Scene, readouts: Readouts): Setup {
     } finally {
       w.statsPending = false;
     }
+  }
+
+  async function readStats(): Promise<Stats> {
+    const mine = w.sim;
+    const stepsBefore = w.steps; // the steps that the reductions see
+    const s = await mine.readStats();
+    if (mine === w.sim) {
+      w.lastStats = s;
+      // the kernels' clock, plus the steps submitted since (at the step now in use)
+      w.time = s.time + (w.steps - stepsBefore) * dtUsed(w);
+    }
+    return s;
   }
 
   function build(nx: number, ny: number, dx: number, fields: Partial<Fields>, params: SimParams) {
@@ -102,5 +115,5 @@ export function createSetup(w: Scene, readouts: Readouts): Setup {
     build(n, n, SIDE / n, presetFields(preset, n), simParams(P));
   }
 
-  return { build, loadPreset, pollStats };
+  return { build, loadPreset, pollStats, readStats };
 }

@@ -104,7 +104,7 @@ export function packParams(values: Readonly<Record<string, number>>, out?: Array
   return buf;
 }
 
-/** The values of stats.wgsl (kernels.json's stats.values; `unused` left out). */
+/** The values of stats.wgsl (kernels.json's stats.values). */
 export interface Stats {
   volume: number;
   vmax: number;
@@ -113,6 +113,8 @@ export interface Stats {
   dtAuto: number;
   nonFinite: number;
   hmin: number;
+  /** Simulated time (s) that the kernels keep: each step's last pass adds its dt. */
+  time: number;
 }
 
 /** Number of values of each field on an nx × ny grid. */
@@ -411,6 +413,7 @@ export class WaterSim {
       dtAuto: at('dt_auto'),
       nonFinite: at('non_finite'),
       hmin: at('hmin'),
+      time: at('time'),
     };
   }
 

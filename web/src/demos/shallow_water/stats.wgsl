@@ -9,7 +9,8 @@
 //   stats[0] volume Σ η dx² (m³)          stats[1] max over faces of |v1|, |v2| (m/s)
 //   stats[2] max depth max η (m)          stats[3] CFL number Δt·(|v|max + √(a·hmax))/dx
 //   stats[4] auto time step (s)           stats[5] number of non-finite values in η, v1, v2
-//   stats[6] min depth min η (m)          stats[7] 0
+//   stats[6] min depth min η (m)          stats[7] simulated time Σ dt (s), left alone here: the
+//                                         last pass of each step adds its dt (water.wgsl add_time)
 // The layout of Params is that of water.wgsl, declared in kernels.json (as are this file's
 // bindings, constants and workgroup sizes; core-rs/tests/shallow_water/interface.rs checks them).
 // kernels-cl/shallow_water/stats.cl is the twin.
@@ -171,6 +172,5 @@ fn stats_final(@builtin(local_invocation_id) lid: vec3<u32>) {
         stats[4] = dt;
         stats[5] = s_bad[0];
         stats[6] = s_hmin[0];
-        stats[7] = 0.0;
     }
 }

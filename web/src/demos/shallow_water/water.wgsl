@@ -68,7 +68,7 @@ struct Params {
 @group(0) @binding(5) var<storage, read_write> eta2: array<f32>;
 @group(0) @binding(6) var<storage, read_write> v1b: array<f32>;
 @group(0) @binding(7) var<storage, read_write> v2b: array<f32>;
-@group(0) @binding(8) var<storage, read> stats: array<f32>;
+@group(0) @binding(8) var<storage, read_write> stats: array<f32>;
 
 /// Index of the auto time step in `stats` (see stats.wgsl).
 const S_DT: u32 = 4u;
@@ -86,6 +86,17 @@ const ROWS: u32 = 4u;
 // the entry points of a module whose @workgroup_size names constants). The hosts dispatch
 // ⌈(nx+1)/16⌉ × ⌈(ny+1)/16⌉ workgroups, ⌈(nx+1)/16⌉ × ⌈(ny+1)/64⌉ for the strip kernels (ROWS = 4
 // rows per invocation), from the workgroup_size and rows of each entry in kernels.json.
+
+/// Index of the simulated time in `stats`: the last pass of each step adds its dt (add_time).
+const S_TIME: u32 = 7u;
+
+/// The last pass of a step: thread (0, 0) adds the step's dt to the simulated time
+/// stats[S_TIME] (the other threads only read stats[S_DT], a different value).
+fn add_time(id: vec3<u32>) {
+    if (id.x == 0u && id.y == 0u) {
+        stats[S_TIME] = stats[S_TIME] + step_dt();
+    }
+}
 
 /// The time step of this step (s).
 fn step_dt() -> f32 {
@@ -457,6 +468,7 @@ fn height_velocity_slides(@builtin(global_invocation_id) id: vec3<u32>) {
     r = hv_slides_row(r, i, j + 1u, dt, keep);
     r = hv_slides_row(r, i, j + 2u, dt, keep);
     r = hv_slides_row(r, i, j + 3u, dt, keep);
+    add_time(id);
 }
 
 /// velocity_volume — slide "v1 += −Δt·a·∂h/∂x, v2 += −Δt·a·∂h/∂y" on the interior faces,
@@ -494,6 +506,7 @@ fn velocity_volume(@builtin(global_invocation_id) id: vec3<u32>) {
         ey = e;
         hy = h;
     }
+    add_time(id);
 }
 
 // --- Scheme 2 "momentum": Stelling & Duinmeijer (2003), explicit, first order -----------------
@@ -670,6 +683,7 @@ fn velocity_momentum(@builtin(global_invocation_id) id: vec3<u32>) {
         }
         v2[k] = out;
     }
+    add_time(id);
 }
 
 /// brush: adds P.brush_amount · max(0, 1 − d²/r²) to η (mode 0, keeping η ≥ 0) or to g
