@@ -73,6 +73,11 @@ const S = {
   clamped: { en: 'Some parameters were adjusted', fr: 'Certains paramètres ont été ajustés' },
   noWebGPU: { en: 'WebGPU is not available', fr: 'WebGPU n’est pas disponible' },
   stepMs: { en: 'step', fr: 'pas' },
+  ofRealTime: { en: 'of real time', fr: 'du temps réel' },
+  realTimeHelp: {
+    en: 'Simulated time per wall-clock time over the last two seconds. Below the speed asked for, the computer cannot take every step that real time needs: the steps left over are dropped, not delayed.',
+    fr: 'Temps simulé par temps réel écoulé sur les deux dernières secondes. Sous la vitesse demandée, l’ordinateur ne peut pas faire tous les pas que le temps réel demande : ceux qui restent sont abandonnés, pas retardés.',
+  },
 } satisfies Record<string, Text>;
 
 export type Key = keyof typeof S;

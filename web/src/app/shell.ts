@@ -1,6 +1,7 @@
 // The demo page: canvas, transport bar, parameter panel, plots, readouts and the slide.
 // It owns the fixed-step loop: simulated time advances in steps of demo.dt(), decoupled from
-// the display rate (accumulator), with a per-frame time budget so the tab never freezes.
+// the display rate (accumulator), with a per-frame time budget so the tab never freezes, and it
+// shows how much of real time the simulation keeps ("x % of real time" in the transport bar).
 import type { Gpu } from '../gpu';
 import { Renderer } from '../gpu';
 import { renderMath } from './formulas';
@@ -21,9 +22,16 @@ export interface Timings {
   steps: number;
   /** Steps dropped because the frame budget was exceeded (the simulation then runs slower than real time). */
   droppedSteps: number;
+  /** Simulated seconds per wall-clock second over the last two seconds of play (the transport
+   * bar's "x % of real time"); null while paused and until 0.75 s of play. */
+  realTime: number | null;
 }
 
 const FRAME_BUDGET_MS = 25;
+/** The real-time figure is measured over the last REAL_TIME_WINDOW_MS of play, once it spans at
+ * least REAL_TIME_MIN_MS (a GPU demo submits its steps in bursts a few frames long). */
+const REAL_TIME_WINDOW_MS = 2000;
+const REAL_TIME_MIN_MS = 750;
 
 export class DemoPage {
   demo!: DemoInstance;
@@ -42,11 +50,14 @@ export class DemoPage {
   private frameMsAvg = 16;
   private steps = 0;
   private dropped = 0;
+  /** (wall ms, simulated s) of the frames of the last REAL_TIME_WINDOW_MS of play. */
+  private rtSamples: [number, number][] = [];
   private explosion: HTMLElement | null = null;
   private noticeEl!: HTMLElement;
   private playBtn!: HTMLButtonElement;
   private clock!: HTMLElement;
   private perf!: HTMLElement;
+  private realTimeEl!: HTMLElement;
   readonly notices: string[] = [];
   exploded: string | null = null;
   private keyHandler = (e: KeyboardEvent) => this.onKey(e);
@@ -87,6 +98,7 @@ export class DemoPage {
               <option value="1" selected>1×</option><option value="2">2×</option><option value="4">4×</option></select></label>
             <span class="clock"></span>
             <span class="perf"></span>
+            <span class="realtime" title="${t('realTimeHelp')}"></span>
             <span class="keys">${t('keys')}</span>
           </div>
         </div>
@@ -104,6 +116,7 @@ export class DemoPage {
     this.playBtn = page.querySelector('[data-act=play]') as HTMLButtonElement;
     this.clock = page.querySelector('.clock') as HTMLElement;
     this.perf = page.querySelector('.perf') as HTMLElement;
+    this.realTimeEl = page.querySelector('.realtime') as HTMLElement;
     (page.querySelector('.explanation') as HTMLElement).innerHTML = m.explanation ? renderMath(tr(m.explanation)) : '';
     page.querySelector('[data-act=play]')!.addEventListener('click', () => this.setPlaying(!this.playing));
     page.querySelector('[data-act=step]')!.addEventListener('click', () => this.stepN(1));
@@ -164,6 +177,7 @@ export class DemoPage {
     if (p && this.exploded) return; // reset first
     this.playing = p;
     this.acc = 0;
+    this.rtSamples = [];
     this.updatePlayButton();
   }
 
@@ -188,6 +202,7 @@ export class DemoPage {
     this.steps = 0;
     this.dropped = 0;
     this.acc = 0;
+    this.rtSamples = [];
     this.exploded = null;
     this.explosion?.remove();
     this.explosion = null;
@@ -260,7 +275,43 @@ export class DemoPage {
       frameMs: this.frameMsAvg,
       steps: this.steps,
       droppedSteps: this.dropped,
+      realTime: this.realTime(),
     };
+  }
+
+  /** Simulated seconds per wall-clock second over the last seconds of play, or null. */
+  private realTime(): number | null {
+    const a = this.rtSamples[0];
+    const b = this.rtSamples[this.rtSamples.length - 1];
+    if (!a || !b || b[0] - a[0] < REAL_TIME_MIN_MS) return null;
+    return (b[1] - a[1]) / ((b[0] - a[0]) / 1000);
+  }
+
+  /** Records this frame's simulated time for the real-time figure (play only). */
+  private sampleRealTime(now: number): void {
+    if (!this.playing || this.exploded) {
+      this.rtSamples = [];
+      return;
+    }
+    const t = this.demo.time();
+    // back before the window began: the demo started again (a rebuild); a clock corrected by a
+    // little (a GPU demo's time read back) keeps the window
+    if (this.rtSamples.length && t < this.rtSamples[0]![1]) this.rtSamples = [];
+    this.rtSamples.push([now, t]);
+    // keep the newest sample at least a window old as the start: slow frames still span a window
+    while (this.rtSamples.length > 2 && now - this.rtSamples[1]![0] >= REAL_TIME_WINDOW_MS) this.rtSamples.shift();
+  }
+
+  private showRealTime(): void {
+    const r = this.realTime();
+    if (r === null) {
+      this.realTimeEl.textContent = '';
+      return;
+    }
+    const pct = 100 * r;
+    this.realTimeEl.textContent = `${pct < 9.95 ? pct.toFixed(1) : pct.toFixed(0)}\u00a0% ${t('ofRealTime')}`;
+    // slower than the speed asked for: the steps real time needs do not fit in the frames
+    this.realTimeEl.classList.toggle('slow', r < 0.9 * this.speed);
   }
 
   query(): string {
@@ -269,30 +320,39 @@ export class DemoPage {
 
   private loop(now: number): void {
     if (this.disposed) return;
-    const wall = Math.min(0.1, (now - this.last) / 1000);
-    this.frameMsAvg = 0.9 * this.frameMsAvg + 0.1 * (now - this.last);
+    // A frame makes up for at most four mean frame intervals (at least 0.25 s): after a hidden
+    // tab the simulation does not try to catch up in one burst, while a page whose frames are
+    // slow or come in bursts (drawing on a CPU WebGPU) still asks for the steps of real time.
+    const frameMs = Math.max(0, Math.min(now - this.last, Math.max(250, 4 * this.frameMsAvg)));
+    const wall = frameMs / 1000;
+    this.frameMsAvg = 0.9 * this.frameMsAvg + 0.1 * frameMs;
     this.last = now;
     try {
       if (this.playing && !this.exploded) {
         const dt = this.demo.dt();
-        this.acc += wall * this.speed;
-        let n = Math.floor(this.acc / dt);
-        // Budget: never spend more than FRAME_BUDGET_MS simulating in one frame.
-        const maxN = Math.max(1, Math.floor(FRAME_BUDGET_MS / Math.max(1e-4, this.stepMsAvg)));
-        if (n > maxN) {
-          this.dropped += n - maxN;
-          n = maxN;
-          this.acc = 0;
-        } else this.acc -= n * dt;
-        if (n > 0) {
-          const t0 = performance.now();
-          this.demo.step(n);
-          const ms = performance.now() - t0;
-          this.steps += n;
-          this.stepMsAvg = 0.8 * this.stepMsAvg + 0.2 * (ms / n);
-          this.simMsAvg = 0.9 * this.simMsAvg + 0.1 * ms;
-        }
+        if (dt > 0 && Number.isFinite(dt)) {
+          this.acc += wall * this.speed;
+          let n = Math.floor(this.acc / dt);
+          // Budget: never spend more than FRAME_BUDGET_MS simulating in one frame, nor more steps
+          // than the demo can take now (a GPU demo: what its GPU finishes in a frame).
+          const cpuN = Math.max(1, Math.floor(FRAME_BUDGET_MS / Math.max(1e-4, this.stepMsAvg)));
+          const maxN = Math.min(cpuN, this.demo.stepBudget?.(frameMs) ?? Infinity);
+          if (n > maxN) {
+            this.dropped += n - maxN;
+            n = maxN;
+            this.acc = 0;
+          } else this.acc -= n * dt;
+          if (n > 0) {
+            const t0 = performance.now();
+            this.demo.step(n);
+            const ms = performance.now() - t0;
+            this.steps += n;
+            this.stepMsAvg = 0.8 * this.stepMsAvg + 0.2 * (ms / n);
+            this.simMsAvg = 0.9 * this.simMsAvg + 0.1 * ms;
+          }
+        } else this.acc = 0; // no step known now: ask again next frame
       }
+      this.sampleRealTime(now);
       this.demo.frame();
       this.plots.flush();
       if (this.rendering) {
@@ -302,6 +362,7 @@ export class DemoPage {
       }
       this.clock.textContent = `t = ${this.demo.time().toFixed(3)} s`;
       this.perf.textContent = `${t('stepMs')} ${this.stepMsAvg.toFixed(3)} ms`;
+      this.showRealTime();
     } catch (e) {
       // Stop the loop (no flood of identical errors); the global handler shows the banner.
       this.playing = false;

@@ -136,6 +136,14 @@ export interface DemoInstance {
   dt(): number;
   /** Advance n fixed steps. */
   step(n: number): void;
+  /**
+   * The most steps the demo can take in this displayed frame, asked once a frame while playing
+   * (frameMs: the interval since the last frame, capped as the shell caps it); the shell drops
+   * the rest and counts them. A GPU demo answers from what its GPU finishes, so its queue never
+   * grows. Without it only the shell's CPU budget applies. Steps asked for through pantin.step
+   * are always taken.
+   */
+  stepBudget?(frameMs: number): number;
   reset(): void;
   paramChanged(key: string, value: ParamValue): void;
   /** Draw the current state; called between renderer.beginFrame() and endFrame(). */
