@@ -12,17 +12,14 @@ import { FIELD_NAMES, fieldLength, type FieldName } from './sim';
 
 export type { ScenarioInput } from './scenario';
 
+/** The pacer of the current solver (its measurements are forgotten when the grid changes). */
+const pacer = (w: Scene) => w.pacer.of(w.sim);
+
 function stepN(w: Scene, n: number) {
-  // While playing, never queue more GPU work than about one frame's worth; steps asked for
-  // through the API (paused) are always taken exactly.
-  if (window.pantin?.playing?.()) n = Math.min(n, Math.max(1, Math.floor(16 / w.gpuMsPerStep)));
-  const t0 = performance.now();
-  w.sim.step(n);
-  w.pending++;
-  void w.device.queue.onSubmittedWorkDone().then(() => {
-    w.pending--;
-    w.gpuMsPerStep = 0.8 * w.gpuMsPerStep + (0.2 * (performance.now() - t0)) / n;
-  });
+  if (n <= 0) return;
+  // One submission; the pacer counts it in flight and measures its GPU time. While playing, the
+  // shell has already cut n to the pacer's budget; steps asked for through the API are all taken.
+  pacer(w).submit(n, (timing) => w.sim.step(n, timing));
   w.time += n * dtUsed(w);
   w.steps += n;
 }
@@ -69,18 +66,19 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
 
   let frames = 0;
   const inst: DemoInstance = {
-    // While the GPU is behind, ask the shell for no steps this frame.
-    dt: () => (w.pending > 1 ? Infinity : dtUsed(w)),
+    dt: () => dtUsed(w),
     step(n) {
       stepN(w, n);
     },
+    stepBudget: (frameMs) => pacer(w).budget(frameMs),
     reset() {
       setup.loadPreset();
     },
     paramChanged(key: string, _v: ParamValue) {
-      if (['scheme', 'boundary', 'auto_dt', 'dt', 'cfl', 'gravity', 'damping'].includes(key))
+      if (['scheme', 'boundary', 'auto_dt', 'dt', 'cfl', 'gravity', 'damping'].includes(key)) {
         w.sim.setParams(simParams(P));
-      else if (key === 'grid' || key === 'preset') setup.loadPreset();
+        if (key === 'scheme' || key === 'auto_dt') w.pacer.reset(); // other passes: another cost
+      } else if (key === 'grid' || key === 'preset') setup.loadPreset();
       readouts.table();
     },
     frame() {
@@ -93,11 +91,22 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     time: () => w.time,
     getState: () => getState(w),
     setState: (st) => setState(w, setup, st),
-    actions: waterActions(w, setup),
+    actions: {
+      ...waterActions(w, setup),
+      /** How the page paces its steps (PaceInfo); `pacing('completions')` measures the GPU time
+       * of a step without timestamp queries, `pacing('timestamps')` with them where the adapter
+       * has them. */
+      pacing: (source?: unknown) => {
+        if (source === 'timestamps' || source === 'completions') pacer(w).setSource(source);
+        else if (source !== undefined) throw new Error(`pacing: ${String(source)} is not timestamps or completions`);
+        return pacer(w).info();
+      },
+    },
     dispose() {
       stopDrag();
       w.field?.destroy();
       w.sim.destroy();
+      w.pacer.destroy();
     },
   };
   readouts.table();

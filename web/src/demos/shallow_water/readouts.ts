@@ -11,6 +11,21 @@ export interface Readouts {
   table(): void;
 }
 
+/** The measured GPU time of a step, and how it is measured. */
+function gpuStep(w: Scene, fr: boolean): string {
+  const p = w.pacer.info();
+  if (!(p.msPerStep > 0)) return '…';
+  const how =
+    p.source === 'timestamps'
+      ? fr
+        ? 'horodatages GPU'
+        : 'GPU timestamps'
+      : fr
+        ? 'entre deux fins de travaux'
+        : 'between completions';
+  return `${p.msPerStep.toPrecision(3)} ms (${how})`;
+}
+
 export function createReadouts(w: Scene): Readouts {
   const { ctx } = w;
   const num = (k: string) => Number(ctx.params[k]);
@@ -72,7 +87,7 @@ export function createReadouts(w: Scene): Readouts {
             )
           : '') +
         row(fr ? 'octets/cellule/pas' : 'bytes/cell/step', `${bytes}`) +
-        row(fr ? 'pas GPU' : 'GPU step', `${w.gpuMsPerStep.toPrecision(3)} ms`);
+        row(fr ? 'pas GPU' : 'GPU step', gpuStep(w, fr));
     },
   };
 }

@@ -7,6 +7,7 @@ import waterSrc from './water.wgsl?raw';
 import statsSrc from './stats.wgsl?raw';
 import copySrc from './copy.wgsl?raw';
 import kernelsJson from './kernels.json';
+import type { StepTiming } from './pacing';
 
 export type FieldName = 'eta' | 'g' | 'v1' | 'v2';
 export const FIELD_NAMES: FieldName[] = ['eta', 'g', 'v1', 'v2'];
@@ -320,17 +321,19 @@ export class WaterSim {
     for (const e of KERNELS.auto_dt.passes) this.encode(pass, e);
   }
 
-  /** Records n steps in one compute pass and submits them. */
-  step(n: number): void {
+  /** Records n steps in one compute pass and submits them; with `timing`, the pass writes its
+   * timestamps and the submission resolves them (pacing.ts). */
+  step(n: number, timing?: StepTiming): void {
     if (n <= 0) return;
     const enc = this.device.createCommandEncoder({ label: 'water step' });
-    const pass = enc.beginComputePass();
+    const pass = enc.beginComputePass(timing ? { timestampWrites: timing.writes } : undefined);
     const passes = stepPasses(this.p.scheme);
     for (let k = 0; k < n; k++) {
       if (this.p.autoDt) this.statsPasses(pass);
       for (const e of passes) this.encode(pass, e);
     }
     pass.end();
+    timing?.resolve(enc);
     this.device.queue.submit([enc.finish()]);
   }
 
