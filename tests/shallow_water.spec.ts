@@ -5,7 +5,8 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { test, expect, load, openPaused, noErrors } from './fixtures';
+import type { Page } from '@playwright/test';
+import { test, expect, load, openPaused, noErrors, pantinCli } from './fixtures';
 
 const ROOT = fileURLToPath(new URL('..', import.meta.url));
 const SCEN = join(ROOT, 'validation', 'shallow_water', 'scenarios');
@@ -332,5 +333,148 @@ test('each preset opens with its scheme; a link that names one keeps it; old nam
   await openPaused(page, 'shallow_water', { preset: 'drop', grid: 64, scheme: 'conservative' });
   expect(await page.evaluate(() => window.pantin.params().scheme)).toBe('volume');
   expect((await page.evaluate(() => window.pantin.notices())).join(' ')).toMatch(/conservative.*volume/);
+  noErrors(watch);
+});
+
+// The page's analytic comparison against the native CLI's profile (the same core, another build)
+// and norms computed here from the read-back fields: what the student reads is what it says.
+// The bowl's depth off the centre line y = 4 m: its ground rises by 0.08·(y − 4)² under a plane.
+for (const [preset, c, set, across] of [
+  ['dam_break', 'stoker', 'hl=1.5,hr=0.3,x0=2.5', (h: number) => h],
+  ['dry_dam_break', 'ritter', 'hl=1,x0=2', (h: number) => h],
+  ['bowl', 'bowl', 'k=0.08,level=1,slope=0.05,xc=4', (h: number, y: number) => Math.max(0, h - 0.08 * (y - 4) ** 2)],
+] as const) {
+  test(`the ${preset} cut is compared with ${c}'s solution at the kernels' time`, async ({ page, watch }) => {
+    const n = 128;
+    await load(page, `./?demo=shallow_water&preset=${preset}&grid=${n}`);
+    await openPaused(page, 'shallow_water', { preset, grid: n });
+    await page.evaluate(() => window.pantin.step(80));
+    const cmp = (await page.evaluate(() => window.pantin.call('compare'))) as {
+      case: string;
+      row: number;
+      t: number;
+      y: number;
+      validUntil: number | null;
+      l1: number;
+      l2: number;
+      linf: number;
+    };
+    expect(cmp.case).toBe(c);
+    const st = (await page.evaluate(() => window.pantin.call('stats'))) as { time: number };
+    expect(cmp.t).toBe(st.time);
+    // still the solution of the endless channel (dam breaks; the bowl's holds for ever: null)
+    expect(cmp.t).toBeLessThan(cmp.validUntil ?? Infinity);
+    const f = (await page.evaluate(() => window.pantin.call('fields'))) as Fields;
+    const cli = pantinCli([
+      'shallow_water',
+      'analytic',
+      '--case',
+      c,
+      '--set',
+      set,
+      '--t',
+      String(cmp.t),
+      '--n',
+      String(n),
+    ]);
+    const exact = cli.depth as number[];
+    const dx = 8 / n;
+    let l1 = 0;
+    let linf = 0;
+    for (let i = 0; i < n; i++) {
+      const e = Math.abs(f.eta[cmp.row * n + i]! - across(exact[i]!, cmp.y));
+      l1 += e * dx;
+      linf = Math.max(linf, e);
+    }
+    expect(Math.abs(cmp.l1 - l1)).toBeLessThanOrEqual(1e-9 + 1e-6 * l1);
+    expect(Math.abs(cmp.linf - linf)).toBeLessThanOrEqual(1e-9 + 1e-6 * linf);
+    // the momentum scheme at 128 cells: L1 within a few percent of the depth × length
+    expect(l1 / (8 * 1)).toBeLessThan(0.03);
+    // and the student reads the same numbers
+    await expect(page.locator('.analytic')).toContainText(`L1 = ${cmp.l1.toExponential(2)}`);
+    noErrors(watch);
+  });
+}
+
+/** Steps/s of the solver alone (drawing off), measured as tests/bench/shallow_water.bench.mjs does. */
+async function throughput(page: Page, seconds: number): Promise<number> {
+  return page.evaluate(async (seconds) => {
+    const p = window.pantin;
+    p.pause();
+    await p.call('draw', false);
+    p.rendering(false);
+    await p.call('timeSteps', 4); // warm-up
+    let batch = 1;
+    let steps = 0;
+    let secs = 0;
+    while (secs < seconds) {
+      const perStep = (await p.call('timeSteps', batch)) as number;
+      secs += perStep * batch;
+      steps += batch;
+      if (perStep * batch < 0.2) batch = Math.min(batch * 2, 256);
+    }
+    await p.call('draw', true);
+    p.rendering(true);
+    return steps / secs;
+  }, seconds);
+}
+
+/** Plays the preset from its start with drawing on; after `warm` s, the simulated seconds per
+ * wall second over `seconds` s, the mean step, the footer's figure and the pacing's state. */
+async function livePace(page: Page, warm: number, seconds: number) {
+  return page.evaluate(
+    async ([warm, seconds]) => {
+      const p = window.pantin;
+      p.reset();
+      p.play();
+      const sleep = (s: number) => new Promise((r) => setTimeout(r, 1000 * s));
+      await sleep(warm!);
+      const a = { t: p.time(), w: performance.now(), n: p.state().steps as number };
+      await sleep(seconds!);
+      const b = { t: p.time(), w: performance.now(), n: p.state().steps as number };
+      const footer = document.querySelector('.transport .realtime')?.textContent ?? '';
+      const shown = p.timings().realTime;
+      p.pause();
+      return {
+        pace: (b.t - a.t) / ((b.w - a.w) / 1000),
+        dt: (b.t - a.t) / Math.max(1, b.n - a.n),
+        footer,
+        shown,
+        pacing: (await p.call('pacing')) as {
+          source: string;
+          msPerStep: number;
+          probing: boolean;
+          peakInFlight: number;
+        },
+      };
+    },
+    [warm, seconds],
+  );
+}
+
+test('playing with drawing on, the page keeps at least half the real-time pace its throughput allows', async ({
+  page,
+  watch,
+}) => {
+  // the default preset at 64² (128² on SwiftShader takes 10× longer for the same check)
+  await load(page, './?demo=shallow_water&grid=64');
+  for (const source of ['timestamps', 'completions']) {
+    const used = ((await page.evaluate((s) => window.pantin.call('pacing', s), source)) as { source: string }).source;
+    const thr = await throughput(page, 1.5);
+    const live = await livePace(page, 2, 4);
+    // what the solver alone allows: throughput × dt simulated seconds per second, at most real time
+    const allowed = Math.min(1, thr * live.dt);
+    const msg = `${used}: ${live.pace.toFixed(3)} s/s with drawing, solver alone ${thr.toFixed(1)} steps/s × dt ${live.dt.toPrecision(3)} s`;
+    expect(live.pace, msg).toBeGreaterThanOrEqual(0.5 * allowed);
+    // timestamps time a step; completions do where they come apart, else the budget probes
+    if (used === 'timestamps') expect(live.pacing.msPerStep, msg).toBeGreaterThan(0);
+    else expect(live.pacing.probing || live.pacing.msPerStep > 0, msg).toBe(true);
+    // the queue stays bounded: at most MAX_IN_FLIGHT (4) step submissions wait on the GPU
+    expect(live.pacing.peakInFlight, msg).toBeLessThanOrEqual(4);
+    // the footer shows the page's own figure, near what the test measured
+    expect(live.footer).toMatch(/^\d+(\.\d)?\u00a0% of real time$/);
+    expect(live.shown!, msg).toBeGreaterThan(0.5 * live.pace);
+    expect(live.shown!, msg).toBeLessThan(2 * live.pace);
+  }
   noErrors(watch);
 });

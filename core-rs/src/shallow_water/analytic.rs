@@ -29,16 +29,16 @@
 //! The page's presets (the defaults here), in its 8 m box: `dam_break` is Stoker with hl = 1.5,
 //! hr = 0.3, x0 = 2.5 (valid until 0.652 s, when the rarefaction reaches x = 0);
 //! `dry_dam_break` is Ritter with hl = 1, x0 = 2 (valid until 0.639 s, the same). The `bowl`
-//! (ground 0.08·((x − 4)² + (y − 4)²), surface 1 + 0.15·(x − 4), at rest) is exactly Thacker's
-//! planar solution at t = 0 ([`Thacker::from_bowl`]: h0 = 1.0703125 m, a = 3.6577 m,
-//! eta = 0.9375 m, period 5.015 s), but its wet interval [1.28, 8.60] m crosses the wall at
-//! x = 8 m (0.32 m deep there), so the walled box departs from it at once: valid until 0.
-//! A tilt of 0.05 (eta = 0.3125) would fit, with 0.14 m to spare.
+//! (ground 0.08·((x − 4)² + (y − 4)²), surface 1 + 0.05·(x − 4), at rest; case `bowl` takes
+//! these k, level, slope, xc) is exactly Thacker's planar solution at t = 0
+//! ([`Thacker::from_bowl`]: h0 = 1.0078125 m, a = 3.5493 m, eta = 0.3125 m, period 5.015 s),
+//! and its wet interval [0.76, 7.86] m stays inside the box: valid for ever. (Its tilt was 0.15
+//! until the analytic comparison came: that lake crossed the wall at x = 8 m from the start.)
 //!
 //! All in f64, transcendental functions from `libm` (WASM = native).
 
 /// The cases, as [`Solution::new`] names them.
-pub const CASES: [&str; 3] = ["stoker", "ritter", "thacker"];
+pub const CASES: [&str; 4] = ["stoker", "ritter", "thacker", "bowl"];
 
 /// Gravity unless `g` is given (m/s²).
 pub const GRAVITY: f64 = 9.81;
@@ -292,6 +292,7 @@ pub fn param_names(case: &str) -> Result<&'static [&'static str], String> {
         "stoker" => Ok(&["hl", "hr", "x0", "g"]),
         "ritter" => Ok(&["hl", "x0", "g"]),
         "thacker" => Ok(&["h0", "a", "eta", "xc", "g"]),
+        "bowl" => Ok(&["k", "level", "slope", "xc", "g"]),
         _ => Err(format!(
             "unknown analytic case '{case}' (one of {})",
             CASES.join(", ")
@@ -305,8 +306,15 @@ pub fn defaults(case: &str) -> Result<Vec<(&'static str, f64)>, String> {
     Ok(match case {
         "stoker" => vec![("hl", 1.5), ("hr", 0.3), ("x0", 2.5), ("g", GRAVITY)],
         "ritter" => vec![("hl", 1.0), ("x0", 2.0), ("g", GRAVITY)],
+        "bowl" => vec![
+            ("k", 0.08),
+            ("level", 1.0),
+            ("slope", 0.05),
+            ("xc", 4.0),
+            ("g", GRAVITY),
+        ],
         "thacker" => {
-            let b = Thacker::from_bowl(0.08, 1.0, 0.15, 4.0, GRAVITY)?;
+            let b = Thacker::from_bowl(0.08, 1.0, 0.05, 4.0, GRAVITY)?;
             vec![
                 ("h0", b.h0),
                 ("a", b.a),
@@ -377,6 +385,13 @@ impl Solution {
                 positive("g", g)?;
                 Ok(Solution::Ritter(Ritter { hl, x0, g }))
             }
+            "bowl" => Ok(Solution::Thacker(Thacker::from_bowl(
+                get("k"),
+                get("level"),
+                get("slope"),
+                get("xc"),
+                get("g"),
+            )?)),
             _ => Ok(Solution::Thacker(Thacker::new(
                 get("h0"),
                 get("a"),

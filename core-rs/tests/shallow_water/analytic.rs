@@ -143,12 +143,13 @@ fn the_t0_profiles_are_the_presets() {
         assert_eq!(r.depth(x, 0.0), if left { 2.0 } else { 0.0 });
         assert_eq!(s.velocity(x, 0.0), 0.0);
     }
-    // Thacker's defaults are the page's bowl: ground 0.08·(x − 4)², surface 1 + 0.15·(x − 4)
+    // Thacker's defaults are the page's bowl: ground 0.08·(x − 4)², surface 1 + 0.05·(x − 4)
     let k = solution("thacker", &[]);
+    assert_eq!(k, solution("bowl", &[]));
     for i in 0..=800 {
         let x = i as f64 * 0.01;
         let ground = 0.08 * (x - 4.0) * (x - 4.0);
-        let preset = (1.0 + 0.15 * (x - 4.0) - ground).max(0.0);
+        let preset = (1.0 + 0.05 * (x - 4.0) - ground).max(0.0);
         assert!((k.ground(x) - ground).abs() < 1e-14, "x = {x}");
         assert!((k.depth(x, 0.0) - preset).abs() < 1e-14, "x = {x}");
         assert_eq!(k.velocity(x, 0.0), 0.0);
@@ -157,11 +158,11 @@ fn the_t0_profiles_are_the_presets() {
         unreachable!()
     };
     assert!(
-        (p.h0 - 1.0703125).abs() < 1e-15 && (p.eta - 0.9375).abs() < 1e-15,
+        (p.h0 - 1.0078125).abs() < 1e-15 && (p.eta - 0.3125).abs() < 1e-15,
         "{p:?}"
     );
     assert!(
-        (p.a * p.a - 13.378_906_25).abs() < 1e-12 && p.xc == 4.0,
+        (p.a * p.a - 12.597_656_25).abs() < 1e-12 && p.xc == 4.0,
         "{p:?}"
     );
     assert!((p.period() - 5.0151).abs() < 1e-3, "{}", p.period());
@@ -201,12 +202,12 @@ fn each_solution_says_until_when_a_walled_box_holds_it() {
     assert!((r.valid_until(l).unwrap() - 2.0 / (2.0 * c)).abs() < 1e-12);
     let page = solution("ritter", &[]).valid_until(l).unwrap();
     assert!((page - 2.0 / c).abs() < 1e-12, "{page}");
-    // Thacker: the page's bowl spills over the wall at x = 8 from the start
-    assert_eq!(solution("thacker", &[]).valid_until(l).unwrap(), 0.0);
-    // a gentler tilt (0.05) fits for ever
-    let b = Thacker::from_bowl(0.08, 1.0, 0.05, 4.0, G).unwrap();
-    assert!((b.eta - 0.3125).abs() < 1e-15 && b.eta + b.a < 4.0);
-    assert_eq!(Solution::Thacker(b).valid_until(l).unwrap(), f64::INFINITY);
+    // Thacker: the page's bowl (tilt 0.05) fits for ever; the steeper tilt it had (0.15) spills
+    // over the wall at x = 8 from the start
+    assert_eq!(solution("bowl", &[]).valid_until(l).unwrap(), f64::INFINITY);
+    let b = Thacker::from_bowl(0.08, 1.0, 0.15, 4.0, G).unwrap();
+    assert!((b.eta - 0.9375).abs() < 1e-15 && b.eta + b.a > 4.0);
+    assert_eq!(Solution::Thacker(b).valid_until(l).unwrap(), 0.0);
     // one that reaches the left wall later: then its shoreline touches x = 0
     let k = Thacker::new(0.5, 2.0, 1.5, 3.0, G).unwrap();
     let t = Solution::Thacker(k).valid_until(l).unwrap();

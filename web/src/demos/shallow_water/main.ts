@@ -1,10 +1,13 @@
 // Chapter 4: shallow water. The solver is WGSL compute (sim.ts → water.wgsl, stats.wgsl); the
 // state never leaves the GPU except for the statistics (read once per frame) and on request.
 // This file assembles the page: shared state (scene.ts), building and statistics (setup.ts),
-// plots and table (readouts.ts), the brush (brush.ts) and automation actions (actions.ts).
+// plots and table (readouts.ts), the analytic comparison (compare.ts), the brush (brush.ts) and
+// automation actions (actions.ts).
 import type { DemoContext, DemoInstance, DemoState, ParamValue } from '../../app/types';
+import { loadCore } from '../../app/wasm';
 import { waterActions } from './actions';
 import { attachBrush } from './brush';
+import { createCompare } from './compare';
 import { createReadouts } from './readouts';
 import { createScene, dtUsed, simParams, type Scene } from './scene';
 import { createSetup, type Setup } from './setup';
@@ -63,6 +66,7 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   const setup = createSetup(w, readouts);
   const stopDrag = attachBrush(w);
   setup.loadPreset();
+  const compare = createCompare(w, ctx.info, loadCore());
 
   let frames = 0;
   const inst: DemoInstance = {
@@ -73,17 +77,24 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     stepBudget: (frameMs) => pacer(w).budget(frameMs),
     reset() {
       setup.loadPreset();
+      compare.clear();
     },
     paramChanged(key: string, _v: ParamValue) {
       if (['scheme', 'boundary', 'auto_dt', 'dt', 'cfl', 'gravity', 'damping'].includes(key)) {
         w.sim.setParams(simParams(P));
         if (key === 'scheme' || key === 'auto_dt') w.pacer.reset(); // other passes: another cost
-      } else if (key === 'grid' || key === 'preset') setup.loadPreset();
+      } else if (key === 'grid' || key === 'preset') {
+        setup.loadPreset();
+        compare.clear();
+      }
       readouts.table();
     },
     frame() {
       if (++frames % 2 === 0) void setup.pollStats();
-      if (frames % 15 === 0) readouts.table();
+      if (frames % 15 === 0) {
+        readouts.table();
+        void compare.update();
+      }
     },
     render() {
       if (w.field && w.drawField) ctx.renderer.heightField(w.field);
@@ -93,6 +104,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     setState: (st) => setState(w, setup, st),
     actions: {
       ...waterActions(w, setup),
+      /** The analytic comparison now (Comparison of compare.ts), null for a preset without one. */
+      compare: () => compare.update(),
       /** How the page paces its steps (PaceInfo); `pacing('completions')` measures the GPU time
        * of a step without timestamp queries, `pacing('timestamps')` with them where the adapter
        * has them. */

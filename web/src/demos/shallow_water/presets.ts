@@ -12,6 +12,10 @@ export const DAM = { x0: 2.5, hl: 1.5, hr: 0.3 };
 /** The dam of the dry_dam_break preset: depth hl (m) behind x0 (m), dry in front. */
 export const DRY_DAM = { x0: 2, hl: 1 };
 
+/** The bowl preset: ground k·r² about (xc, xc) (m), a plane lake level + slope·(x − xc) at
+ * rest, which is Thacker's planar solution at t = 0 (its shore stays inside the box). */
+export const BOWL = { k: 0.08, level: 1, slope: 0.05, xc: 4 };
+
 /** Fields of a preset; every value is a pure function of (preset, n). */
 export function presetFields(preset: Preset, n: number): Fields {
   const dx = SIDE / n;
@@ -51,9 +55,9 @@ export function presetFields(preset: Preset, n: number): Fields {
           gk = 0.6 * (1 - x / SIDE) + (0.5 * Math.abs(y - SIDE / 2)) / (SIDE / 2) + 0.8 * gauss(x, y, 5.5, 4, 0.3);
           surface = x < 1.8 ? 1.3 : 0;
           break;
-        case 'bowl': // a paraboloid bowl holding a tilted lake that sloshes
-          gk = 0.08 * ((x - SIDE / 2) ** 2 + (y - SIDE / 2) ** 2);
-          surface = 1 + 0.15 * (x - SIDE / 2);
+        case 'bowl': // a paraboloid bowl holding a tilted lake that sloshes (Thacker's planar solution)
+          gk = BOWL.k * ((x - BOWL.xc) ** 2 + (y - BOWL.xc) ** 2);
+          surface = BOWL.level + BOWL.slope * (x - BOWL.xc);
           break;
       }
       g[k] = gk;

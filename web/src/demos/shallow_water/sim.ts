@@ -118,6 +118,13 @@ export interface Stats {
   time: number;
 }
 
+/** Index of a value in the stats buffer (kernels.json's stats.values). */
+function statIndex(name: string): number {
+  const k = KERNELS.stats.values.findIndex((v) => v.name === name);
+  if (k < 0) throw new Error(`kernels.json: stats has no value ${name}`);
+  return k;
+}
+
 /** Number of values of each field on an nx × ny grid. */
 export function fieldLength(name: FieldName, nx: number, ny: number): number {
   return name === 'v1' ? (nx + 1) * ny : name === 'v2' ? nx * (ny + 1) : nx * ny;
@@ -395,6 +402,25 @@ export class WaterSim {
     return { eta: cut(eta!, 'eta'), g: cut(g!, 'g'), v1: cut(v1!, 'v1'), v2: cut(v2!, 'v2') };
   }
 
+  /** Row j of η (nx values along x) and the kernels' clock (s), read back together: the
+   * depth of that row at that simulated time. */
+  async readCut(j: number): Promise<{ eta: Float32Array; time: number }> {
+    const row = this.nx * 4;
+    const staging = this.device.createBuffer({
+      size: row + 4,
+      usage: GPUBufferUsage.MAP_READ | GPUBufferUsage.COPY_DST,
+    });
+    const enc = this.device.createCommandEncoder();
+    enc.copyBufferToBuffer(this.buffers.eta, j * row, staging, 0, row);
+    enc.copyBufferToBuffer(this.stats, 4 * statIndex('time'), staging, row, 4);
+    this.device.queue.submit([enc.finish()]);
+    await staging.mapAsync(GPUMapMode.READ);
+    const all = new Float32Array(staging.getMappedRange().slice(0));
+    staging.unmap();
+    staging.destroy();
+    return { eta: all.subarray(0, this.nx), time: all[this.nx]! };
+  }
+
   /** Runs the GPU reductions on the current state and reads them. */
   async readStats(): Promise<Stats> {
     const enc = this.device.createCommandEncoder();
@@ -403,11 +429,7 @@ export class WaterSim {
     pass.end();
     this.device.queue.submit([enc.finish()]);
     const [s] = await this.readBuffers([this.stats]);
-    const at = (name: string) => {
-      const k = KERNELS.stats.values.findIndex((v) => v.name === name);
-      if (k < 0) throw new Error(`kernels.json: stats has no value ${name}`);
-      return s![k]!;
-    };
+    const at = (name: string) => s![statIndex(name)]!;
     return {
       volume: at('volume'),
       vmax: at('vmax'),
