@@ -44,6 +44,20 @@ typedef struct {
 // the WGSL; launch them on (nx+1) x ceil((ny+1)/ROWS) work items, the others on (nx+1) x (ny+1)).
 #define ROWS 4u
 
+// The builtins used here, written so that they inline. PoCL 3.0 (the oracle's OpenCL) leaves
+// each call of its library's min, max, fmin, fmax, clamp, floor and sqrt a real function call
+// (its remarks: "not inlined ... conflicting attributes"), dozens per work item in
+// advect_slides, and LLVM does not unroll or vectorise PoCL's loop over the work items around a
+// call. The clang builtins below are the same operations (llvm.minnum, llvm.floor,
+// llvm.sqrt: IEEE-exact, as the library's), so the results are bit for bit the same, and the
+// slides step is 2.2-2.6x as fast on PoCL (docs/benchmarks.md "shallow_water").
+static inline uint min_u(uint a, uint b) { return a < b ? a : b; }
+static inline uint max_u(uint a, uint b) { return a > b ? a : b; }
+static inline float fmin_f(float a, float b) { return __builtin_fminf(a, b); }
+static inline float fmax_f(float a, float b) { return __builtin_fmaxf(a, b); }
+static inline float floor_f(float x) { return __builtin_floorf(x); }
+static inline float sqrt_f(float x) { return __builtin_sqrtf(x); }
+
 typedef __constant const Params* PP;
 typedef __global float* F;
 
@@ -76,8 +90,8 @@ static Dims dims(PP P) {
 // Lower sample index and fraction of coordinate u on samples 0..m-1 (clamped), hi = m - 1,
 // lo = m - 2.
 static float2 cell_of(float u, float hi, float lo) {
-    const float uc = clamp(u, 0.0f, hi);
-    const float i0 = fmin(floor(uc), lo);
+    const float uc = fmin_f(fmax_f(u, 0.0f), hi);
+    const float i0 = fmin_f(floor_f(uc), lo);
     return (float2)(i0, uc - i0);
 }
 
@@ -113,9 +127,9 @@ typedef struct {
 
 static Stencil stencil(PP P, __global const float* v1, __global const float* v2, uint i, uint j) {
     const uint nx = P->nx, ny = P->ny, w = nx + 1u;
-    const uint ic = min(i, nx), jc = min(j, ny);
-    const uint i1 = min(ic + 1u, nx), jl = max(jc, 1u) - 1u, jr = min(jc, ny - 1u);
-    const uint il = max(ic, 1u) - 1u, ir = min(ic, nx - 1u), j1 = min(jc + 1u, ny);
+    const uint ic = min_u(i, nx), jc = min_u(j, ny);
+    const uint i1 = min_u(ic + 1u, nx), jl = max_u(jc, 1u) - 1u, jr = min_u(jc, ny - 1u);
+    const uint il = max_u(ic, 1u) - 1u, ir = min_u(ic, nx - 1u), j1 = min_u(jc + 1u, ny);
     const Stencil q = {v1[jl * w + ic], v1[jl * w + i1], v1[jr * w + ic], v1[jr * w + i1],
                        v2[jc * nx + il], v2[jc * nx + ir], v2[j1 * nx + il], v2[j1 * nx + ir]};
     return q;
@@ -146,7 +160,7 @@ __kernel void init(PP P, F g, F eta, F v1, F v2) {
     const uint i = get_global_id(0), j = get_global_id(1);
     if (i < P->nx && j < P->ny) {
         const uint c = j * P->nx + i;
-        eta[c] = fmax(P->level - g[c], 0.0f);
+        eta[c] = fmax_f(P->level - g[c], 0.0f);
     }
     if (i <= P->nx && j < P->ny) v1[j * (P->nx + 1u) + i] = 0.0f;
     if (i < P->nx && j <= P->ny) v2[j * P->nx + i] = 0.0f;
@@ -188,8 +202,8 @@ __kernel void advect_volume(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __glo
 // Outflow limiter of cell (i, j): 1 / max(1, dt/dx * sum of outgoing speeds).
 static float outflow_limit(PP P, __global const float* v1b, __global const float* v2b, uint i, uint j, float s) {
     const uint w = P->nx + 1u;
-    const float out_speed = fmax(v1b[j * w + i + 1u], 0.0f) + fmax(-v1b[j * w + i], 0.0f)
-        + fmax(v2b[(j + 1u) * P->nx + i], 0.0f) + fmax(-v2b[j * P->nx + i], 0.0f);
+    const float out_speed = fmax_f(v1b[j * w + i + 1u], 0.0f) + fmax_f(-v1b[j * w + i], 0.0f)
+        + fmax_f(v2b[(j + 1u) * P->nx + i], 0.0f) + fmax_f(-v2b[j * P->nx + i], 0.0f);
     const float o = s * out_speed;
     return o > 1.0f ? 1.0f / o : 1.0f;
 }
@@ -199,7 +213,7 @@ static float outflow_limit(PP P, __global const float* v1b, __global const float
 static float flux_x(PP P, __global const float* eta2, __global const float* v1b, __global const float* v2b, uint i, uint j, float s) {
     if ((i == 0u || i >= P->nx) && P->boundary == 0u) return 0.0f;
     const float u = v1b[j * (P->nx + 1u) + i];
-    const uint up = (u > 0.0f && i > 0u) ? i - 1u : min(i, P->nx - 1u);
+    const uint up = (u > 0.0f && i > 0u) ? i - 1u : min_u(i, P->nx - 1u);
     return u * eta2[j * P->nx + up] * outflow_limit(P, v1b, v2b, up, j, s);
 }
 
@@ -207,7 +221,7 @@ static float flux_x(PP P, __global const float* eta2, __global const float* v1b,
 static float flux_y(PP P, __global const float* eta2, __global const float* v1b, __global const float* v2b, uint i, uint j, float s) {
     if ((j == 0u || j >= P->ny) && P->boundary == 0u) return 0.0f;
     const float u = v2b[j * P->nx + i];
-    const uint up = (u > 0.0f && j > 0u) ? j - 1u : min(j, P->ny - 1u);
+    const uint up = (u > 0.0f && j > 0u) ? j - 1u : min_u(j, P->ny - 1u);
     return u * eta2[up * P->nx + i] * outflow_limit(P, v1b, v2b, i, up, s);
 }
 
@@ -222,7 +236,7 @@ __kernel void height_volume(PP P, F eta, F eta2, F v1b, F v2b, __global const fl
         const float above = flux_y(P, eta2, v1b, v2b, i, j + 1u, s);
         const uint c = j * P->nx + i;
         const float net = (flux_x(P, eta2, v1b, v2b, i + 1u, j, s) - flux_x(P, eta2, v1b, v2b, i, j, s)) + (above - below);
-        eta[c] = fmax(eta2[c] - s * net, 0.0f);
+        eta[c] = fmax_f(eta2[c] - s * net, 0.0f);
         below = above;
     }
 }
@@ -242,7 +256,7 @@ static float face_velocity(PP P, float vb, float hl, float hr, float el, float e
 // inwards; shut (volume scheme, dry cell inside) lets nothing through (open_rate,
 // open_face of the WGSL).
 static float open_rate(PP P, float d, float dt) {
-    return fmin(1.0f, sqrt(P->a * fmax(d, 0.0f)) * dt / P->dx);
+    return fmin_f(1.0f, sqrt_f(P->a * fmax_f(d, 0.0f)) * dt / P->dx);
 }
 
 static float open_face(float vb, float vin, float r, float keep, bool shut) {
@@ -278,7 +292,7 @@ typedef struct { float e, h, t, tx, lo; } Row;
 // of cell (ir, jr), written, and of (ix, jr); then the thread's two faces and the walls).
 static Row hv_slides_row(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, Row p, uint i, uint j, float dt, float keep) {
     const uint nx = P->nx, w = nx + 1u;
-    const uint ir = min(i, nx - 1u), ix = max(ir, 1u) - 1u, jr = min(j, P->ny - 1u);
+    const uint ir = min_u(i, nx - 1u), ix = max_u(ir, 1u) - 1u, jr = min_u(j, P->ny - 1u);
     const uint c = jr * nx + ir, cx = jr * nx + ix;
     const float u0 = v1b[jr * w + ix], u1 = v1b[jr * w + ir], u2 = v1b[jr * w + ir + 1u];
     const float t = v2b[(jr + 1u) * nx + ir], tx = v2b[(jr + 1u) * nx + ix];
@@ -303,10 +317,10 @@ static Row hv_slides_row(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, Row
 __kernel void height_velocity_slides(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v2b, F stats) {
     const uint i = get_global_id(0), j = get_global_id(1) * ROWS;
     const float dt = step_dt(P, stats);
-    const float keep = fmax(0.0f, 1.0f - P->damping * dt);
+    const float keep = fmax_f(0.0f, 1.0f - P->damping * dt);
     const uint nx = P->nx, w = nx + 1u;
-    const uint ir = min(i, nx - 1u), ix = max(ir, 1u) - 1u;
-    const uint jr = min(j, P->ny - 1u), jy = max(jr, 1u) - 1u;
+    const uint ir = min_u(i, nx - 1u), ix = max_u(ir, 1u) - 1u;
+    const uint jr = min_u(j, P->ny - 1u), jy = max_u(jr, 1u) - 1u;
     const uint cy = jy * nx + ir;
     const float ey = slides_eta(P, eta2[cy], v1b[jy * w + ir], v1b[jy * w + ir + 1u], v2b[jy * nx + ir], v2b[(jy + 1u) * nx + ir], dt);
     const float b = v2b[jr * nx + ir];
@@ -321,20 +335,20 @@ __kernel void height_velocity_slides(PP P, F g, F eta, F v1, F v2, F eta2, F v1b
 __kernel void velocity_volume(PP P, F g, F eta, F v1, F v2, F v1b, F v2b, F stats) {
     const uint i = get_global_id(0), j0 = get_global_id(1) * ROWS;
     const float dt = step_dt(P, stats);
-    const float keep = fmax(0.0f, 1.0f - P->damping * dt);
-    const uint nx = P->nx, ir = min(i, nx - 1u), ix = max(ir, 1u) - 1u, iu = min(i, nx);
-    const uint cy = (max(min(j0, P->ny - 1u), 1u) - 1u) * nx + ir;
+    const float keep = fmax_f(0.0f, 1.0f - P->damping * dt);
+    const uint nx = P->nx, ir = min_u(i, nx - 1u), ix = max_u(ir, 1u) - 1u, iu = min_u(i, nx);
+    const uint cy = (max_u(min_u(j0, P->ny - 1u), 1u) - 1u) * nx + ir;
     float ey = eta[cy];
     float hy = ey + g[cy];
     for (uint j = j0; j < j0 + ROWS; j++) {
-        const uint jr = min(j, P->ny - 1u);
-        const uint c = jr * nx + ir, cx = jr * nx + ix, jc = min(j, P->ny);
+        const uint jr = min_u(j, P->ny - 1u);
+        const uint c = jr * nx + ir, cx = jr * nx + ix, jc = min_u(j, P->ny);
         const float e = eta[c], ex = eta[cx];
         const float h = e + g[c];
         const float u = v1b[jr * (nx + 1u) + iu], w = v2b[jc * nx + ir];
         const float r = open_rate(P, e, dt);
-        const float ou = open_face(u, v1b[jr * (nx + 1u) + (iu == 0u ? 1u : max(iu, 1u) - 1u)], r, keep, e <= DRY);
-        const float ow = open_face(w, v2b[(jc == 0u ? 1u : max(jc, 1u) - 1u) * nx + ir], r, keep, e <= DRY);
+        const float ou = open_face(u, v1b[jr * (nx + 1u) + (iu == 0u ? 1u : max_u(iu, 1u) - 1u)], r, keep, e <= DRY);
+        const float ow = open_face(w, v2b[(jc == 0u ? 1u : max_u(jc, 1u) - 1u) * nx + ir], r, keep, e <= DRY);
         store_faces(P, v1, v2, i, j, u, w, ou, ow, h, ex + g[cx], hy, e, ex, ey, dt, keep, true);
         ey = e;
         hy = h;
@@ -371,7 +385,7 @@ __kernel void fluxes_momentum(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __g
 static float flux_x_momentum(PP P, __global const float* eta2, __global const float* v1b, uint i, uint j) {
     if ((i == 0u || i >= P->nx) && P->boundary == 0u) return 0.0f;
     const float u = v1b[j * (P->nx + 1u) + i];
-    const uint up = (u > 0.0f && i > 0u) ? i - 1u : min(i, P->nx - 1u);
+    const uint up = (u > 0.0f && i > 0u) ? i - 1u : min_u(i, P->nx - 1u);
     return u * eta2[j * P->nx + up];
 }
 
@@ -379,7 +393,7 @@ static float flux_x_momentum(PP P, __global const float* eta2, __global const fl
 static float flux_y_momentum(PP P, __global const float* eta2, __global const float* v2b, uint i, uint j) {
     if ((j == 0u || j >= P->ny) && P->boundary == 0u) return 0.0f;
     const float u = v2b[j * P->nx + i];
-    const uint up = (u > 0.0f && j > 0u) ? j - 1u : min(j, P->ny - 1u);
+    const uint up = (u > 0.0f && j > 0u) ? j - 1u : min_u(j, P->ny - 1u);
     return u * eta2[up * P->nx + i];
 }
 
@@ -391,7 +405,7 @@ __kernel void height_momentum(PP P, F eta, F eta2, F v1b, F v2b, __global const 
     const uint c = j * P->nx + i;
     const float net = (flux_x_momentum(P, eta2, v1b, i + 1u, j) - flux_x_momentum(P, eta2, v1b, i, j))
         + (flux_y_momentum(P, eta2, v2b, i, j + 1u) - flux_y_momentum(P, eta2, v2b, i, j));
-    eta[c] = fmax(eta[c] - s * net, 0.0f);
+    eta[c] = fmax_f(eta[c] - s * net, 0.0f);
 }
 
 // Momentum-conservative advection of the velocity u of a face (momentum_advection of the WGSL).
@@ -414,7 +428,7 @@ __kernel void velocity_momentum(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v
     const uint i = get_global_id(0), j = get_global_id(1);
     const uint nx = P->nx, ny = P->ny, w = nx + 1u;
     const float dt = step_dt(P, stats);
-    const float keep = fmax(0.0f, 1.0f - P->damping * dt);
+    const float keep = fmax_f(0.0f, 1.0f - P->damping * dt);
     const bool open = P->boundary == 1u;
     if (i <= nx && j < ny) {
         const uint k = j * w + i;
@@ -427,14 +441,14 @@ __kernel void velocity_momentum(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v
             const float ub = qb > 0.0f ? u : v1b[k + 1u];
             const float qc = (flux_y_momentum(P, eta2, v2b, i - 1u, j) + flux_y_momentum(P, eta2, v2b, i, j)) * 0.5f;
             const float qd = (flux_y_momentum(P, eta2, v2b, i - 1u, j + 1u) + flux_y_momentum(P, eta2, v2b, i, j + 1u)) * 0.5f;
-            const float uc = qc > 0.0f ? v1b[(max(j, 1u) - 1u) * w + i] : u;
-            const float ud = qd > 0.0f ? u : v1b[min(j + 1u, ny - 1u) * w + i];
+            const float uc = qc > 0.0f ? v1b[(max_u(j, 1u) - 1u) * w + i] : u;
+            const float ud = qd > 0.0f ? u : v1b[min_u(j + 1u, ny - 1u) * w + i];
             const uint cl = j * nx + i - 1u;
             const float el = eta[cl], er = eta[cl + 1u];
             const float vb = u - dt * momentum_advection(P, u, qa, qb, ua, ub, qc, qd, uc, ud, (el + er) * 0.5f);
             out = momentum_face(P, vb, el + g[cl], er + g[cl + 1u], el, er, dt, keep);
         } else if (open) {
-            const float d = eta[j * nx + min(i, nx - 1u)];
+            const float d = eta[j * nx + min_u(i, nx - 1u)];
             out = open_face(u, v1b[i == 0u ? k + 1u : k - 1u], open_rate(P, d, dt), keep, d <= DRY_MOMENTUM);
         }
         v1[k] = out;
@@ -450,14 +464,14 @@ __kernel void velocity_momentum(PP P, F g, F eta, F v1, F v2, F eta2, F v1b, F v
             const float ub = qb > 0.0f ? u : v2b[k + nx];
             const float qc = (flux_x_momentum(P, eta2, v1b, i, j - 1u) + flux_x_momentum(P, eta2, v1b, i, j)) * 0.5f;
             const float qd = (flux_x_momentum(P, eta2, v1b, i + 1u, j - 1u) + flux_x_momentum(P, eta2, v1b, i + 1u, j)) * 0.5f;
-            const float uc = qc > 0.0f ? v2b[j * nx + max(i, 1u) - 1u] : u;
-            const float ud = qd > 0.0f ? u : v2b[j * nx + min(i + 1u, nx - 1u)];
+            const float uc = qc > 0.0f ? v2b[j * nx + max_u(i, 1u) - 1u] : u;
+            const float ud = qd > 0.0f ? u : v2b[j * nx + min_u(i + 1u, nx - 1u)];
             const uint cb = (j - 1u) * nx + i;
             const float eb = eta[cb], et = eta[cb + nx];
             const float vb = u - dt * momentum_advection(P, u, qa, qb, ua, ub, qc, qd, uc, ud, (eb + et) * 0.5f);
             out = momentum_face(P, vb, eb + g[cb], et + g[cb + nx], eb, et, dt, keep);
         } else if (open) {
-            const float d = eta[min(j, ny - 1u) * nx + i];
+            const float d = eta[min_u(j, ny - 1u) * nx + i];
             out = open_face(u, v2b[j == 0u ? k + nx : k - nx], open_rate(P, d, dt), keep, d <= DRY_MOMENTUM);
         }
         v2[k] = out;
@@ -472,11 +486,11 @@ __kernel void brush(PP P, F g, F eta) {
     const float dxc = ((float)i + 0.5f) * P->dx - P->brush_x;
     const float dyc = ((float)j + 0.5f) * P->dx - P->brush_y;
     const float q = (dxc * dxc + dyc * dyc) / (P->brush_r * P->brush_r);
-    const float w = fmax(0.0f, 1.0f - q);
+    const float w = fmax_f(0.0f, 1.0f - q);
     if (w <= 0.0f) return;
     const uint c = j * P->nx + i;
     if (P->brush_mode == 0u) {
-        eta[c] = fmax(eta[c] + P->brush_amount * w, 0.0f);
+        eta[c] = fmax_f(eta[c] + P->brush_amount * w, 0.0f);
     } else {
         g[c] = g[c] + P->brush_amount * w;
     }
