@@ -1,7 +1,9 @@
 """Shallow-water benchmark of the oracle side: ``python -m validation.shallow_water.bench
 --n N [--numpy] [--seconds S]`` prints JSON with steps/s, Mcell-steps/s, bytes/cell/step and
 the fraction of a copy's bandwidth on the same device (copy.cl on PoCL, ``np.copyto`` for
-numpy). The scenario is the drop in a pool of ``pantin water --bench`` (slides scheme, fixed dt)."""
+numpy). The scenario is the drop in a pool of ``pantin water --bench`` (slides scheme, fixed dt).
+numpy runs fast_numpy.SlidesNumpy for the slides scheme (the same results as the reference
+step_numpy, 2-3× as fast) and step_numpy for the others."""
 
 from __future__ import annotations
 
@@ -13,6 +15,7 @@ import numpy as np
 
 from ..common import cl as vcl
 from . import water as W
+from .fast_numpy import SlidesNumpy
 
 
 def drop_in_pool(n: int, scheme: int) -> W.Scenario:
@@ -62,18 +65,27 @@ def main(argv=None) -> int:
     nbytes = W.bytes_per_cell_step(scheme)  # counted from the kernels (kernels.json)
     copy_n = cells * nbytes // 2 // 4  # floats moved one way
     if a.numpy:
-        p = s.params()
-        st = {"eta": s.eta, "v1": s.v1, "v2": s.v2}
+        if scheme == 0:
+            # the fastest numpy of the slides step that we have (fast_numpy: same results as
+            # step_numpy, bit for bit; test_water.py checks it)
+            fast = SlidesNumpy(s)
+            run, fields = fast.step, fast.fields
+            runner = "numpy (vectorised)"
+        else:
+            p = s.params()
+            st = [s.eta, s.v1, s.v2]
 
-        def run(k):
-            for _ in range(k):
-                st["eta"], st["v1"], st["v2"], _ = W.step_numpy(p, s.g, st["eta"], st["v1"], st["v2"])
+            def run(k):
+                for _ in range(k):
+                    st[0], st[1], st[2], _ = W.step_numpy(p, s.g, *st)
 
+            fields = lambda: st  # noqa: E731
+            runner = "numpy (vectorised, the reference step_numpy)"
         steps, secs = timed(run, a.seconds)
         src, dst = np.ones(copy_n, np.float32), np.zeros(copy_n, np.float32)
         best = min(_t(lambda: np.copyto(dst, src)) for _ in range(5))
-        runner, device = "numpy (vectorised)", f"numpy {np.__version__}"
-        finite = bool(np.isfinite(st["eta"]).all())
+        device = f"numpy {np.__version__}"
+        finite = bool(np.isfinite(fields()[0]).all())
     else:
         cl = vcl.pyopencl()
         dev = vcl.pocl_device()

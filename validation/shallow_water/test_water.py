@@ -62,6 +62,31 @@ def test_opencl_matches_numpy_and_the_goldens(pocl, name, scheme, report):
     np.testing.assert_allclose(st[0], ref[0], rtol=1e-5)
 
 
+@pytest.mark.parametrize("name", [n for n in NAMES if W.load_scenario(WS.SCENARIOS / f"{n}.json").boundary == 0])
+def test_the_benchmarks_fast_numpy_step_is_step_numpy(name, report):
+    """fast_numpy.SlidesNumpy (the numpy of bench.py) gives step_numpy's fields: the same float32
+    operations in the same order (measured: bit for bit), on non-square grids, over 200 steps;
+    and on the benchmark's drop in a pool."""
+    from validation.shallow_water.bench import drop_in_pool
+    from validation.shallow_water.fast_numpy import SlidesNumpy
+
+    s = W.load_scenario(WS.SCENARIOS / f"{name}.json").with_scheme("slides")
+    worst = 0.0
+    for case in (s, drop_in_pool(48, 0)):
+        fast = SlidesNumpy(case)
+        p = case.params()
+        f = (case.eta.copy(), case.v1.copy(), case.v2.copy())
+        for k in range(200):
+            f = W.step_numpy(p, case.g, *f)[:3]
+            fast.step()
+            names = ("eta", "v1", "v2")
+            got, want = dict(zip(names, fast.fields(), strict=True)), dict(zip(names, f, strict=True))
+            d = scaled_diffs(got, want, case.gravity)
+            assert max(d.values()) <= TOL, f"step {k + 1}: fast numpy vs step_numpy {d}"
+            worst = max(worst, *d.values())
+    report(f"water {name:<13} slides       fast numpy vs step_numpy max scaled diff {worst:.1e} over 200 steps")
+
+
 @pytest.mark.parametrize("scheme", ["volume", "momentum"])
 def test_flux_schemes_conserve_volume_and_positivity_on_opencl(pocl, scheme):
     s = W.load_scenario(WS.SCENARIOS / "flood_island.json").with_scheme(scheme)
