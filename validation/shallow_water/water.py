@@ -546,10 +546,18 @@ class ClWater:
     buffers named by its OpenCL arguments (those are the WGSL bindings' names) and launched as
     its ``dispatch`` says."""
 
-    def __init__(self, dev: vcl.ClDevice, s: Scenario):
+    def __init__(self, dev: vcl.ClDevice, s: Scenario, water_cl: str | None = None):
+        """``water_cl``: OpenCL C to build instead of kernels-cl/shallow_water/water.cl (another
+        revision of it, for validation/shallow_water/interleave.py)."""
         cl = vcl.pyopencl()
         self.cl, self.dev, self.s = cl, dev, s
-        progs = {"water": dev.build("shallow_water/water.cl"), "stats": dev.build("shallow_water/stats.cl")}
+        sources = {"stats": (vcl.KERNELS_CL / "shallow_water" / "stats.cl").read_text(encoding="utf-8")}
+        sources["water"] = water_cl or (vcl.KERNELS_CL / "shallow_water" / "water.cl").read_text(encoding="utf-8")
+        progs = {"stats": dev.build("shallow_water/stats.cl")}
+        if water_cl is None:
+            progs["water"] = dev.build("shallow_water/water.cl")
+        else:
+            progs["water"] = cl.Program(dev.context, water_cl).build(options=vcl.BUILD_OPTIONS)
         ctx = dev.context
         mf = cl.mem_flags
         buf = lambda a: cl.Buffer(ctx, mf.READ_WRITE | mf.COPY_HOST_PTR, hostbuf=np.ascontiguousarray(a, np.float32))  # noqa: E731
@@ -564,7 +572,7 @@ class ClWater:
         # entry point name → (its kernels.json entry, kernel, OpenCL argument names)
         self.kernels = {}
         for module, m in (("water", _WATER), ("stats", _STATS)):
-            args = vcl.kernel_args((vcl.KERNELS_CL / "shallow_water" / f"{module}.cl").read_text(encoding="utf-8"))
+            args = vcl.kernel_args(sources[module])
             for e in m["entries"]:
                 self.kernels[e["name"]] = (e, getattr(progs[module], e["name"]), args[e["name"]])
         # a step (see water.wgsl): slides advect_slides, height_velocity_slides (fused);
