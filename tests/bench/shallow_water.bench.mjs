@@ -3,8 +3,10 @@
 // also as a fraction of a copy kernel's bandwidth on its own device (bytes/cell/step counted from
 // the kernels: 52 B for the slides scheme — advect 24, fused height + velocity with the walls
 // 28 — see core-rs water::runner::bytes_per_cell_step).
-// Targets (issue 3): WGSL in the browser faster than numpy from 256² up; ≥ 50 % of copy
-// bandwidth at 1024² on a GPU (not measured here: no GPU was lent; SwiftShader and lavapipe are CPUs).
+// Targets: WGSL in the browser ≥ 1.5× numpy from 256² up (issue 17; it was ≥ 1× in issue 3, and
+// numpy is now validation/shallow_water/fast_numpy.py, the fastest numpy of the step we have);
+// OpenCL (PoCL) and native wgpu (lavapipe) ≥ 40 % of their device's copy bandwidth at 1024²;
+// ≥ 50 % on a GPU (not measured here: no GPU was lent; SwiftShader and lavapipe are CPUs).
 import { spawnSync } from 'node:child_process';
 import { join } from 'node:path';
 
@@ -85,13 +87,15 @@ export async function run(ctx) {
         unit: 'steps/s',
         ratio: r.steps_per_s / np_.steps_per_s,
         baseline: 'numpy',
-        ...(isWeb && n >= 256 ? { target: 1 } : {}),
+        ...(isWeb && n >= 256 ? { target: 1.5 } : {}),
       });
       rows.push({ case: `${n}² Mcell-steps/s`, runner, value: (r.steps_per_s * cells) / 1e6, unit: 'Mcell-steps/s' });
+      const cpuTarget = n === 1024 && (runner.startsWith('OpenCL') || runner.startsWith('native'));
       rows.push({
         case: `${n}² of copy bandwidth`,
         runner,
         value: r.fraction_of_copy,
+        ...(cpuTarget ? { ratio: r.fraction_of_copy, baseline: 'copy kernel', target: 0.4 } : {}),
         unit: `fraction (copy ${(r.copy_bandwidth_bytes_per_s / 1e9).toPrecision(3)} GB/s; GPU target 0.5 not measured on a GPU)`,
       });
     }

@@ -1,7 +1,8 @@
 // Interleaved timing of water.wgsl versions in one SwiftShader page (not part of `npm run bench`):
 // each variant's step (or one pass) over the same buffers, REPS dispatches per submission, ROUNDS
 // rounds interleaved; wall time (performance.now) and CPU time of Chromium's GPU process
-// (/proc/<pid>/stat, 10 ms ticks) per step. Then, with NUMPY=1, the numpy step of the same grid
+// (/proc/<pid>/stat, 10 ms ticks) per step. Then, with NUMPY=1, the numpy steps of the same grid
+// (step_numpy and, for the slides scheme, fast_numpy's, the benchmark's baseline), interleaved
 // (drop in a pool, wall and process CPU time). Used for docs/benchmarks.md "Shallow water".
 //   N=256 REPS=40 ROUNDS=6 V=98317fd:1,new:1/4 [SCHEME=0|1] [PASS=entry] [NUMPY=1] \
 //     node tests/bench/shallow_water.interleave.mjs
@@ -35,9 +36,7 @@ const vars = (process.env.V ?? 'old:1,new:4').split(',').map((v) => {
   };
 });
 const passes =
-  SCHEME === 0
-    ? ['advect_slides', 'height_velocity_slides']
-    : ['advect_volume', 'height_volume', 'velocity_volume'];
+  SCHEME === 0 ? ['advect_slides', 'height_velocity_slides'] : ['advect_volume', 'height_volume', 'velocity_volume'];
 const only = process.env.PASS ? [process.env.PASS] : passes;
 const PORT = process.env.PANTIN_BENCH_PORT ?? '4332';
 const www = mkdtempSync(join(tmpdir(), 'shallow_water-interleave-'));
@@ -175,17 +174,26 @@ if (process.env.NUMPY) {
   const py = `import time
 from validation.shallow_water import water as W
 from validation.shallow_water.bench import drop_in_pool
+from validation.shallow_water.fast_numpy import SlidesNumpy
 n, scheme = ${N}, ${SCHEME}
-s = drop_in_pool(n, scheme); p = s.params(); e, a, b = s.eta, s.v1, s.v2
-k = max(1, int(2e6 // (n * n))); e, a, b, _ = W.step_numpy(p, s.g, e, a, b)
-wall, cpu = [], []
+s = drop_in_pool(n, scheme); p = s.params(); st = [s.eta, s.v1, s.v2]
+def ref():
+    st[0], st[1], st[2], _ = W.step_numpy(p, s.g, *st)
+runs = {"numpy (step_numpy)": ref}
+if scheme == 0:
+    runs["numpy (fast, the benchmark's)"] = SlidesNumpy(s).step
+k = max(1, int(2e6 // (n * n)))
+res = {name: ([], []) for name in runs}
+for fn in runs.values(): fn()
 for r in range(5):
-    t0, c0 = time.perf_counter(), time.process_time()
-    for _ in range(k):
-        e, a, b, _ = W.step_numpy(p, s.g, e, a, b)
-    wall.append((time.perf_counter() - t0) / k * 1e3); cpu.append((time.process_time() - c0) / k * 1e3)
+    for name, fn in runs.items():
+        t0, c0 = time.perf_counter(), time.process_time()
+        for _ in range(k):
+            fn()
+        res[name][0].append((time.perf_counter() - t0) / k * 1e3); res[name][1].append((time.process_time() - c0) / k * 1e3)
 med = lambda x: sorted(x)[len(x) // 2]
-print(f"N={n} scheme={scheme} numpy wall min {min(wall):.2f} med {med(wall):.2f} ms/step | cpu min {min(cpu):.2f} med {med(cpu):.2f} ms/step")`;
+for name, (wall, cpu) in res.items():
+    print(f"N={n} scheme={scheme} {name} wall min {min(wall):.2f} med {med(wall):.2f} ms/step | cpu min {min(cpu):.2f} med {med(cpu):.2f} ms/step")`;
   const r = spawnSync(join(ROOT, '.venv', 'bin', 'python'), ['-c', py], { cwd: ROOT, encoding: 'utf8' });
   process.stdout.write(r.stdout + r.stderr);
 }
