@@ -208,12 +208,17 @@ static float outflow_limit(PP P, __global const float* v1b, __global const float
     return o > 1.0f ? 1.0f / o : 1.0f;
 }
 
+// The upwind cell of face k (velocity u) along a row or column of n cells (upwind of the WGSL).
+static uint upwind(float u, uint k, uint n) {
+    return (u > 0.0f && k > 0u) ? k - 1u : min_u(k, n - 1u);
+}
+
 // Upwinded flux through x-face (i, j): 0 on the walls; on an open side the upwind cell of a
 // boundary face is the cell inside (the cell outside taken equal to it).
 static float flux_x(PP P, __global const float* eta2, __global const float* v1b, __global const float* v2b, uint i, uint j, float s) {
     if ((i == 0u || i >= P->nx) && P->boundary == 0u) return 0.0f;
     const float u = v1b[j * (P->nx + 1u) + i];
-    const uint up = (u > 0.0f && i > 0u) ? i - 1u : min_u(i, P->nx - 1u);
+    const uint up = upwind(u, i, P->nx);
     return u * eta2[j * P->nx + up] * outflow_limit(P, v1b, v2b, up, j, s);
 }
 
@@ -221,7 +226,7 @@ static float flux_x(PP P, __global const float* eta2, __global const float* v1b,
 static float flux_y(PP P, __global const float* eta2, __global const float* v1b, __global const float* v2b, uint i, uint j, float s) {
     if ((j == 0u || j >= P->ny) && P->boundary == 0u) return 0.0f;
     const float u = v2b[j * P->nx + i];
-    const uint up = (u > 0.0f && j > 0u) ? j - 1u : min_u(j, P->ny - 1u);
+    const uint up = upwind(u, j, P->ny);
     return u * eta2[up * P->nx + i] * outflow_limit(P, v1b, v2b, i, up, s);
 }
 
@@ -385,16 +390,14 @@ __kernel void fluxes_momentum(PP P, F eta, F v1, F v2, F eta2, F v1b, F v2b, __g
 static float flux_x_momentum(PP P, __global const float* eta2, __global const float* v1b, uint i, uint j) {
     if ((i == 0u || i >= P->nx) && P->boundary == 0u) return 0.0f;
     const float u = v1b[j * (P->nx + 1u) + i];
-    const uint up = (u > 0.0f && i > 0u) ? i - 1u : min_u(i, P->nx - 1u);
-    return u * eta2[j * P->nx + up];
+    return u * eta2[j * P->nx + upwind(u, i, P->nx)];
 }
 
 // Volume flux through y-face (i, j), as flux_x_momentum.
 static float flux_y_momentum(PP P, __global const float* eta2, __global const float* v2b, uint i, uint j) {
     if ((j == 0u || j >= P->ny) && P->boundary == 0u) return 0.0f;
     const float u = v2b[j * P->nx + i];
-    const uint up = (u > 0.0f && j > 0u) ? j - 1u : min_u(j, P->ny - 1u);
-    return u * eta2[up * P->nx + i];
+    return u * eta2[upwind(u, j, P->ny) * P->nx + i];
 }
 
 // height_momentum - eta <- max(eta - dt/dx (F1[i+1] - F1[i] + F2[j+1] - F2[j]), 0), in place.

@@ -290,13 +290,26 @@ fn advect_volume(@builtin(global_invocation_id) id: vec3<u32>) {
 /// so that the cell never sends out more water than it holds.
 fn outflow_limit(i: u32, j: u32, s: f32) -> f32 {
     let w = P.nx + 1u;
-    let out_speed = max(v1b[j * w + i + 1u], 0.0) + max(-v1b[j * w + i], 0.0)
-        + max(v2b[(j + 1u) * P.nx + i], 0.0) + max(-v2b[j * P.nx + i], 0.0);
-    let o = s * out_speed;
+    return outflow_factor(v1b[j * w + i + 1u], v1b[j * w + i], v2b[(j + 1u) * P.nx + i], v2b[j * P.nx + i], s);
+}
+
+/// 1 / max(1, s · Σ outgoing speeds) of a cell whose right, left, top and bottom faces have the
+/// velocities given (outflow_limit, outflow_limit_now).
+fn outflow_factor(right: f32, left: f32, top: f32, bottom: f32, s: f32) -> f32 {
+    let o = s * (max(right, 0.0) + max(-left, 0.0) + max(top, 0.0) + max(-bottom, 0.0));
     if (o > 1.0) {
         return 1.0 / o;
     }
     return 1.0;
+}
+
+/// The upwind cell of face k (velocity u) along a row or column of n cells: k − 1 when u > 0
+/// (and k > 0), else k (min(k, n − 1) on the last face: the cell inside).
+fn upwind(u: f32, k: u32, n: u32) -> u32 {
+    if (u > 0.0 && k > 0u) {
+        return k - 1u;
+    }
+    return min(k, n - 1u);
 }
 
 /// Upwinded volume flux per unit length (m²/s) through x-face (i, j): 0 on the walls; on an open
@@ -307,10 +320,7 @@ fn flux_x(i: u32, j: u32, s: f32) -> f32 {
         return 0.0;
     }
     let u = v1b[j * (P.nx + 1u) + i];
-    var up = min(i, P.nx - 1u); // upwind cell: (i − 1, j) when u > 0, else (i, j)
-    if (u > 0.0 && i > 0u) {
-        up = i - 1u;
-    }
+    let up = upwind(u, i, P.nx);
     return u * eta2[j * P.nx + up] * outflow_limit(up, j, s);
 }
 
@@ -320,10 +330,7 @@ fn flux_y(i: u32, j: u32, s: f32) -> f32 {
         return 0.0;
     }
     let u = v2b[j * P.nx + i];
-    var up = min(j, P.ny - 1u);
-    if (u > 0.0 && j > 0u) {
-        up = j - 1u;
-    }
+    let up = upwind(u, j, P.ny);
     return u * eta2[up * P.nx + i] * outflow_limit(i, up, s);
 }
 
@@ -531,13 +538,7 @@ const DRY_MOMENTUM: f32 = 1e-6;
 /// advected ones): 1 / max(1, Δt/dx · Σ outgoing speeds).
 fn outflow_limit_now(i: u32, j: u32, s: f32) -> f32 {
     let w = P.nx + 1u;
-    let out_speed = max(v1[j * w + i + 1u], 0.0) + max(-v1[j * w + i], 0.0)
-        + max(v2[(j + 1u) * P.nx + i], 0.0) + max(-v2[j * P.nx + i], 0.0);
-    let o = s * out_speed;
-    if (o > 1.0) {
-        return 1.0 / o;
-    }
-    return 1.0;
+    return outflow_factor(v1[j * w + i + 1u], v1[j * w + i], v2[(j + 1u) * P.nx + i], v2[j * P.nx + i], s);
 }
 
 /// fluxes_momentum — what a cell can give, eta2 = η·β, and the old velocities into v1b, v2b.
@@ -566,11 +567,7 @@ fn flux_x_momentum(i: u32, j: u32) -> f32 {
         return 0.0;
     }
     let u = v1b[j * (P.nx + 1u) + i];
-    var up = min(i, P.nx - 1u);
-    if (u > 0.0 && i > 0u) {
-        up = i - 1u;
-    }
-    return u * eta2[j * P.nx + up];
+    return u * eta2[j * P.nx + upwind(u, i, P.nx)];
 }
 
 /// Volume flux (m²/s) through y-face (i, j), j ≤ ny, as flux_x_momentum.
@@ -579,11 +576,7 @@ fn flux_y_momentum(i: u32, j: u32) -> f32 {
         return 0.0;
     }
     let u = v2b[j * P.nx + i];
-    var up = min(j, P.ny - 1u);
-    if (u > 0.0 && j > 0u) {
-        up = j - 1u;
-    }
-    return u * eta2[up * P.nx + i];
+    return u * eta2[upwind(u, j, P.ny) * P.nx + i];
 }
 
 /// height_momentum — η ← max(η − Δt/dx·(F1[i+1] − F1[i] + F2[j+1] − F2[j]), 0); each cell
