@@ -22,7 +22,7 @@ function stepN(w: Scene, n: number) {
   if (n <= 0) return;
   // One submission; the pacer counts it in flight and measures its GPU time. While playing, the
   // shell has already cut n to the pacer's budget; steps asked for through the API are all taken.
-  pacer(w).submit(n, (timing) => w.sim.step(n, timing));
+  pacer(w).submit(n, (k, timing) => w.sim.step(k, timing));
   w.time += n * dtUsed(w);
   w.steps += n;
 }

@@ -2,19 +2,22 @@
 // needs (the shell asks for those) while the GPU finishes them, and never a queue that grows.
 //
 // The GPU time of a step, c, is measured from timestamp queries around the steps' compute pass
-// where the adapter has 'timestamp-query'; elsewhere from completions: the wall time between the
-// moment the work queued before a step submission is done and the moment that submission is done
-// (the GPU's time on those steps alone: the queue runs in order, and both promises share the
-// latency of a completion, which cancels). Neither is the latency of one submission, which
-// counts the drawing queued before the steps and the wait for the promise.
+// where the adapter has 'timestamp-query'; elsewhere from completions: a frame's steps go in two
+// submissions, and the time between their completions is the GPU's time on the second's steps
+// alone (the queue runs them back to back, and both promises share the latency of a completion,
+// which cancels). Neither is the latency of one submission, which counts the drawing queued
+// before the steps and the wait for the promise.
 // 1/c steps per GPU second is the solver's throughput. A frame may take SIM_SHARE of its wall
 // interval in GPU time of steps, so the steps of a wall second never take more than two thirds
 // of the GPU: where it keeps up, real time needs fewer steps than that and gets them all; where
 // it cannot, the simulation runs at two thirds of its throughput and the drawing, whose frames
 // then wait on the GPU, has the rest (a CPU WebGPU such as SwiftShader gets slower frames, not
-// one step per frame). No frame queues more than MAX_SIM_MS of steps, and at most MAX_IN_FLIGHT
-// step submissions wait on the GPU: when it is behind, a frame submits none (the shell counts
-// the steps dropped).
+// one step per frame). No frame queues more than MAX_SIM_MS of steps.
+// Where completions come too coarsely to time a step (Chromium on SwiftShader delivers both of
+// a pair in one go), and until the first measurement, the budget probes the throughput instead:
+// it grows by half a frame while the GPU keeps up and shrinks when it falls behind or a
+// frame takes longer than PROBE_FRAME_MS. Either way at most MAX_IN_FLIGHT step submissions wait
+// on the GPU: when it is behind, a frame submits none (the shell counts the steps dropped).
 
 /** The share of wall time the steps may take on the GPU. */
 export const SIM_SHARE = 2 / 3;
@@ -25,6 +28,11 @@ export const MAX_SIM_MS = 500;
 export const MAX_IN_FLIGHT = 4;
 /** Weight of the older measurements at each new one (sums weighted by steps). */
 const KEEP = 0.8;
+/** While probing, frames longer than this (ms) take fewer steps. */
+export const PROBE_FRAME_MS = 750;
+/** Pairs of completions kept; a pair closer than RESOLVED_MS (ms) came in one go. */
+const PAIRS = 16;
+const RESOLVED_MS = 0.25;
 
 export type PaceSource = 'timestamps' | 'completions';
 
@@ -32,8 +40,12 @@ export type PaceSource = 'timestamps' | 'completions';
 export interface PaceInfo {
   /** How the GPU time of a step is measured. */
   source: PaceSource;
-  /** GPU time of one step (ms), NaN until measured. */
+  /** GPU time of one step (ms), NaN until measured or where completions are too coarse. */
   msPerStep: number;
+  /** No step time: the budget probes the throughput (see the top of pacing.ts). */
+  probing: boolean;
+  /** Steps a frame may take while probing. */
+  probe: number;
   /** GPU time (ms) of steps the last frame could take. */
   budgetMs: number;
   /** Step submissions the GPU has not finished. */
@@ -99,6 +111,27 @@ class PassTimer {
   }
 }
 
+/** Per-step GPU times from pairs of completions: the median of the pairs that came apart, or NaN
+ * while most pairs come in one go (a completion clock too coarse for the steps). */
+class CompletionPairs {
+  private perStep: number[] = [];
+
+  add(ms: number, steps: number): void {
+    this.perStep.push(ms >= RESOLVED_MS ? ms / steps : NaN);
+    if (this.perStep.length > PAIRS) this.perStep.shift();
+  }
+
+  msPerStep(): number {
+    const ok = this.perStep.filter((x) => !Number.isNaN(x)).sort((a, b) => a - b);
+    if (ok.length < 3 || 2 * ok.length < this.perStep.length) return NaN;
+    return ok[ok.length >> 1]!;
+  }
+
+  clear(): void {
+    this.perStep = [];
+  }
+}
+
 /** A submission's timing hooks (WaterSim.step). */
 export interface StepTiming {
   writes: GPUComputePassTimestampWrites;
@@ -110,9 +143,14 @@ export class Pacer {
   private mode: PaceSource;
   private inFlight = 0;
   private peak = 0;
-  /** Step-weighted sums of the measured GPU time (ms) and of the steps they cover. */
+  /** Step-weighted sums of the GPU time (ms) that timestamps measured and of its steps. */
   private ms = 0;
   private count = 0;
+  private readonly pairs = new CompletionPairs();
+  /** Steps a frame may take while probing, and the steps of the last frame. */
+  private probe = 2;
+  private lastSteps = 0;
+  private stepsThisFrame = 0;
   private budgetMs = 0;
   /** Steps the frames may still take (fractions carry over from frame to frame). */
   private credit = 0;
@@ -147,12 +185,16 @@ export class Pacer {
     this.generation++;
     this.ms = 0;
     this.count = 0;
+    this.pairs.clear();
+    this.probe = 2;
+    this.stepsThisFrame = 0;
     this.credit = 0;
     this.budgetMs = 0;
     this.peak = this.inFlight;
   }
 
   msPerStep(): number {
+    if (this.mode === 'completions') return this.pairs.msPerStep();
     return this.count > 0 ? this.ms / this.count : NaN;
   }
 
@@ -160,6 +202,8 @@ export class Pacer {
     return {
       source: this.mode,
       msPerStep: this.msPerStep(),
+      probing: !(this.msPerStep() > 0),
+      probe: this.probe,
       budgetMs: this.budgetMs,
       inFlight: this.inFlight,
       peakInFlight: this.peak,
@@ -168,9 +212,11 @@ export class Pacer {
 
   /** Steps this frame may take (DemoInstance.stepBudget), frameMs the interval since the last. */
   budget(frameMs: number): number {
-    if (this.inFlight >= MAX_IN_FLIGHT) return 0; // the GPU is behind: let it catch up
+    this.lastSteps = this.stepsThisFrame;
+    this.stepsThisFrame = 0;
     const c = this.msPerStep();
-    if (!(c > 0)) return 1; // one step a frame until measured
+    if (!(c > 0)) return this.probeBudget(frameMs);
+    if (this.inFlight >= MAX_IN_FLIGHT) return 0; // the GPU is behind: let it catch up
     this.budgetMs = Math.min(MAX_SIM_MS, SIM_SHARE * frameMs);
     const perFrame = this.budgetMs / c;
     // fractions carry over: a step dearer than a frame's share runs every few frames
@@ -178,38 +224,53 @@ export class Pacer {
     return Math.floor(this.credit);
   }
 
+  /** Without a step time: more steps while the GPU keeps up, fewer when it does not (at least
+   * two, so that completions can time the second submission of a pair). */
+  private probeBudget(frameMs: number): number {
+    const behind = this.inFlight >= MAX_IN_FLIGHT;
+    if (behind || frameMs > PROBE_FRAME_MS) this.probe = Math.max(2, 0.7 * this.probe);
+    else this.probe = Math.min(1.5 * this.probe, 2 * this.lastSteps + 2); // not past what frames take
+    return behind ? 0 : Math.floor(this.probe);
+  }
+
   /**
-   * Submits n steps through `run` (which records them, with the timing hooks when given, and
-   * submits), counts the submission in flight until the GPU is done and measures it.
+   * Submits n steps through `run` (which records `count` steps, with the timing hooks when
+   * given, and submits them), counts them in flight until the GPU is done and measures them.
    */
-  submit(n: number, run: (timing?: StepTiming) => void): void {
+  submit(n: number, run: (count: number, timing?: StepTiming) => void): void {
     if (n <= 0) return;
     const gen = this.generation;
     const q = this.device.queue;
+    const now = () => performance.now();
     const slot = this.mode === 'timestamps' ? (this.timer?.take() ?? null) : null;
-    const before = this.mode === 'completions' ? q.onSubmittedWorkDone().then(() => performance.now()) : null;
-    run(slot ? { writes: slot.writes, resolve: slot.resolve } : undefined);
-    this.credit -= n;
-    this.inFlight++;
-    this.peak = Math.max(this.peak, this.inFlight);
-    const done = q.onSubmittedWorkDone().then(() => performance.now());
-    const landed = () => {
-      this.inFlight--;
-    };
-    done.then(landed, landed);
-    const measured: Promise<number | null> = slot
-      ? slot.read()
-      : before
-        ? Promise.all([before, done]).then(([a, b]) => b - a)
-        : Promise.resolve(null);
-    measured.then(
-      (ms) => {
+    if (slot) {
+      run(n, { writes: slot.writes, resolve: slot.resolve });
+      void slot.read().then((ms) => {
         if (ms === null || gen !== this.generation) return;
         this.ms = KEEP * this.ms + ms;
         this.count = KEEP * this.count + n;
-      },
-      () => undefined,
-    );
+      });
+    } else if (this.mode === 'completions' && n >= 2) {
+      // Two submissions: the second's steps run right after the first's, so the time between
+      // their completions is theirs alone. (Timed from the completion of the work queued
+      // before, every submission on SwiftShader took about 90 ms, whether 1 or 8 steps of
+      // 3–6 ms: that counts what ran or waited in between.)
+      const second = Math.max(1, Math.floor(n / 2));
+      run(n - second);
+      const mid = q.onSubmittedWorkDone().then(now);
+      run(second);
+      void Promise.all([mid, q.onSubmittedWorkDone().then(now)]).then(([a, b]) => {
+        if (gen === this.generation) this.pairs.add(b - a, second);
+      });
+    } else run(n);
+    this.credit -= n;
+    this.stepsThisFrame += n;
+    this.inFlight++;
+    this.peak = Math.max(this.peak, this.inFlight);
+    const landed = () => {
+      this.inFlight--;
+    };
+    q.onSubmittedWorkDone().then(landed, landed);
   }
 
   destroy(): void {

@@ -14,7 +14,12 @@ export interface Readouts {
 /** The measured GPU time of a step, and how it is measured. */
 function gpuStep(w: Scene, fr: boolean): string {
   const p = w.pacer.info();
-  if (!(p.msPerStep > 0)) return '…';
+  if (!(p.msPerStep > 0))
+    return p.source === 'completions'
+      ? fr
+        ? `non mesurable ici (fins de travaux trop grossières) : ${Math.floor(p.probe)} pas par image, au débit`
+        : `not measurable here (completions too coarse): ${Math.floor(p.probe)} steps a frame, by throughput`
+      : '…';
   const how =
     p.source === 'timestamps'
       ? fr
