@@ -160,3 +160,43 @@ test('switching the language keeps the simulation state', async ({ page, watch }
   expect(after.dt).toBe(0.01);
   noErrors(watch);
 });
+
+test('the transport bar shows the share of real time the simulation keeps, in both languages', async ({
+  page,
+  watch,
+}) => {
+  await load(page, './?demo=integrators');
+  const rt = page.locator('.transport .realtime');
+  // paused: no figure
+  await page.evaluate(() => window.pantin.pause());
+  await expect(rt).toHaveText('');
+  // playing: the page's own figure, near the simulated seconds per wall second the test measures
+  const pct = (s: string) => Number(/^([\d.]+)\u00a0% /.exec(s)?.[1] ?? NaN);
+  const measure = async () =>
+    page.evaluate(async () => {
+      const p = window.pantin;
+      p.play();
+      await new Promise((r) => setTimeout(r, 1500)); // the figure spans the last two seconds
+      const a = { t: p.time(), w: performance.now() };
+      await new Promise((r) => setTimeout(r, 2000));
+      const pace = (p.time() - a.t) / ((performance.now() - a.w) / 1000);
+      return { pace, shown: p.timings().realTime, text: document.querySelector('.transport .realtime')!.textContent! };
+    });
+  const m = await measure();
+  expect(m.text).toMatch(/^\d+(\.\d)?\u00a0% of real time$/);
+  expect(pct(m.text) / 100).toBeCloseTo(m.shown!, 1);
+  // a mass on a spring at 0.02 s steps costs nothing: real time, within the frames' jitter
+  expect(m.pace).toBeGreaterThan(0.8);
+  expect(m.shown!).toBeGreaterThan(0.8 * m.pace);
+  expect(m.shown!).toBeLessThan(1.25 * m.pace);
+  // half speed: half of real time
+  await page.locator('[data-act=speed]').selectOption('0.5');
+  const half = await measure();
+  expect(half.shown!).toBeGreaterThan(0.4);
+  expect(half.shown!).toBeLessThan(0.6);
+  // French
+  await page.locator('[data-act=lang]').click();
+  await page.evaluate(() => window.pantin.ready());
+  await expect(rt).toHaveText(/^\d+(\.\d)?\u00a0% du temps réel$/, { timeout: 5000 });
+  noErrors(watch);
+});
