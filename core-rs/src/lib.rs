@@ -14,6 +14,7 @@ pub mod mocap;
 pub mod pd_tracking;
 pub mod ragdoll;
 pub mod shallow_water;
+pub mod simbicon;
 
 #[cfg(feature = "wasm")]
 pub mod wasm;

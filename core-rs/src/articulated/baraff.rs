@@ -140,6 +140,9 @@ impl Baraff {
                 let m = match b.joint {
                     Joint::Hinge(_) => 5,
                     Joint::Ball => 3,
+                    Joint::Prismatic(_) => {
+                        unimplemented!("Baraff's method here joins bodies by hinges and balls only")
+                    }
                 };
                 Rows {
                     m,
@@ -156,6 +159,9 @@ impl Baraff {
             .map(|b| match b.joint {
                 Joint::Hinge(axis) => perpendiculars(b.tree * axis),
                 Joint::Ball => [DVec3::X, DVec3::Y],
+                Joint::Prismatic(_) => {
+                    unimplemented!("Baraff's method here joins bodies by hinges and balls only")
+                }
             })
             .collect();
         Baraff {
@@ -432,6 +438,7 @@ pub fn joint_torques(
                 };
                 rc * tl - wrel * damping
             }
+            Joint::Prismatic(_) => unreachable!("Baraff::new refuses prismatic joints"),
         };
         f[i].1 += t;
         if let Some(p) = b.parent {
@@ -466,6 +473,7 @@ pub fn joint_accelerations(
                 let x = rc.transpose() * (acc[i].1 - alpha_p - s.w[i].cross(wrel));
                 qdd[k..k + 3].copy_from_slice(&x.to_array());
             }
+            Joint::Prismatic(_) => unreachable!("Baraff::new refuses prismatic joints"),
         }
     }
 }
@@ -492,6 +500,7 @@ pub fn reduced_from_max(model: &Model, s: &MaxState, q: &mut [f64], qd: &mut [f6
                 q[b.q_index..b.q_index + 4].copy_from_slice(&[r.x, r.y, r.z, r.w]);
                 qd[b.v_index..b.v_index + 3].copy_from_slice(&wrel_child.to_array());
             }
+            Joint::Prismatic(_) => unreachable!("Baraff::new refuses prismatic joints"),
         }
     }
 }

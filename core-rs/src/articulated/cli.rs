@@ -373,7 +373,7 @@ fn cmd_dynamics(o: &Options) -> R<()> {
                 "name": b.name,
                 "parent": b.parent.map(|p| p as i64).unwrap_or(-1),
                 "joint": b.joint.name(),
-                "axis": match b.joint { Joint::Hinge(a) => arr(a), Joint::Ball => json!([0.0, 0.0, 0.0]) },
+                "axis": match b.joint { Joint::Hinge(a) | Joint::Prismatic(a) => arr(a), Joint::Ball => json!([0.0, 0.0, 0.0]) },
                 "origin": arr(b.origin),
                 "rotation": [t.x, t.y, t.z, t.w],
                 "mass": b.mass,

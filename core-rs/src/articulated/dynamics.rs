@@ -63,6 +63,7 @@ fn joint_motion(j: &Joint, qd: &[f64], k: usize) -> Motion {
     match *j {
         Joint::Hinge(axis) => Motion::new(axis * qd[k], DVec3::ZERO),
         Joint::Ball => Motion::new(DVec3::new(qd[k], qd[k + 1], qd[k + 2]), DVec3::ZERO),
+        Joint::Prismatic(axis) => Motion::new(DVec3::ZERO, axis * qd[k]),
     }
 }
 
@@ -72,7 +73,7 @@ fn velocities(model: &Model, q: &[f64], qd: &[f64], ws: &mut Workspace) {
         let rel = b.tree * model.joint_rotation(i, q);
         ws.xup[i] = Xform {
             e: rel.transpose(),
-            r: b.origin,
+            r: model.joint_origin(i, q),
         };
         let vj = joint_motion(&b.joint, qd, b.v_index);
         ws.v[i] = match b.parent {
@@ -116,6 +117,22 @@ pub fn aba(
                 let uf = ia.mul(&Motion::new(axis, DVec3::ZERO));
                 let d = axis.dot(uf.ang);
                 let u = tau[k] - axis.dot(ws.pa[i].ang);
+                ws.u_force[i] = uf;
+                ws.dinv[i].x_axis.x = 1.0 / d;
+                ws.u[i].x = u;
+                if b.parent.is_none() {
+                    continue;
+                }
+                let ia_a = ia.minus_outer(&uf, d);
+                let pa_a = ws.pa[i] + ia_a.mul(&ws.c[i]) + uf * (u / d);
+                (ia_a, pa_a)
+            }
+            Joint::Prismatic(axis) => {
+                // S = [0; axis]: the hinge's formulas with S's halves swapped
+                let ia = ws.ia[i];
+                let uf = ia.mul(&Motion::new(DVec3::ZERO, axis));
+                let d = axis.dot(uf.lin);
+                let u = tau[k] - axis.dot(ws.pa[i].lin);
                 ws.u_force[i] = uf;
                 ws.dinv[i].x_axis.x = 1.0 / d;
                 ws.u[i].x = u;
@@ -174,6 +191,13 @@ pub fn aba(
                 qdd[k] = x;
                 ws.a[i] = a1 + Motion::new(axis * x, DVec3::ZERO);
             }
+            Joint::Prismatic(axis) => {
+                let uf = ws.u_force[i];
+                let x =
+                    (ws.u[i].x - (uf.ang.dot(a1.ang) + uf.lin.dot(a1.lin))) * ws.dinv[i].x_axis.x;
+                qdd[k] = x;
+                ws.a[i] = a1 + Motion::new(DVec3::ZERO, axis * x);
+            }
             Joint::Ball => {
                 let ia = ws.ia[i];
                 let x = ws.dinv[i] * (ws.u[i] - (ia.a * a1.ang + ia.b * a1.lin));
@@ -213,6 +237,7 @@ pub fn rnea(
         let k = b.v_index;
         match b.joint {
             Joint::Hinge(axis) => tau[k] = axis.dot(ws.pa[i].ang),
+            Joint::Prismatic(axis) => tau[k] = axis.dot(ws.pa[i].lin),
             Joint::Ball => tau[k..k + 3].copy_from_slice(&ws.pa[i].ang.to_array()),
         }
         if let Some(p) = b.parent {
@@ -228,6 +253,10 @@ fn subspace(j: &Joint) -> ([Motion; 3], usize) {
     match *j {
         Joint::Hinge(axis) => ([unit(axis), Motion::ZERO, Motion::ZERO], 1),
         Joint::Ball => ([unit(DVec3::X), unit(DVec3::Y), unit(DVec3::Z)], 3),
+        Joint::Prismatic(axis) => (
+            [Motion::new(DVec3::ZERO, axis), Motion::ZERO, Motion::ZERO],
+            1,
+        ),
     }
 }
 
@@ -240,7 +269,7 @@ pub fn crba(model: &Model, q: &[f64], ws: &mut Workspace) {
         let rel = b.tree * model.joint_rotation(i, q);
         ws.xup[i] = Xform {
             e: rel.transpose(),
-            r: b.origin,
+            r: model.joint_origin(i, q),
         };
         ws.ia[i] = Inertia::rigid(b.mass, b.com, b.inertia);
     }
@@ -369,9 +398,22 @@ pub fn world_bodies(model: &Model, q: &[f64], qd: &[f64], out: &mut Vec<BodyWorl
     out.clear();
     for (i, b) in model.bodies.iter().enumerate() {
         let rel = b.tree * model.joint_rotation(i, q);
-        let wj = joint_motion(&b.joint, qd, b.v_index).ang;
-        let (origin, rot, omega_p, v_origin) = match b.parent {
-            Some(p) => {
+        let vj = joint_motion(&b.joint, qd, b.v_index);
+        let wj = vj.ang;
+        let (origin, rot, omega_p, v_origin) = match (b.parent, b.joint) {
+            (Some(p), Joint::Prismatic(_)) => {
+                // the slide: origin and its rate in the parent frame, vj.lin in body axes
+                let w = &out[p];
+                let o = w.origin + w.rot * model.joint_origin(i, q);
+                let rot = w.rot * rel;
+                (
+                    o,
+                    rot,
+                    w.omega,
+                    w.v_origin + w.omega.cross(o - w.origin) + rot * vj.lin,
+                )
+            }
+            (Some(p), _) => {
                 let w = &out[p];
                 let o = w.origin + w.rot * b.origin;
                 (
@@ -381,7 +423,10 @@ pub fn world_bodies(model: &Model, q: &[f64], qd: &[f64], out: &mut Vec<BodyWorl
                     w.v_origin + w.omega.cross(o - w.origin),
                 )
             }
-            None => (b.origin, rel, DVec3::ZERO, DVec3::ZERO),
+            (None, Joint::Prismatic(_)) => {
+                (model.joint_origin(i, q), rel, DVec3::ZERO, rel * vj.lin)
+            }
+            (None, _) => (b.origin, rel, DVec3::ZERO, DVec3::ZERO),
         };
         let omega = omega_p + rot * wj;
         let com = origin + rot * b.com;

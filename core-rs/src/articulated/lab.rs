@@ -136,7 +136,7 @@ pub fn initial_q(model: &Model, angle: f64) -> Vec<f64> {
     let mut q = model.zero_q();
     if let Some(b) = model.bodies.first() {
         match b.joint {
-            Joint::Hinge(_) => q[b.q_index] = angle,
+            Joint::Hinge(_) | Joint::Prismatic(_) => q[b.q_index] = angle,
             Joint::Ball => {
                 let r = axis_angle(DVec3::Z, angle) * axis_angle(DVec3::X, angle / 3.0);
                 let r = glam::DQuat::from_mat3(&r).normalize();

@@ -9,7 +9,8 @@
 //! Coordinates: `q` holds one angle per hinge and a unit quaternion (x, y, z, w) per ball joint;
 //! `qd` one rate per hinge and, per ball joint, the angular velocity of the body relative to its
 //! parent, in the body's own frame. A ball joint's motion subspace is then `S = [1₃; 0]`, a
-//! hinge's `S = [axis; 0]`, both constant in the body frame.
+//! hinge's `S = [axis; 0]`, both constant in the body frame. A prismatic joint (a slide along
+//! `axis` by `q` metres, no rotation) has `S = [0; axis]`.
 
 use glam::{DMat3, DQuat, DVec3};
 
@@ -22,20 +23,23 @@ pub enum Joint {
     Hinge(DVec3),
     /// Free rotation about the origin.
     Ball,
+    /// One translation along a unit axis of the body frame (the planar floating base of the
+    /// `simbicon` chapter: two of them and a hinge).
+    Prismatic(DVec3),
 }
 
 impl Joint {
     /// Degrees of freedom (length in `qd`).
     pub fn nv(&self) -> usize {
         match self {
-            Joint::Hinge(_) => 1,
+            Joint::Hinge(_) | Joint::Prismatic(_) => 1,
             Joint::Ball => 3,
         }
     }
     /// Length in `q`.
     pub fn nq(&self) -> usize {
         match self {
-            Joint::Hinge(_) => 1,
+            Joint::Hinge(_) | Joint::Prismatic(_) => 1,
             Joint::Ball => 4,
         }
     }
@@ -43,6 +47,7 @@ impl Joint {
         match self {
             Joint::Hinge(_) => "hinge",
             Joint::Ball => "ball",
+            Joint::Prismatic(_) => "prismatic",
         }
     }
 }
@@ -312,6 +317,17 @@ impl Model {
         match b.joint {
             Joint::Hinge(axis) => super::spatial::axis_angle(axis, q[b.q_index]),
             Joint::Ball => DMat3::from_quat(ball_quat(q, b.q_index)),
+            Joint::Prismatic(_) => DMat3::IDENTITY,
+        }
+    }
+
+    /// The position of body i's frame origin in its parent's frame: `origin`, plus the slide
+    /// `R_tree · axis · q` of a prismatic joint.
+    pub fn joint_origin(&self, i: usize, q: &[f64]) -> DVec3 {
+        let b = &self.bodies[i];
+        match b.joint {
+            Joint::Prismatic(axis) => b.origin + b.tree * (axis * q[b.q_index]),
+            _ => b.origin,
         }
     }
 

@@ -31,7 +31,7 @@ pub fn state(rng: &mut Rng, model: &Model) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let mut q = model.zero_q();
     for b in &model.bodies {
         match b.joint {
-            Joint::Hinge(_) => q[b.q_index] = 2.5 * rng.sym(),
+            Joint::Hinge(_) | Joint::Prismatic(_) => q[b.q_index] = 2.5 * rng.sym(),
             Joint::Ball => {
                 let r = DQuat::from_xyzw(rng.sym(), rng.sym(), rng.sym(), rng.sym()).normalize();
                 q[b.q_index..b.q_index + 4].copy_from_slice(&[r.x, r.y, r.z, r.w]);

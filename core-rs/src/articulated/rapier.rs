@@ -85,6 +85,7 @@ impl RapierSim {
             let (mask, f2) = match b.joint {
                 Joint::Hinge(axis) => (JointAxesMask::LOCKED_REVOLUTE_AXES, x_to(axis)),
                 Joint::Ball => (JointAxesMask::LOCKED_SPHERICAL_AXES, DQuat::IDENTITY),
+                Joint::Prismatic(axis) => (JointAxesMask::LOCKED_PRISMATIC_AXES, x_to(axis)),
             };
             let g = GenericJointBuilder::new(mask)
                 .local_frame1(Pose::from_parts(v3(b.origin), q4(tree * f2)))

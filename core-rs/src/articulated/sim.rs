@@ -245,7 +245,7 @@ impl ReducedSim {
 pub fn qdot(model: &Model, q: &[f64], qd: &[f64], out: &mut [f64]) {
     for b in &model.bodies {
         match b.joint {
-            Joint::Hinge(_) => out[b.q_index] = qd[b.v_index],
+            Joint::Hinge(_) | Joint::Prismatic(_) => out[b.q_index] = qd[b.v_index],
             Joint::Ball => {
                 let r = ball_quat(q, b.q_index);
                 let w = DQuat::from_xyzw(qd[b.v_index], qd[b.v_index + 1], qd[b.v_index + 2], 0.0);
@@ -271,7 +271,7 @@ pub fn advance(model: &Model, q: &mut [f64], qd: &[f64], h: f64) {
     for b in &model.bodies {
         let (k, v) = (b.q_index, b.v_index);
         match b.joint {
-            Joint::Hinge(_) => q[k] += h * qd[v],
+            Joint::Hinge(_) | Joint::Prismatic(_) => q[k] += h * qd[v],
             Joint::Ball => {
                 let r = ball_quat(q, k) * quat_exp(DVec3::new(qd[v], qd[v + 1], qd[v + 2]) * h);
                 let r = r.normalize();

@@ -1,0 +1,21 @@
+//! Chapter `simbicon`: the SIMBICON walking controller (Yin, Loken & van de Panne, "SIMBICON:
+//! Simple Biped Locomotion Control", SIGGRAPH 2007) on the paper's planar biped (§7).
+//!
+//! - [`gaits`]: the paper's Table 1 (12 gaits), defined here;
+//! - [`biped`]: the 7-link planar model as an articulated-chapter [`crate::articulated::Model`]
+//!   (a floating base of two prismatic joints and a hinge) and its planar kinematics;
+//! - [`walker`]: the FSM, the PD control with balance feedback and the stance-hip rule, the
+//!   penalty ground, pushes, falls; stepped by the articulated chapter's ABA;
+//! - [`report`]: the run's JSON (`pantin simbicon run`), [`cli`] the command.
+//!
+//! The page (`web/src/demos/simbicon/`) and the 3D walker are not built yet.
+
+pub mod biped;
+pub mod cli;
+pub mod gaits;
+mod params;
+pub mod report;
+pub mod walker;
+
+pub use params::{apply, apply_text, PARAMS};
+pub use walker::{Config, Walker};

@@ -1,0 +1,153 @@
+//! A run's summary as JSON: the numbers `pantin simbicon run` prints and the tests read.
+
+use serde_json::{json, Value};
+
+use super::biped::JOINT_NAMES;
+use super::walker::Walker;
+
+/// A push is judged over this long after it ends (s), or until the next push begins.
+pub const PUSH_WINDOW: f64 = 4.0;
+
+/// Each push: whether the walker was still up at the end of its window (`null` when the run
+/// ended, by a fall or a stop, before the push began).
+pub fn pushes(w: &Walker) -> Vec<Value> {
+    let end = w.time();
+    let p = &w.config.pushes;
+    (0..p.len())
+        .map(|i| {
+            let until = (p[i].time + p[i].duration + PUSH_WINDOW)
+                .min(p.get(i + 1).map_or(f64::INFINITY, |n| n.time))
+                .min(end);
+            let fall = w.fall.as_ref().map(|f| f.time);
+            let survived = match fall {
+                Some(t) if t < p[i].time => Value::Null,
+                Some(t) if t <= until => json!(false),
+                _ if w.stopped.is_some() && end < p[i].time => Value::Null,
+                _ => json!(true),
+            };
+            json!({
+                "time": p[i].time,
+                "force": p[i].force,
+                "duration": p[i].duration,
+                "survived": survived,
+                "judged_until": until,
+            })
+        })
+        .collect()
+}
+
+/// Speed and mean step length over consecutive windows of `window` seconds (the last may be
+/// shorter), from the footfalls: a step's length is the distance between two successive
+/// stance ankles, counted in the window where the second stance began.
+pub fn windows(w: &Walker, window: f64, com_x: &[(f64, f64)]) -> Vec<Value> {
+    let mut out = Vec::new();
+    let end = w.time();
+    let mut t0 = 0.0;
+    while t0 < end - 1e-9 {
+        let t1 = (t0 + window).min(end);
+        let x_at = |t: f64| {
+            com_x
+                .iter()
+                .min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs()))
+                .map_or(0.0, |p| p.1)
+        };
+        let lens: Vec<f64> = w
+            .footfalls
+            .windows(2)
+            .filter(|f| f[1].time > t0 && f[1].time <= t1)
+            .map(|f| f[1].ankle_x - f[0].ankle_x)
+            .collect();
+        let step = if lens.is_empty() {
+            Value::Null
+        } else {
+            json!(lens.iter().sum::<f64>() / lens.len() as f64)
+        };
+        out.push(json!({
+            "from": t0,
+            "to": t1,
+            "speed": (x_at(t1) - x_at(t0)) / (t1 - t0),
+            "steps": lens.len(),
+            "step_length": step,
+        }));
+        t0 = t1;
+    }
+    out
+}
+
+/// The summary of a finished run. `com_x`: (time, centre-of-mass x) samples taken during the
+/// run (for the windows); `wall_s`: the wall-clock seconds it took.
+pub fn summary(w: &Walker, com_x: &[(f64, f64)], wall_s: f64) -> Value {
+    let t = w.time();
+    let distance = w.distance();
+    let steps = w.footfalls.len().saturating_sub(1);
+    let lens: Vec<f64> = w
+        .footfalls
+        .windows(2)
+        .map(|f| f[1].ankle_x - f[0].ankle_x)
+        .collect();
+    let step_length = if lens.is_empty() {
+        Value::Null
+    } else {
+        json!(lens.iter().sum::<f64>() / lens.len() as f64)
+    };
+    let max_torque: serde_json::Map<String, Value> = JOINT_NAMES
+        .iter()
+        .zip(w.max_torque)
+        .map(|(n, x)| (n.to_string(), json!(x)))
+        .collect();
+    let states: Vec<Value> = w
+        .transitions
+        .iter()
+        .map(|s| json!({"time": s.time, "state": s.state, "cause": s.cause.name()}))
+        .collect();
+    let c = &w.config;
+    json!({
+        "chapter": "simbicon",
+        "model": "2d",
+        "gait": c.gait,
+        "seconds": t,
+        "dt": c.dt,
+        "sim_steps": w.steps,
+        "fell": w.fall.is_some(),
+        "fall_time": w.fall.as_ref().map(|f| f.time),
+        "fall": w.fall.as_ref().map(|f| json!({
+            "time": f.time, "state": f.state, "reason": f.reason, "push": f.push,
+        })),
+        "stopped": w.stopped,
+        "distance": distance,
+        "steps": steps,
+        "mean_speed": if t > 0.0 { distance / t } else { 0.0 },
+        "step_length": step_length,
+        "windows": windows(w, 10.0, com_x),
+        "max_torque": max_torque,
+        "torque_limit": c.torque_limit,
+        "settings": {
+            "kp": c.kp, "kd": c.kd, "friction": c.ground.friction,
+            "ground_stiffness": c.ground.stiffness, "ground_damping": c.ground.damping,
+            "slope_deg": c.terrain.slope.to_degrees(), "step_height": c.terrain.step_height,
+            "step_x": c.terrain.step_x, "balance_feedback": c.balance_feedback,
+            "world_frame": c.world_frame, "stance_hip_rule": c.stance_hip_rule,
+        },
+        "pushes": pushes(w),
+        "states": states,
+        "hash": w.hash.hex(),
+        "wall_s": wall_s,
+        "realtime_factor": if wall_s > 0.0 { t / wall_s } else { 0.0 },
+    })
+}
+
+/// Runs `w` for `seconds` (sampling the centre of mass every 0.1 s) and returns the summary.
+pub fn run(w: &mut Walker, seconds: f64) -> Value {
+    let start = std::time::Instant::now();
+    let mut com = vec![(w.time(), w.kin.com[0])];
+    let n = (seconds / 0.1).ceil() as usize;
+    for i in 0..n {
+        let chunk = (seconds - 0.1 * i as f64).min(0.1);
+        w.run_for(chunk);
+        com.push((w.time(), super::biped::kinematics(&w.q, &w.qd).com[0]));
+        if w.ended() {
+            break;
+        }
+    }
+    summary(w, &com, start.elapsed().as_secs_f64())
+}
