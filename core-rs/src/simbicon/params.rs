@@ -123,8 +123,8 @@ const S1: [ParamDef; 10] =
 const S2: [ParamDef; 10] = row_params!(2, false, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
 const S3: [ParamDef; 10] = row_params!(3, false, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
 
-const fn table() -> [ParamDef; 61] {
-    let head: [ParamDef; 21] = [
+const fn table() -> [ParamDef; 62] {
+    let head: [ParamDef; 22] = [
         ParamDef::choice("gait", &NAMES, "walk", "Gait of the paper's Table 1 (sets every state's row)").resetting(),
         ParamDef::float("kp", "N·m/rad", 0.0, 2000.0, 1.0, 300.0, "PD stiffness kp at every joint"),
         ParamDef::float("kd", "N·m·s/rad", 0.0, 200.0, 0.5, 30.0, "PD damping kd at every joint"),
@@ -133,6 +133,7 @@ const fn table() -> [ParamDef; 61] {
         ParamDef::log("ground_stiffness", "N/m", 1e3, 1e6, 1e5, "Ground penalty stiffness (normal and tangential)").resetting(),
         ParamDef::float("ground_damping", "N·s/m", 0.0, 20000.0, 10.0, 6000.0, "Ground penalty damping (normal and tangential)").resetting(),
         ParamDef::float("slope", "°", -15.0, 15.0, 0.5, 0.0, "Ground slope, positive uphill").resetting(),
+        ParamDef::float("slope_x", "m", 0.0, 100.0, 0.1, 1.0, "Where the slope begins (flat before it)").resetting(),
         ParamDef::float("step_height", "m", 0.0, 0.5, 0.01, 0.0, "Height of a downward step ahead (0: none)").resetting(),
         ParamDef::float("step_x", "m", 0.2, 100.0, 0.1, 3.0, "Distance of the step from the start").resetting(),
         ParamDef::log("dt", "s", 2e-5, 5e-4, 1e-4, "Time step h").resetting(),
@@ -147,9 +148,9 @@ const fn table() -> [ParamDef; 61] {
         ParamDef::float("initial_speed", "m/s", -2.0, 3.0, 0.01, 0.0, "Initial forward speed of the standing biped").resetting(),
         ParamDef::float("gravity", "m/s²", 0.0, 20.0, 0.01, 9.81, "Gravity g").resetting(),
     ];
-    let mut t = [head[0]; 61];
+    let mut t = [head[0]; 62];
     let mut i = 0;
-    while i < 21 {
+    while i < 22 {
         t[i] = head[i];
         i += 1;
     }
@@ -158,7 +159,7 @@ const fn table() -> [ParamDef; 61] {
     while r < 4 {
         let mut j = 0;
         while j < 10 {
-            t[21 + 10 * r + j] = rows[r][j];
+            t[22 + 10 * r + j] = rows[r][j];
             j += 1;
         }
         r += 1;
@@ -166,7 +167,7 @@ const fn table() -> [ParamDef; 61] {
     t
 }
 
-const TABLE: [ParamDef; 61] = table();
+const TABLE: [ParamDef; 62] = table();
 pub const PARAMS: &[ParamDef] = &TABLE;
 
 /// Sets parameter `name` of `config` to `value` (checked against the table; enums as a name
@@ -203,6 +204,7 @@ pub fn apply(config: &mut Config, name: &str, value: f64) -> Result<(), String> 
         "ground_stiffness" => config.ground.stiffness = x,
         "ground_damping" => config.ground.damping = x,
         "slope" => config.terrain.slope = x.to_radians(),
+        "slope_x" => config.terrain.slope_x = x,
         "step_height" => config.terrain.step_height = x,
         "step_x" => config.terrain.step_x = x,
         "dt" => config.dt = x,

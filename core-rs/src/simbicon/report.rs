@@ -124,7 +124,7 @@ pub fn summary(w: &Walker, com_x: &[(f64, f64)], wall_s: f64) -> Value {
         "settings": {
             "kp": c.kp, "kd": c.kd, "friction": c.ground.friction,
             "ground_stiffness": c.ground.stiffness, "ground_damping": c.ground.damping,
-            "slope_deg": c.terrain.slope.to_degrees(), "step_height": c.terrain.step_height,
+            "slope_deg": c.terrain.slope.to_degrees(), "slope_x": c.terrain.slope_x, "step_height": c.terrain.step_height,
             "step_x": c.terrain.step_x, "balance_feedback": c.balance_feedback,
             "world_frame": c.world_frame, "stance_hip_rule": c.stance_hip_rule,
         },

@@ -40,8 +40,11 @@ pub struct Ground {
 /// The terrain: a slope, and a step down ahead.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Terrain {
-    /// Slope (rad), positive uphill in the walking direction.
+    /// Slope (rad), positive uphill in the walking direction, from `slope_x` on (flat before,
+    /// so that the biped starts on level ground and walks onto the slope).
     pub slope: f64,
+    /// Where the slope begins (m, along x from the start).
+    pub slope_x: f64,
     /// Height of a downward step (m, ≥ 0; 0: none).
     pub step_height: f64,
     /// Where the step is (m, along x from the start).
@@ -56,7 +59,15 @@ impl Terrain {
         } else {
             0.0
         };
-        x * libm::tan(self.slope) - drop
+        (x - self.slope_x).max(0.0) * libm::tan(self.slope) - drop
+    }
+    /// The ground's inclination at `x` (rad).
+    pub fn angle(&self, x: f64) -> f64 {
+        if x >= self.slope_x {
+            self.slope
+        } else {
+            0.0
+        }
     }
 }
 
@@ -125,6 +136,7 @@ impl Config {
             },
             terrain: Terrain {
                 slope: 0.0,
+                slope_x: 1.0,
                 step_height: 0.0,
                 step_x: 3.0,
             },
@@ -321,8 +333,6 @@ impl Walker {
     fn contacts(&mut self) {
         let g = self.config.ground;
         let t = &self.config.terrain;
-        let (sa, ca) = (libm::sin(t.slope), libm::cos(t.slope));
-        let (n, tg) = ([-sa, ca], [ca, sa]);
         for l in 0..2 {
             let mut f_lin = [0.0; 2];
             let mut m = 0.0;
@@ -331,6 +341,12 @@ impl Walker {
             for c in 0..2 {
                 let p = self.kin.sole[l][c];
                 let v = self.kin.sole_v[l][c];
+                let (sa, ca) = if t.angle(p[0]) == 0.0 {
+                    (0.0, 1.0)
+                } else {
+                    (libm::sin(t.slope), libm::cos(t.slope))
+                };
+                let (n, tg) = ([-sa, ca], [ca, sa]);
                 let depth = (t.height(p[0]) - p[1]) * ca;
                 if depth <= 0.0 {
                     self.anchor[l][c] = None;
