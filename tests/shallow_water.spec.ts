@@ -154,7 +154,8 @@ test('an old link with scheme=course opens the slides scheme, says so, and share
   page,
   watch,
 }) => {
-  await load(page, './?demo=shallow_water&scheme=course&grid=64');
+  // on the dam break, whose own scheme is momentum, so that the link must name the scheme
+  await load(page, './?demo=shallow_water&preset=dam_break&scheme=course&grid=64');
   expect((await page.evaluate(() => window.pantin.params())).scheme).toBe('slides');
   expect((await page.evaluate(() => window.pantin.notices())).join(' ')).toMatch(/scheme=course is now scheme=slides/);
   await expect(page.locator('#pantin-notices')).toContainText('scheme=course');

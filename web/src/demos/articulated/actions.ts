@@ -59,8 +59,6 @@ export function articulatedActions(
     loadBvh: (text: unknown, name: unknown) => loader.loadText(String(text), String(name ?? 'clip.bvh')),
     /** Why each run stopped ('' while it runs). */
     failures: () => [...s.failed],
-    /** Simulated seconds per wall second over the last second (null when not advancing). */
-    realTime: () => panel.realTime(),
     /** Finite points drawn per plot (energy, drift, ms, cost) and method since the last reset. */
     plotPoints: () => panel.plotPoints(),
     /** Draws run m (name or index) solid, the others as ghosts. */

@@ -24,8 +24,6 @@ export interface Panel {
   showCost(r: CostResult | null, running: boolean): void;
   /** The legend over the scene (which run is solid). */
   legend(): void;
-  /** Simulated seconds per wall second over the last second (null when not advancing). */
-  realTime(): number | null;
   /** Finite points per plot and method since the last clear (the cost plot: measured points). */
   plotPoints(): Record<string, Record<string, number>>;
   dispose(): void;
@@ -125,19 +123,6 @@ export function createPanel(
       if (Number.isFinite(y)) points[plot]![METHODS[i]!.name]! += 1;
     });
 
-  // real-time ratio over the last second
-  const samples: [number, number][] = [];
-  function simTime() {
-    return Math.max(0, ...readouts(s).map((r) => r.time));
-  }
-  function realTime(): number | null {
-    if (samples.length < 2) return null;
-    const [w0, t0] = samples[0]!;
-    const [w1, t1] = samples[samples.length - 1]!;
-    if (w1 - w0 < 300 || t1 <= t0) return null;
-    return (t1 - t0) / ((w1 - w0) / 1000);
-  }
-
   function status() {
     const lab = s.lab;
     const st = el('status');
@@ -146,22 +131,9 @@ export function createPanel(
       st.textContent = s.buildError;
       return;
     }
-    const now = performance.now();
-    samples.push([now, simTime()]);
-    while (samples.length > 2 && now - samples[0]![0] > 1000) samples.shift();
-    const rt = realTime();
-    const speed =
-      rt === null
-        ? ''
-        : rt < 0.95
-          ? fr()
-            ? ` — <span class="warn">${(100 * rt).toFixed(0)} % du temps réel</span> (le budget de l’image limite les pas)`
-            : ` — <span class="warn">${(100 * rt).toFixed(0)} % of real time</span> (the frame budget caps the steps)`
-          : fr()
-            ? ` — ${(100 * rt).toFixed(0)} % du temps réel`
-            : ` — ${(100 * rt).toFixed(0)} % of real time`;
+    // (how much of real time it keeps is the transport bar's figure, as in every chapter)
     st.className = '';
-    st.innerHTML = `<b>${esc(lab.label())}</b>: ${lab.bodies()} ${fr() ? 'corps' : 'bodies'}, ${lab.nv()} dof, h = ${(1000 * Number(ctx.params.dt)).toPrecision(3)} ms${speed}${
+    st.innerHTML = `<b>${esc(lab.label())}</b>: ${lab.bodies()} ${fr() ? 'corps' : 'bodies'}, ${lab.nv()} dof, h = ${(1000 * Number(ctx.params.dt)).toPrecision(3)} ms${
       s.buildError ? `<div class="bad">${esc(s.buildError)}</div>` : ''
     }`;
   }
@@ -256,7 +228,6 @@ export function createPanel(
     energyPlot.clear();
     driftPlot.clear();
     msPlot.clear();
-    samples.length = 0;
     points = { energy: zero(), drift: zero(), ms: zero(), cost: points.cost! };
   }
 
@@ -321,7 +292,6 @@ export function createPanel(
     clearPlots,
     showCost,
     legend,
-    realTime,
     plotPoints: () => JSON.parse(JSON.stringify(points)) as Record<string, Record<string, number>>,
     dispose: () => {
       picker.dispose();
