@@ -72,7 +72,7 @@ const S = {
   },
   clamped: { en: 'Some parameters were adjusted', fr: 'Certains paramètres ont été ajustés' },
   noWebGPU: { en: 'WebGPU is not available', fr: 'WebGPU n’est pas disponible' },
-  stepMs: { en: 'step', fr: 'pas' },
+  stepMs: { en: 'CPU per step', fr: 'CPU par pas' },
   ofRealTime: { en: 'of real time', fr: 'du temps réel' },
   realTimeHelp: {
     en: 'Simulated time per wall-clock time over the last two seconds. Below the speed asked for, the computer cannot take every step that real time needs: the steps left over are dropped, not delayed.',
