@@ -5,6 +5,9 @@
 
 use std::path::PathBuf;
 
+#[path = "common/pantin_cli.rs"]
+mod pantin_cli;
+
 use pantin_core::articulated::dynamics::{aba, crba_forward, world_bodies, Workspace};
 use pantin_core::articulated::random::{state, Rng};
 use pantin_core::simbicon::biped::{self, kinematics};
@@ -411,6 +414,100 @@ fn the_run_does_not_run_forward_it_hops_back_slowly() {
         "{}",
         describe(&v)
     );
+}
+
+#[test]
+fn at_370_n_m_every_gait_that_walks_still_walks_the_fast_run_too() {
+    // the paper: 370 N·m is enough for every gait but the fast run; here the fast run holds too
+    for g in WALK_FROM_REST {
+        let v = run(g, 10.0, &[("torque_limit", "370")], &[]);
+        assert!(walks(&v), "{}", describe(&v));
+    }
+    for g in ["fast_walk", "highstep_walk"] {
+        let v = run(
+            g,
+            10.0,
+            &[("torque_limit", "370"), ("initial_speed", "0.5")],
+            &[],
+        );
+        assert!(walks(&v), "{}", describe(&v));
+    }
+}
+
+// ---- the command line -------------------------------------------------------------------
+
+#[test]
+fn pantin_simbicon_run_prints_the_summary() {
+    let v = pantin_cli::json_of(&[
+        "simbicon",
+        "run",
+        "--gait",
+        "walk",
+        "--seconds",
+        "2",
+        "--push",
+        "1:100:0.1",
+        "--set",
+        "kp=300,s1_cd=2.2",
+        "--slope",
+        "0",
+        "--step-down",
+        "0.1@5",
+        "--torque-limit",
+        "500",
+    ]);
+    for k in [
+        "gait",
+        "fell",
+        "fall_time",
+        "distance",
+        "steps",
+        "mean_speed",
+        "step_length",
+        "max_torque",
+        "pushes",
+        "states",
+        "hash",
+    ] {
+        assert!(v.get(k).is_some(), "no {k} in {v}");
+    }
+    assert_eq!(v["gait"], "walk");
+    assert_eq!(v["torque_limit"], 500.0);
+    assert_eq!(v["states"][0]["cause"], "start");
+    assert_eq!(v["states"][1]["cause"], "timer");
+    assert_eq!(v["pushes"][0]["survived"], true);
+    // the library's run is the CLI's, bit for bit
+    let mut c = config(
+        "walk",
+        &[
+            ("torque_limit", "500"),
+            ("step_height", "0.1"),
+            ("step_x", "5"),
+        ],
+    );
+    c.pushes = vec![Push {
+        time: 1.0,
+        force: 100.0,
+        duration: 0.1,
+    }];
+    let mut w = Walker::new(c);
+    assert_eq!(report::run(&mut w, 2.0)["hash"], v["hash"]);
+    for bad in [
+        vec!["simbicon", "run", "--gait", "moonwalk"],
+        vec!["simbicon", "run", "--set", "kp=-1"],
+        vec!["simbicon", "run", "--push", "1:100"],
+        vec!["simbicon", "run", "--model", "3d"],
+    ] {
+        let out = pantin_cli::pantin(&bad);
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+    }
+    let p = pantin_cli::json_of(&["simbicon", "params"]);
+    assert_eq!(p["chapter"], "simbicon");
+    assert!(p["params"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|x| x["name"] == "s1_cd"));
 }
 
 // ---- bad input --------------------------------------------------------------------------

@@ -171,7 +171,7 @@ const TABLE: [ParamDef; 62] = table();
 pub const PARAMS: &[ParamDef] = &TABLE;
 
 /// Sets parameter `name` of `config` to `value` (checked against the table; enums as a name
-/// through [`apply_name`]). A row beyond the gait's rows is refused.
+/// through [`apply_text`]). A row beyond the gait's rows is refused.
 pub fn apply(config: &mut Config, name: &str, value: f64) -> Result<(), String> {
     let def = find(PARAMS, name).ok_or_else(|| format!("simbicon has no parameter '{name}'"))?;
     let x = def.check("simbicon", value)?;

@@ -523,9 +523,9 @@ impl Walker {
         t[b] = tau_swing;
         t[b + 1] = pd(row.swk, jw + 1);
         t[b + 2] = pd(row.swa, jw + 2);
-        for i in 0..6 {
-            self.tau[3 + i] = t[i];
-            self.max_torque[i] = self.max_torque[i].max(t[i].abs());
+        for (i, &x) in t.iter().enumerate() {
+            self.tau[3 + i] = x;
+            self.max_torque[i] = self.max_torque[i].max(x.abs());
         }
         self.control = Control {
             stance: st,
