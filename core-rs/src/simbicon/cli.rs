@@ -22,7 +22,8 @@ pub const HELP: &str = "\
       gait, fell, fall_time and fall (state, reason, push), distance, steps, mean_speed,
       step_length, 10 s windows of speed and step length, max_torque per joint, pushes
       (survived: no fall within 4 s after the push or before the next one), the FSM states
-      with their times and causes (timer or contact), and a hash of every step's state.
+      with their times and causes (timer or contact), a hash of every step's state, wall_s
+      and realtime_factor (simulated seconds per wall-clock second).
       --seed is accepted for the 3D walker to come (the 2D run has no randomness).
   pantin simbicon gaits
       The paper's Table 1 as the core holds it (JSON).
@@ -131,7 +132,11 @@ fn cmd_run(args: &[String]) -> CliResult<()> {
     }
     let c = config_of(&o)?;
     let mut w = Walker::new(c);
-    let v = report::run(&mut w, seconds);
+    let start = std::time::Instant::now();
+    let mut v = report::run(&mut w, seconds);
+    let wall = start.elapsed().as_secs_f64();
+    v["wall_s"] = json!(wall);
+    v["realtime_factor"] = json!(if wall > 0.0 { w.time() / wall } else { 0.0 });
     emit(&v, o.get("out"))
 }
 

@@ -75,8 +75,8 @@ pub fn windows(w: &Walker, window: f64, com_x: &[(f64, f64)]) -> Vec<Value> {
 }
 
 /// The summary of a finished run. `com_x`: (time, centre-of-mass x) samples taken during the
-/// run (for the windows); `wall_s`: the wall-clock seconds it took.
-pub fn summary(w: &Walker, com_x: &[(f64, f64)], wall_s: f64) -> Value {
+/// run (for the windows). No wall-clock time (the caller adds it: WASM has no clock here).
+pub fn summary(w: &Walker, com_x: &[(f64, f64)]) -> Value {
     let t = w.time();
     let distance = w.distance();
     let steps = w.footfalls.len().saturating_sub(1);
@@ -131,14 +131,11 @@ pub fn summary(w: &Walker, com_x: &[(f64, f64)], wall_s: f64) -> Value {
         "pushes": pushes(w),
         "states": states,
         "hash": w.hash.hex(),
-        "wall_s": wall_s,
-        "realtime_factor": if wall_s > 0.0 { t / wall_s } else { 0.0 },
     })
 }
 
 /// Runs `w` for `seconds` (sampling the centre of mass every 0.1 s) and returns the summary.
 pub fn run(w: &mut Walker, seconds: f64) -> Value {
-    let start = std::time::Instant::now();
     let mut com = vec![(w.time(), w.kin.com[0])];
     let n = (seconds / 0.1).ceil() as usize;
     for i in 0..n {
@@ -149,5 +146,5 @@ pub fn run(w: &mut Walker, seconds: f64) -> Value {
             break;
         }
     }
-    summary(w, &com, start.elapsed().as_secs_f64())
+    summary(w, &com)
 }
