@@ -12,7 +12,7 @@ use pantin_core::articulated::dynamics::{aba, crba_forward, world_bodies, Worksp
 use pantin_core::articulated::random::{state, Rng};
 use pantin_core::simbicon::biped::{self, kinematics};
 use pantin_core::simbicon::gaits::{self, Duration, GAITS};
-use pantin_core::simbicon::walker::{Cause, Push};
+use pantin_core::simbicon::walker::{paper_pushes, Cause, Push};
 use pantin_core::simbicon::{apply_text, report, Config, Walker};
 use serde_json::Value;
 
@@ -281,21 +281,11 @@ fn a_plain_pd_on_the_stance_hip_falls() {
     assert!(v["fell"] == true, "{}", describe(&v));
 }
 
-fn protocol(force: f64) -> Vec<Push> {
-    (1..=10)
-        .map(|i| Push {
-            time: 5.0 * i as f64,
-            force,
-            duration: 0.1,
-        })
-        .collect()
-}
-
 #[test]
 fn the_papers_push_protocol_is_survived() {
     // 10 pushes 5 s apart, 0.1 s each: 600 N forward, then 500 N backward
     for f in [600.0, -500.0] {
-        let v = run("walk", 54.5, &[], &protocol(f));
+        let v = run("walk", 54.5, &[], &paper_pushes(f));
         assert!(walks(&v), "{f} N: {}", describe(&v));
         let p = v["pushes"].as_array().unwrap();
         assert_eq!(p.len(), 10);
@@ -501,6 +491,14 @@ fn pantin_simbicon_run_prints_the_summary() {
         let out = pantin_cli::pantin(&bad);
         assert_eq!(out.status.code(), Some(2), "{bad:?}");
     }
+    let v = pantin_cli::json_of(&["simbicon", "run", "--push", "paper", "--seconds", "6"]);
+    let p = v["pushes"].as_array().unwrap();
+    assert_eq!(p.len(), 10);
+    assert_eq!(
+        (p[0]["force"].as_f64(), p[0]["survived"].as_bool()),
+        (Some(600.0), Some(true))
+    );
+    assert!(p[1..].iter().all(|p| p["survived"].is_null()), "{p:?}");
     let p = pantin_cli::json_of(&["simbicon", "params"]);
     assert_eq!(p["chapter"], "simbicon");
     assert!(p["params"]

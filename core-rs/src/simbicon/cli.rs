@@ -4,7 +4,7 @@ use serde_json::json;
 
 use super::gaits::{self, Duration, GAITS};
 use super::report;
-use super::walker::{Config, Push};
+use super::walker::{paper_pushes, Config, Push};
 use super::{apply_text, Walker};
 use crate::common::cli::{emit, options, usage, usage_error, CliResult};
 
@@ -18,7 +18,9 @@ pub const HELP: &str = "\
       bent_walk, crouch_walk, scissor_hop, backwards_walk, run, fast_run, skipping; default
       walk). --set takes any parameter of `pantin simbicon params` (applied after the gait:
       kp=..., s1_cd=..., balance_feedback=off, world_frame=off, stance_hip_rule=off). A push
-      is T:FX:DUR (start s, force N on the trunk, positive forward, duration s). Prints JSON:
+      is T:FX:DUR (start s, force N on the trunk, positive forward, duration s); --push paper
+      (paper-back) is the paper's protocol: 10 pushes of 0.1 s, 5 s apart from 5 s, of 600 N
+      forward (500 N backward): run it with --seconds 55. Prints JSON:
       gait, fell, fall_time and fall (state, reason, push), distance, steps, mean_speed,
       step_length, 10 s windows of speed and step length, max_torque per joint, pushes
       (survived: no fall within 4 s after the push or before the next one), the FSM states
@@ -30,6 +32,11 @@ pub const HELP: &str = "\
 ";
 
 fn parse_pushes(s: &str) -> CliResult<Vec<Push>> {
+    match s {
+        "paper" => return Ok(paper_pushes(600.0)),
+        "paper-back" => return Ok(paper_pushes(-500.0)),
+        _ => {}
+    }
     s.split(',')
         .filter(|x| !x.trim().is_empty())
         .map(|item| {

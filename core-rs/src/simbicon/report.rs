@@ -8,8 +8,8 @@ use super::walker::Walker;
 /// A push is judged over this long after it ends (s), or until the next push begins.
 pub const PUSH_WINDOW: f64 = 4.0;
 
-/// Each push: whether the walker was still up at the end of its window (`null` when the run
-/// ended, by a fall or a stop, before the push began).
+/// Each push: whether the walker was still up at the end of its window, `judged_until` (`null`
+/// when the run ended, by a fall, a stop or its end, before the push began).
 pub fn pushes(w: &Walker) -> Vec<Value> {
     let end = w.time();
     let p = &w.config.pushes;
@@ -22,7 +22,7 @@ pub fn pushes(w: &Walker) -> Vec<Value> {
             let survived = match fall {
                 Some(t) if t < p[i].time => Value::Null,
                 Some(t) if t <= until => json!(false),
-                _ if w.stopped.is_some() && end < p[i].time => Value::Null,
+                _ if p[i].time >= end => Value::Null,
                 _ => json!(true),
             };
             json!({

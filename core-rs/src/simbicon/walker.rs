@@ -82,6 +82,18 @@ pub struct Push {
     pub duration: f64,
 }
 
+/// The paper's 2D push protocol: 10 pushes on the trunk, 5 s apart from t = 5 s, 0.1 s each,
+/// of `force` newtons (the paper: 600 N forward, 500 N backward).
+pub fn paper_pushes(force: f64) -> Vec<Push> {
+    (1..=10)
+        .map(|i| Push {
+            time: 5.0 * i as f64,
+            force,
+            duration: 0.1,
+        })
+        .collect()
+}
+
 /// Everything a run depends on.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Config {
