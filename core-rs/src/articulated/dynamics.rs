@@ -60,10 +60,9 @@ impl Workspace {
 
 /// `S q̇` of body i's joint.
 fn joint_motion(j: &Joint, qd: &[f64], k: usize) -> Motion {
-    match *j {
-        Joint::Hinge(axis) => Motion::new(axis * qd[k], DVec3::ZERO),
-        Joint::Ball => Motion::new(DVec3::new(qd[k], qd[k + 1], qd[k + 2]), DVec3::ZERO),
-        Joint::Prismatic(axis) => Motion::new(DVec3::ZERO, axis * qd[k]),
+    match j.unit_motion() {
+        Some(s) => s * qd[k],
+        None => Motion::new(DVec3::new(qd[k], qd[k + 1], qd[k + 2]), DVec3::ZERO),
     }
 }
 
@@ -112,27 +111,13 @@ pub fn aba(
     for (i, b) in model.bodies.iter().enumerate().rev() {
         let k = b.v_index;
         let (ia, pa) = match b.joint {
-            Joint::Hinge(axis) => {
+            Joint::Hinge(_) | Joint::Prismatic(_) => {
+                // one degree of freedom: U = Iᴬ S, D = Sᵀ U, u = τ − Sᵀ pᴬ
+                let sm = b.joint.unit_motion().expect("a one-dof joint");
                 let ia = ws.ia[i];
-                let uf = ia.mul(&Motion::new(axis, DVec3::ZERO));
-                let d = axis.dot(uf.ang);
-                let u = tau[k] - axis.dot(ws.pa[i].ang);
-                ws.u_force[i] = uf;
-                ws.dinv[i].x_axis.x = 1.0 / d;
-                ws.u[i].x = u;
-                if b.parent.is_none() {
-                    continue;
-                }
-                let ia_a = ia.minus_outer(&uf, d);
-                let pa_a = ws.pa[i] + ia_a.mul(&ws.c[i]) + uf * (u / d);
-                (ia_a, pa_a)
-            }
-            Joint::Prismatic(axis) => {
-                // S = [0; axis]: the hinge's formulas with S's halves swapped
-                let ia = ws.ia[i];
-                let uf = ia.mul(&Motion::new(DVec3::ZERO, axis));
-                let d = axis.dot(uf.lin);
-                let u = tau[k] - axis.dot(ws.pa[i].lin);
+                let uf = ia.mul(&sm);
+                let d = sm.dot(&uf);
+                let u = tau[k] - sm.dot(&ws.pa[i]);
                 ws.u_force[i] = uf;
                 ws.dinv[i].x_axis.x = 1.0 / d;
                 ws.u[i].x = u;
@@ -184,19 +169,12 @@ pub fn aba(
         };
         let a1 = ws.xup[i].motion(&ap) + ws.c[i];
         match b.joint {
-            Joint::Hinge(axis) => {
+            Joint::Hinge(_) | Joint::Prismatic(_) => {
                 let uf = ws.u_force[i];
                 let x =
                     (ws.u[i].x - (uf.ang.dot(a1.ang) + uf.lin.dot(a1.lin))) * ws.dinv[i].x_axis.x;
                 qdd[k] = x;
-                ws.a[i] = a1 + Motion::new(axis * x, DVec3::ZERO);
-            }
-            Joint::Prismatic(axis) => {
-                let uf = ws.u_force[i];
-                let x =
-                    (ws.u[i].x - (uf.ang.dot(a1.ang) + uf.lin.dot(a1.lin))) * ws.dinv[i].x_axis.x;
-                qdd[k] = x;
-                ws.a[i] = a1 + Motion::new(DVec3::ZERO, axis * x);
+                ws.a[i] = a1 + b.joint.unit_motion().expect("a one-dof joint") * x;
             }
             Joint::Ball => {
                 let ia = ws.ia[i];
@@ -236,8 +214,13 @@ pub fn rnea(
     for (i, b) in model.bodies.iter().enumerate().rev() {
         let k = b.v_index;
         match b.joint {
-            Joint::Hinge(axis) => tau[k] = axis.dot(ws.pa[i].ang),
-            Joint::Prismatic(axis) => tau[k] = axis.dot(ws.pa[i].lin),
+            Joint::Hinge(_) | Joint::Prismatic(_) => {
+                tau[k] = b
+                    .joint
+                    .unit_motion()
+                    .expect("a one-dof joint")
+                    .dot(&ws.pa[i]);
+            }
             Joint::Ball => tau[k..k + 3].copy_from_slice(&ws.pa[i].ang.to_array()),
         }
         if let Some(p) = b.parent {
@@ -250,13 +233,9 @@ pub fn rnea(
 /// The columns of `S` of a joint as unit motions (one for a hinge, three for a ball).
 fn subspace(j: &Joint) -> ([Motion; 3], usize) {
     let unit = |v: DVec3| Motion::new(v, DVec3::ZERO);
-    match *j {
-        Joint::Hinge(axis) => ([unit(axis), Motion::ZERO, Motion::ZERO], 1),
-        Joint::Ball => ([unit(DVec3::X), unit(DVec3::Y), unit(DVec3::Z)], 3),
-        Joint::Prismatic(axis) => (
-            [Motion::new(DVec3::ZERO, axis), Motion::ZERO, Motion::ZERO],
-            1,
-        ),
+    match j.unit_motion() {
+        Some(s) => ([s, Motion::ZERO, Motion::ZERO], 1),
+        None => ([unit(DVec3::X), unit(DVec3::Y), unit(DVec3::Z)], 3),
     }
 }
 

@@ -14,6 +14,7 @@
 
 use glam::{DMat3, DQuat, DVec3};
 
+use super::spatial::Motion;
 use crate::common::physics::build::{JointKind, RagdollDesc};
 
 /// A joint's type.
@@ -41,6 +42,15 @@ impl Joint {
         match self {
             Joint::Hinge(_) | Joint::Prismatic(_) => 1,
             Joint::Ball => 4,
+        }
+    }
+    /// The motion subspace `S` of a one-degree-of-freedom joint as a unit motion (a hinge turns
+    /// about its axis, a prismatic joint slides along it); `None` for a ball.
+    pub fn unit_motion(&self) -> Option<Motion> {
+        match *self {
+            Joint::Hinge(axis) => Some(Motion::new(axis, DVec3::ZERO)),
+            Joint::Prismatic(axis) => Some(Motion::new(DVec3::ZERO, axis)),
+            Joint::Ball => None,
         }
     }
     pub fn name(&self) -> &'static str {
