@@ -72,7 +72,11 @@ const S = {
   },
   clamped: { en: 'Some parameters were adjusted', fr: 'Certains paramètres ont été ajustés' },
   noWebGPU: { en: 'WebGPU is not available', fr: 'WebGPU n’est pas disponible' },
-  stepMs: { en: 'CPU per step', fr: 'CPU par pas' },
+  stepMs: { en: 'step', fr: 'pas' },
+  stepMsHelp: {
+    en: 'CPU time per step. A GPU chapter shows here the time to record and submit a step; its GPU time is in its table.',
+    fr: 'Temps CPU par pas. Pour un chapitre GPU, c’est le temps d’enregistrer et de soumettre un pas ; son temps GPU est dans son tableau.',
+  },
   ofRealTime: { en: 'of real time', fr: 'du temps réel' },
   realTimeHelp: {
     en: 'Simulated time per wall-clock time over the last two seconds. Below the speed asked for, the computer cannot take every step that real time needs: the steps left over are dropped, not delayed.',

@@ -97,7 +97,7 @@ export class DemoPage {
               <option value="0.1">0.1×</option><option value="0.25">0.25×</option><option value="0.5">0.5×</option>
               <option value="1" selected>1×</option><option value="2">2×</option><option value="4">4×</option></select></label>
             <span class="clock"></span>
-            <span class="perf"></span>
+            <span class="perf" title="${t('stepMsHelp')}"></span>
             <span class="realtime" title="${t('realTimeHelp')}"></span>
             <span class="keys">${t('keys')}</span>
           </div>
