@@ -36,6 +36,15 @@ interface Readout {
 
 const readouts = (page: Page) => page.evaluate(() => window.pantin.call('readouts')) as Promise<Readout[]>;
 
+/** Every run is still going after `steps` steps, with a finite energy error. */
+async function expectAllRunning(page: Page, steps: number) {
+  for (const r of await readouts(page)) {
+    expect(r.failed, r.method).toBe('');
+    expect(r.steps, r.method).toBe(steps);
+    expect(Number.isFinite(r.energyDrift), r.method).toBe(true);
+  }
+}
+
 interface Info {
   label: string;
   bodies: number;
@@ -107,11 +116,7 @@ test('a ball chain, a binary tree and a clip skeleton open and run', async ({ pa
   expect(info.label).toBe('chain:8 ball');
   expect(info.nv).toBe(24);
   await page.evaluate(() => window.pantin.step(200));
-  for (const r of await readouts(page)) {
-    expect(r.failed, r.method).toBe('');
-    expect(r.steps, r.method).toBe(200);
-    expect(Number.isFinite(r.energyDrift), r.method).toBe(true);
-  }
+  await expectAllRunning(page, 200);
   await openPaused(page, 'articulated', { mechanism: 'tree', links: 15 });
   info = (await page.evaluate(() => window.pantin.call('info'))) as typeof info;
   expect(info.label).toBe('tree:15 hinge');
@@ -122,11 +127,7 @@ test('a ball chain, a binary tree and a clip skeleton open and run', async ({ pa
   expect(info.label).toContain('walk');
   expect(info.bodies).toBeGreaterThan(10);
   await page.evaluate(() => window.pantin.step(200));
-  for (const r of await readouts(page)) {
-    expect(r.failed, r.method).toBe('');
-    expect(r.steps, r.method).toBe(200);
-    expect(Number.isFinite(r.energyDrift), r.method).toBe(true);
-  }
+  await expectAllRunning(page, 200);
   const px = await page.evaluate(() => window.pantin.pixels());
   expect(px.distinctColors).toBeGreaterThan(20);
   await page.screenshot({ path: join(ROOT, 'test-results', 'articulated-skeleton.png') });
@@ -256,11 +257,7 @@ test("a student's BVH (action and file input) becomes the skeleton, runs every m
   await expect(page.locator('.articulated-panel [data-k=status]')).toContainText('jacks.bvh');
   await expect(page.locator('.articulated-panel [data-file="jacks.bvh"]')).toContainText('library clip only');
   expect(await page.evaluate(() => window.pantin.step(300))).toBe(300);
-  for (const r of await readouts(page)) {
-    expect(r.failed, r.method).toBe('');
-    expect(r.steps, r.method).toBe(300);
-    expect(Number.isFinite(r.energyDrift), r.method).toBe(true);
-  }
+  await expectAllRunning(page, 300);
   const native = pantinCli([
     'articulated',
     'run',
