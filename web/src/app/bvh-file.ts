@@ -40,20 +40,24 @@ export function loadFailure(what: string, message: string, kept: boolean, lang: 
 /** Largest BVH file a chapter that builds a ragdoll from it reads (the mocap chapter streams more). */
 export const MAX_BVH_BYTES = 32e6;
 
+/** The number of the newest read on each progress bar (a chapter's picker has its own). */
+const newest = new WeakMap<HTMLProgressElement, number>();
+
 /**
  * Reads a picked or dropped BVH file into text for a chapter that builds from it: a file over
  * {@link MAX_BVH_BYTES} is refused (pointing to the mocap chapter), reading shows on `progress`,
- * and `null` comes back, with nothing reported, when a newer load started meanwhile
- * (`current() !== seq`: it wins). A refusal or a read failure goes to `fail` and gives `null`.
+ * and `null` comes back, with nothing reported, when a newer read on the same `progress` started
+ * meanwhile (it wins). A refusal or a read failure goes to `fail` and gives `null`.
  */
 export async function readBvhFile(
   file: Blob,
   progress: HTMLProgressElement,
   lang: Lang,
-  seq: number,
-  current: () => number,
   fail: (message: string) => void,
 ): Promise<string | null> {
+  const seq = (newest.get(progress) ?? 0) + 1;
+  newest.set(progress, seq);
+  const current = () => newest.get(progress);
   if (file.size > MAX_BVH_BYTES) {
     fail(
       lang === 'fr'

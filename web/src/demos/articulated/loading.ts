@@ -58,15 +58,7 @@ export function createLoader(ctx: DemoContext, s: ArtState, panel: Panel, scene:
   }
 
   async function loadFile(file: Blob, name: string): Promise<boolean> {
-    const seq = ++s.loadSeq;
-    const text = await readBvhFile(
-      file,
-      panel.picker.progress,
-      ctx.lang(),
-      seq,
-      () => s.loadSeq,
-      (m) => fail(name, m),
-    );
+    const text = await readBvhFile(file, panel.picker.progress, ctx.lang(), (m) => fail(name, m));
     if (text === null || !s.lab) return false; // refused, failed, overtaken by a newer load, or the page went
     try {
       return loadText(text, name);

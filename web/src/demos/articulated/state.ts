@@ -77,8 +77,6 @@ export interface ArtState {
   file: { name: string; text: string } | null;
   /** The name of the student's file the current lab was built from (null: not from a file). */
   labFile: string | null;
-  /** Counts local file reads: a read that a newer one overtook drops its result. */
-  loadSeq: number;
 }
 
 export function initialState(): ArtState {
@@ -97,7 +95,6 @@ export function initialState(): ArtState {
     buildSeq: 0,
     file: null,
     labFile: null,
-    loadSeq: 0,
   };
 }
 

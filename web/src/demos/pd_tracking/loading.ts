@@ -61,15 +61,7 @@ export function createLoader(ctx: DemoContext, core: Core, s: PdState, panel: Pa
   }
 
   async function loadFile(file: Blob, name: string): Promise<boolean> {
-    const seq = ++s.loadSeq;
-    const text = await readBvhFile(
-      file,
-      panel.picker.progress,
-      ctx.lang(),
-      seq,
-      () => s.loadSeq,
-      (m) => fail(name, m),
-    );
+    const text = await readBvhFile(file, panel.picker.progress, ctx.lang(), (m) => fail(name, m));
     if (text === null) return false; // refused, failed, or overtaken by a newer load (it wins)
     try {
       return build(

@@ -19,12 +19,10 @@ export interface PdState {
   clipText: string;
   about: ClipInfo | null;
   lastError: string;
-  /** Counts local loads: a load that a newer one overtook drops its result. */
-  loadSeq: number;
 }
 
 export function initialState(): PdState {
-  return { tracker: null, clipText: '', about: null, lastError: '', loadSeq: 0 };
+  return { tracker: null, clipText: '', about: null, lastError: '' };
 }
 
 /** Core parameter values of the demo's keys (names of `pantin_core::control::params`). */
