@@ -59,6 +59,16 @@ pub enum Default {
     Name(&'static str),
 }
 
+impl Default {
+    fn json(&self) -> Value {
+        match *self {
+            Default::Num(x) => json!(x),
+            Default::Bool(b) => json!(b),
+            Default::Name(n) => json!(n),
+        }
+    }
+}
+
 /// One parameter of a chapter.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ParamDef {
@@ -74,15 +84,16 @@ pub struct ParamDef {
     pub doc: &'static str,
     /// Enums: old option names still accepted, (old, current), so shared links keep working.
     pub aliases: &'static [(&'static str, &'static str)],
-    /// Enums: a default that depends on another enum parameter of the table, (that parameter,
-    /// [(its value, this parameter's default then)]); its values not listed give `default`.
-    /// Setting that parameter sets this one to its default for the new value (a preset that
-    /// picks its scheme), and a link that does not name this one gets that default.
+    /// A default that depends on an enum parameter of the table, (that parameter, [(its value,
+    /// this parameter's default then)]); its values not listed give `default`. Setting that
+    /// parameter sets this one to its default for the new value (a preset that picks its
+    /// scheme, a gait that sets its rows of targets), and a link that does not name this one
+    /// gets that default.
     pub default_by: Option<DefaultBy>,
 }
 
 /// See [`ParamDef::default_by`].
-pub type DefaultBy = (&'static str, &'static [(&'static str, &'static str)]);
+pub type DefaultBy = (&'static str, &'static [(&'static str, Default)]);
 
 impl ParamDef {
     /// A float on a linear slider.
@@ -212,7 +223,7 @@ impl ParamDef {
     pub const fn with_default_by(
         mut self,
         param: &'static str,
-        values: &'static [(&'static str, &'static str)],
+        values: &'static [(&'static str, Default)],
     ) -> ParamDef {
         self.default_by = Some((param, values));
         self
@@ -256,6 +267,25 @@ impl ParamDef {
                 options.iter().position(|o| *o == n).unwrap_or(0) as f64
             }
             (Default::Name(_), _) => 0.0,
+        }
+    }
+
+    /// Whether `d` is a valid value of this parameter (its kind, its range or options);
+    /// `what` says which default it is in the message.
+    fn check_default(&self, chapter: &str, d: Default, what: &str) -> Result<(), String> {
+        match (d, self.kind) {
+            (Default::Name(n), Kind::Enum { options }) if !options.contains(&n) => Err(format!(
+                "{chapter}: {} {what} {n}, not an option",
+                self.name
+            )),
+            (Default::Name(_), Kind::Enum { .. }) | (Default::Bool(_), Kind::Bool) => Ok(()),
+            (Default::Num(x), Kind::Float { .. } | Kind::Int { .. }) => {
+                self.check(chapter, x).map(|_| ())
+            }
+            _ => Err(format!(
+                "{chapter}: {} {what} a value of another kind",
+                self.name
+            )),
         }
     }
 
@@ -346,18 +376,13 @@ impl ParamDef {
                 }
             }
         }
-        let default = match self.default {
-            Default::Num(x) => json!(x),
-            Default::Bool(b) => json!(b),
-            Default::Name(n) => json!(n),
-        };
-        m.insert("default".into(), default);
+        m.insert("default".into(), self.default.json());
         m.insert("resets".into(), json!(self.resets));
         m.insert("doc".into(), json!(self.doc));
         if let Some((param, values)) = self.default_by {
             let v: Map<String, Value> = values
                 .iter()
-                .map(|(k, d)| (k.to_string(), json!(d)))
+                .map(|(k, d)| (k.to_string(), d.json()))
                 .collect();
             m.insert(
                 "default_by".into(),
@@ -396,34 +421,8 @@ pub fn validate(chapter: &str, table: &[ParamDef]) -> Result<(), String> {
                 return Err(format!("{chapter}: {} is log-scaled from {lo} ≤ 0", p.name));
             }
         }
-        match (p.default, p.kind) {
-            (Default::Name(n), Kind::Enum { options }) if !options.contains(&n) => {
-                return Err(format!(
-                    "{chapter}: {} defaults to {n}, not an option",
-                    p.name
-                ))
-            }
-            (Default::Name(_), Kind::Enum { .. }) | (Default::Bool(_), Kind::Bool) => {}
-            (Default::Num(x), Kind::Float { .. } | Kind::Int { .. }) => {
-                p.check(chapter, x)?;
-            }
-            _ => {
-                return Err(format!(
-                    "{chapter}: {} has a default of another kind",
-                    p.name
-                ))
-            }
-        }
+        p.check_default(chapter, p.default, "defaults to")?;
         if let Some((param, values)) = p.default_by {
-            let own = match p.kind {
-                Kind::Enum { options } => options,
-                _ => {
-                    return Err(format!(
-                        "{chapter}: {} has a default_by but is not an enum",
-                        p.name
-                    ))
-                }
-            };
             let Some(Kind::Enum { options: theirs }) = find(table, param).map(|q| q.kind) else {
                 return Err(format!(
                     "{chapter}: {}'s default follows {param}, not an enum of the table",
@@ -431,12 +430,13 @@ pub fn validate(chapter: &str, table: &[ParamDef]) -> Result<(), String> {
                 ));
             };
             for (v, d) in values {
-                if !theirs.contains(v) || !own.contains(d) {
+                if !theirs.contains(v) {
                     return Err(format!(
-                        "{chapter}: {}'s default for {param} = {v} is {d}: not options",
+                        "{chapter}: {}'s default follows {param} = {v}: not an option",
                         p.name
                     ));
                 }
+                p.check_default(chapter, *d, &format!("for {param} = {v} defaults to"))?;
             }
         }
     }
@@ -463,21 +463,34 @@ mod tests {
         const SCHEMES: [&str; 2] = ["x", "y"];
         let preset = ParamDef::choice("preset", &PRESETS, "a", "Preset");
         let good = ParamDef::choice("scheme", &SCHEMES, "x", "Scheme")
-            .with_default_by("preset", &[("b", "y")]);
+            .with_default_by("preset", &[("b", Default::Name("y"))]);
         validate("t", &[preset, good]).unwrap();
         let j = good.json();
         assert_eq!(j["default_by"]["param"], "preset");
         assert_eq!(j["default_by"]["values"]["b"], "y");
         let bad = ParamDef::choice("scheme", &SCHEMES, "x", "Scheme")
-            .with_default_by("preset", &[("c", "y")]);
+            .with_default_by("preset", &[("c", Default::Name("y"))]);
         assert!(validate("t", &[preset, bad])
             .unwrap_err()
             .contains("preset = c"));
         let orphan = ParamDef::choice("scheme", &SCHEMES, "x", "Scheme")
-            .with_default_by("level", &[("a", "y")]);
+            .with_default_by("level", &[("a", Default::Name("y"))]);
         assert!(validate("t", &[preset, orphan])
             .unwrap_err()
             .contains("not an enum"));
+        // a number that follows the preset: in range, exported as a number
+        let gain = ParamDef::float("k", "", 0.0, 1.0, 0.1, 0.5, "Gain")
+            .with_default_by("preset", &[("b", Default::Num(0.25))]);
+        validate("t", &[preset, gain]).unwrap();
+        assert_eq!(gain.json()["default_by"]["values"]["b"], 0.25);
+        let out = ParamDef::float("k", "", 0.0, 1.0, 0.1, 0.5, "Gain")
+            .with_default_by("preset", &[("b", Default::Num(2.0))]);
+        assert!(validate("t", &[preset, out]).is_err());
+        let wrong = ParamDef::flag("f", false, "Flag")
+            .with_default_by("preset", &[("b", Default::Num(1.0))]);
+        assert!(validate("t", &[preset, wrong])
+            .unwrap_err()
+            .contains("another kind"));
     }
 
     #[test]

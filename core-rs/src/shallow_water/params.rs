@@ -1,6 +1,7 @@
 //! The chapter's parameter table (see [`crate::common::params`]).
 
 use super::{BOUNDARIES, SCHEMES, SCHEME_ALIASES};
+use crate::common::params::Default::{self, Name};
 use crate::common::params::ParamDef;
 
 const PRESET_OPTIONS: [&str; 7] = [
@@ -16,14 +17,14 @@ const BRUSH_OPTIONS: [&str; 3] = ["water", "raise", "lower"];
 /// The scheme each preset opens with: the slides' scheme for the slides' waves (the drop, the
 /// channel), the momentum scheme where bores, dry fronts and shores matter (the slides' scheme
 /// has no wet/dry rule, and the volume scheme's bores run too slowly).
-const PRESET_SCHEMES: [(&str, &str); 7] = [
-    ("drop", "slides"),
-    ("dam_break", "momentum"),
-    ("dry_dam_break", "momentum"),
-    ("lake", "momentum"),
-    ("channel", "slides"),
-    ("flood", "momentum"),
-    ("bowl", "momentum"),
+const PRESET_SCHEMES: [(&str, Default); 7] = [
+    ("drop", Name("slides")),
+    ("dam_break", Name("momentum")),
+    ("dry_dam_break", Name("momentum")),
+    ("lake", Name("momentum")),
+    ("channel", Name("slides")),
+    ("flood", Name("momentum")),
+    ("bowl", Name("momentum")),
 ];
 
 /// The shallow_water chapter's parameters, as the page's panel and the URL show them (the only

@@ -5,123 +5,152 @@
 
 use std::f64::consts::PI;
 
-use super::gaits::{self, Duration, MAX_ROWS, NAMES};
+use super::gaits::{self, Duration, Gait, MAX_ROWS, NAMES};
 use super::walker::Config;
-use crate::common::params::{find, ParamDef};
+use crate::common::params::{find, Default, ParamDef};
 
 const DIRECTIONS: [&str; 2] = ["forward", "backward"];
 
+/// Field `j` of row `k` of gait `g`, in the order of a row's parameters (fc, dt, cd, cv, tor,
+/// swh, swk, swa, stk, sta); a flag as 0/1, a contact-ended state's dt as 0. Rows the gait
+/// does not have are 0.
+const fn field(g: &Gait, k: usize, j: usize) -> f64 {
+    if k >= g.rows.len() {
+        return 0.0;
+    }
+    let r = &g.rows[k];
+    match j {
+        0 => match r.dt {
+            Duration::FootContact => 1.0,
+            Duration::Timed(_) => 0.0,
+        },
+        1 => match r.dt {
+            Duration::FootContact => 0.0,
+            Duration::Timed(t) => t,
+        },
+        2 => r.cd,
+        3 => r.cv,
+        4 => r.tor,
+        5 => r.swh,
+        6 => r.swk,
+        7 => r.swa,
+        8 => r.stk,
+        _ => r.sta,
+    }
+}
+
+/// Per row k and field j: every gait's value (Table 1), the default that follows `gait`.
+static BY_GAIT: [[[(&str, Default); 12]; 10]; MAX_ROWS] = {
+    let mut t = [[[("", Default::Num(0.0)); 12]; 10]; MAX_ROWS];
+    let mut k = 0;
+    while k < MAX_ROWS {
+        let mut j = 0;
+        while j < 10 {
+            let mut g = 0;
+            while g < 12 {
+                let x = field(&gaits::GAITS[g], k, j);
+                let d = if j == 0 {
+                    Default::Bool(x != 0.0)
+                } else {
+                    Default::Num(x)
+                };
+                t[k][j][g] = (gaits::GAITS[g].name, d);
+                g += 1;
+            }
+            j += 1;
+        }
+        k += 1;
+    }
+    t
+};
+
+/// The walk's value (the table's default) of field j of row k.
+const fn walk(k: usize, j: usize) -> f64 {
+    field(&gaits::GAITS[0], k, j)
+}
+
+/// The ten parameters of row `$k` (states k and k + N): defaults the walk's, following `gait`.
 macro_rules! row_params {
-    ($k:literal, $fc:expr, $dt:expr, $cd:expr, $cv:expr, $tor:expr, $swh:expr, $swk:expr, $swa:expr, $stk:expr, $sta:expr) => {
+    ($k:literal) => {
         [
             ParamDef::flag(
                 concat!("s", $k, "_fc"),
-                $fc,
+                walk($k, 0) != 0.0,
                 concat!(
                     "State ",
                     $k,
                     " (and its mirror) ends at swing-foot contact rather than after its dt"
                 ),
-            ),
+            )
+            .with_default_by("gait", &BY_GAIT[$k][0]),
             ParamDef::float(
                 concat!("s", $k, "_dt"),
                 "s",
                 0.0,
                 1.0,
                 0.01,
-                $dt,
+                walk($k, 1),
                 concat!("State ", $k, ": duration dt (when timed)"),
-            ),
+            )
+            .with_default_by("gait", &BY_GAIT[$k][1]),
             ParamDef::float(
                 concat!("s", $k, "_cd"),
                 "rad/m",
                 -3.0,
                 3.0,
                 0.01,
-                $cd,
+                walk($k, 2),
                 concat!(
                     "State ",
                     $k,
                     ": balance feedback gain cd on d (stance ankle → centre of mass)"
                 ),
-            ),
+            )
+            .with_default_by("gait", &BY_GAIT[$k][2]),
             ParamDef::float(
                 concat!("s", $k, "_cv"),
                 "rad·s/m",
                 -2.0,
                 2.0,
                 0.01,
-                $cv,
+                walk($k, 3),
                 concat!(
                     "State ",
                     $k,
                     ": balance feedback gain cv on v (centre-of-mass velocity)"
                 ),
-            ),
-            ParamDef::float(
-                concat!("s", $k, "_tor"),
-                "rad",
-                -PI,
-                PI,
-                0.01,
-                $tor,
-                concat!("State ", $k, ": torso target (world frame)"),
-            ),
-            ParamDef::float(
-                concat!("s", $k, "_swh"),
-                "rad",
-                -PI,
-                PI,
-                0.01,
-                $swh,
-                concat!("State ", $k, ": swing-hip target θd0 (world frame)"),
-            ),
-            ParamDef::float(
-                concat!("s", $k, "_swk"),
-                "rad",
-                -PI,
-                PI,
-                0.01,
-                $swk,
-                concat!("State ", $k, ": swing-knee target"),
-            ),
-            ParamDef::float(
-                concat!("s", $k, "_swa"),
-                "rad",
-                -PI,
-                PI,
-                0.01,
-                $swa,
-                concat!("State ", $k, ": swing-ankle target"),
-            ),
-            ParamDef::float(
-                concat!("s", $k, "_stk"),
-                "rad",
-                -PI,
-                PI,
-                0.01,
-                $stk,
-                concat!("State ", $k, ": stance-knee target"),
-            ),
-            ParamDef::float(
-                concat!("s", $k, "_sta"),
-                "rad",
-                -PI,
-                PI,
-                0.01,
-                $sta,
-                concat!("State ", $k, ": stance-ankle target"),
-            ),
+            )
+            .with_default_by("gait", &BY_GAIT[$k][3]),
+            angle!($k, 4, "_tor", ": torso target (world frame)"),
+            angle!($k, 5, "_swh", ": swing-hip target θd0 (world frame)"),
+            angle!($k, 6, "_swk", ": swing-knee target"),
+            angle!($k, 7, "_swa", ": swing-ankle target"),
+            angle!($k, 8, "_stk", ": stance-knee target"),
+            angle!($k, 9, "_sta", ": stance-ankle target"),
         ]
     };
 }
 
-const S0: [ParamDef; 10] =
-    row_params!(0, false, 0.30, 0.0, 0.20, 0.0, 0.40, -1.10, 0.20, -0.05, 0.20);
-const S1: [ParamDef; 10] =
-    row_params!(1, true, 0.0, 2.20, 0.0, 0.0, -0.70, -0.05, 0.20, -0.10, 0.20);
-const S2: [ParamDef; 10] = row_params!(2, false, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-const S3: [ParamDef; 10] = row_params!(3, false, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+/// A target angle of row `$k`, field `$j`.
+macro_rules! angle {
+    ($k:literal, $j:literal, $suffix:literal, $doc:literal) => {
+        ParamDef::float(
+            concat!("s", $k, $suffix),
+            "rad",
+            -PI,
+            PI,
+            0.01,
+            walk($k, $j),
+            concat!("State ", $k, $doc),
+        )
+        .with_default_by("gait", &BY_GAIT[$k][$j])
+    };
+}
+
+const S0: [ParamDef; 10] = row_params!(0);
+const S1: [ParamDef; 10] = row_params!(1);
+const S2: [ParamDef; 10] = row_params!(2);
+const S3: [ParamDef; 10] = row_params!(3);
 
 const fn table() -> [ParamDef; 62] {
     let head: [ParamDef; 22] = [
@@ -235,18 +264,20 @@ pub fn apply(config: &mut Config, name: &str, value: f64) -> Result<(), String> 
             }
             let r = &mut config.rows[k];
             match field {
+                // the row keeps its timed dt while it ends at contact
                 "fc" => {
                     r.dt = if on {
                         Duration::FootContact
                     } else {
-                        Duration::Timed(
-                            find(PARAMS, &format!("s{k}_dt"))
-                                .expect("in the table")
-                                .default_number(),
-                        )
+                        Duration::Timed(config.timed_dt[k])
                     }
                 }
-                "dt" => r.dt = Duration::Timed(x),
+                "dt" => {
+                    config.timed_dt[k] = x;
+                    if let Duration::Timed(_) = r.dt {
+                        r.dt = Duration::Timed(x);
+                    }
+                }
                 "cd" => r.cd = x,
                 "cv" => r.cv = x,
                 "tor" => r.tor = x,

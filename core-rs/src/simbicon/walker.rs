@@ -102,6 +102,9 @@ pub struct Config {
     /// The FSM's rows (the first `n_rows` are used): state k and k + N share row k.
     pub rows: [Row; MAX_ROWS],
     pub n_rows: usize,
+    /// Each row's duration when timed: what a contact-ended row returns to when it is timed
+    /// again (its `s{k}_dt`, kept while `s{k}_fc` is on).
+    pub timed_dt: [f64; MAX_ROWS],
     /// PD gains at every joint (N·m/rad, N·m·s/rad).
     pub kp: f64,
     pub kd: f64,
@@ -134,10 +137,15 @@ impl Config {
     pub fn paper(g: &Gait) -> Config {
         let mut rows = [g.rows[0]; MAX_ROWS];
         rows[..g.rows.len()].copy_from_slice(g.rows);
+        let timed_dt = rows.map(|r| match r.dt {
+            Duration::Timed(t) => t,
+            Duration::FootContact => 0.0,
+        });
         Config {
             gait: g.name.to_string(),
             rows,
             n_rows: g.rows.len(),
+            timed_dt,
             kp: 300.0,
             kd: 30.0,
             torque_limit: 1000.0,
@@ -397,8 +405,8 @@ impl Walker {
         }
     }
 
-    /// The push under way at `t`, if any.
-    fn push_at(&self, t: f64) -> f64 {
+    /// The push under way at `t` (N, 0: none).
+    pub fn push_at(&self, t: f64) -> f64 {
         self.config
             .pushes
             .iter()
