@@ -529,3 +529,6 @@ fn out_of_range_parameters_are_refused_and_a_non_finite_state_stops_the_run() {
     );
     assert!(pantin_core::chapters::params_of("simbicon").is_some());
 }
+
+#[path = "simbicon/lab.rs"]
+mod lab;

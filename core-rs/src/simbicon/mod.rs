@@ -6,13 +6,16 @@
 //!   (a floating base of two prismatic joints and a hinge) and its planar kinematics;
 //! - [`walker`]: the FSM, the PD control with balance feedback and the stance-hip rule, the
 //!   penalty ground, pushes, falls; stepped by the articulated chapter's ABA;
-//! - [`report`]: the run's JSON (`pantin simbicon run`), [`cli`] the command.
+//! - [`report`]: the run's JSON (`pantin simbicon run`), [`cli`] the command;
+//! - [`lab`]: the page's walker (parameters by name, pushes while it runs, what it draws),
+//!   wrapped for WASM by `crate::wasm::simbicon`.
 //!
-//! The page (`web/src/demos/simbicon/`) and the 3D walker are not built yet.
+//! The 3D walker is not built yet.
 
 pub mod biped;
 pub mod cli;
 pub mod gaits;
+pub mod lab;
 mod params;
 pub mod report;
 pub mod walker;

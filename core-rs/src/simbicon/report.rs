@@ -134,17 +134,59 @@ pub fn summary(w: &Walker, com_x: &[(f64, f64)]) -> Value {
     })
 }
 
-/// Runs `w` for `seconds` (sampling the centre of mass every 0.1 s) and returns the summary.
-pub fn run(w: &mut Walker, seconds: f64) -> Value {
-    let mut com = vec![(w.time(), w.kin.com[0])];
-    let n = (seconds / 0.1).ceil() as usize;
-    for i in 0..n {
-        let chunk = (seconds - 0.1 * i as f64).min(0.1);
-        w.run_for(chunk);
-        com.push((w.time(), super::biped::kinematics(&w.q, &w.qd).com[0]));
-        if w.ended() {
-            break;
+/// The centre of mass's x sampled every 0.1 s of a run (for the summary's windows), the same
+/// whether the run is stepped at once (the CLI) or a frame at a time (the page).
+#[derive(Clone, Debug)]
+pub struct Track {
+    com_x: Vec<(f64, f64)>,
+    /// Steps between samples.
+    every: u64,
+}
+
+impl Track {
+    pub fn new(w: &Walker) -> Track {
+        Track {
+            com_x: vec![(w.time(), w.kin.com[0])],
+            every: ((0.1 / w.config.dt).round() as u64).max(1),
         }
     }
-    summary(w, &com)
+
+    /// Steps `w` up to `n` times (fewer once the run has ended), sampling; returns the steps
+    /// taken.
+    pub fn step(&mut self, w: &mut Walker, n: u64) -> u64 {
+        let start = w.steps;
+        while w.steps - start < n && !w.ended() {
+            let k = (self.every - w.steps % self.every).min(n - (w.steps - start));
+            let end = w.steps + k;
+            while w.steps < end && !w.ended() {
+                w.step();
+            }
+            if w.steps.is_multiple_of(self.every) || w.ended() {
+                self.sample(w);
+            }
+        }
+        w.steps - start
+    }
+
+    /// Adds a sample at the current time (if later than the last).
+    pub fn sample(&mut self, w: &Walker) {
+        let t = w.time();
+        if self.com_x.last().is_some_and(|s| s.0 < t) {
+            self.com_x
+                .push((t, super::biped::kinematics(&w.q, &w.qd).com[0]));
+        }
+    }
+
+    /// The samples, (time, x).
+    pub fn samples(&self) -> &[(f64, f64)] {
+        &self.com_x
+    }
+}
+
+/// Runs `w` for `seconds` (sampling the centre of mass every 0.1 s) and returns the summary.
+pub fn run(w: &mut Walker, seconds: f64) -> Value {
+    let mut track = Track::new(w);
+    track.step(w, (seconds / w.config.dt).round() as u64);
+    track.sample(w);
+    summary(w, track.samples())
 }

@@ -46,6 +46,7 @@ mod mocap;
 mod pd_tracking;
 mod ragdoll;
 mod shallow_water;
+mod simbicon;
 
 pub use articulated::*;
 pub use cloth::*;
@@ -55,3 +56,4 @@ pub use mocap::*;
 pub use pd_tracking::*;
 pub use ragdoll::*;
 pub use shallow_water::*;
+pub use simbicon::*;

@@ -57,6 +57,7 @@ export function resolveParams(id: string, labels: ParamLabel[], table: CoreParam
       label: l.label,
       help: l.help,
       group: l.group,
+      closed: l.closed,
       aliases: c.aliases,
       unit: c.unit,
       kind: c.kind,

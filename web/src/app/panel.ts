@@ -28,6 +28,7 @@ export class ParamPanel {
           f = this.gui.addFolder(name);
           folders.set(name, f);
         }
+        if (s.closed) f.close();
         parent = f;
       }
       this.controllers.set(s.key, this.addControl(parent, s));

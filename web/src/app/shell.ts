@@ -153,7 +153,7 @@ export class DemoPage {
       lang,
       addPlot: (spec) => this.plots.add(spec),
       info,
-      explode: (reason) => this.explode(reason),
+      explode: (reason, title) => this.explode(reason, title),
       notice: (msg) => this.notice(tr(msg)),
     });
     this.notices.push(...initialNotices);
@@ -234,7 +234,7 @@ export class DemoPage {
     setTimeout(() => n.remove(), 9000);
   }
 
-  explode(reason: Text): void {
+  explode(reason: Text, title?: Text): void {
     if (this.exploded) return;
     this.exploded = tr(reason);
     this.playing = false;
@@ -244,7 +244,7 @@ export class DemoPage {
     box.id = 'pantin-explosion';
     box.setAttribute('role', 'alert');
     const h = el('b');
-    h.textContent = t('exploded');
+    h.textContent = title ? tr(title) : t('exploded');
     const p = el('p');
     p.textContent = this.exploded;
     const b = el('button');

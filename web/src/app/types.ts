@@ -26,6 +26,8 @@ export interface ParamLabel {
   help?: Text;
   /** Folder in the panel. */
   group?: Text;
+  /** The folder starts closed (many rows of detail: open it to edit them). */
+  closed?: boolean;
 }
 
 /** A parameter as the shell uses it: the core's definition with the page's labels. */
@@ -122,8 +124,9 @@ export interface DemoContext {
   addPlot(spec: PlotSpec): Plot;
   /** Area under the plots for tables and readouts; the demo owns its content. */
   info: HTMLElement;
-  /** Pause the demo and explain why (non-finite or runaway state); the panel offers reset. */
-  explode(reason: Text): void;
+  /** Pause the demo and explain why (non-finite or runaway state; `title`, if given, heads the
+   * box instead of "the state blew up": a walker's fall); the panel offers reset. */
+  explode(reason: Text, title?: Text): void;
   /** A transient notice. */
   notice(msg: Text | string): void;
 }
