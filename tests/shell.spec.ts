@@ -1,5 +1,9 @@
 // The app shell: index, URL state, clamping, keyboard, language, errors, offline.
+import { spawn } from 'node:child_process';
+import { fileURLToPath } from 'node:url';
 import { test, expect, load, openPaused, noErrors } from './fixtures';
+
+const ROOT = fileURLToPath(new URL('..', import.meta.url));
 
 test('the index lists every chapter in course order with its state', async ({ page, watch }) => {
   await load(page, './');
@@ -122,6 +126,80 @@ test('the built site works from a plain static server and makes no request outsi
   expect(await page.evaluate(() => document.querySelectorAll('.katex').length)).toBeGreaterThan(3);
   expect(watch.externalRequests).toEqual([]);
   noErrors(watch);
+});
+
+test('every chapter runs under the site’s Content-Security-Policy, from the page and from npm run preview', async ({
+  page,
+  watch,
+}) => {
+  // violations are collected from the first script on
+  await page.addInitScript(() => {
+    const w = window as unknown as { cspViolations: string[] };
+    w.cspViolations = [];
+    document.addEventListener('securitypolicyviolation', (e) =>
+      w.cspViolations.push(`${e.violatedDirective}: ${e.blockedURI || e.sample}`),
+    );
+  });
+  const violations = () => page.evaluate(() => (window as unknown as { cspViolations: string[] }).cspViolations);
+  const openAll = async () => {
+    const ready = (await page.evaluate(() => window.pantin.demos()))
+      .filter((d) => d.status === 'ready')
+      .map((d) => d.id);
+    expect(ready.length).toBeGreaterThanOrEqual(2);
+    for (const id of ready) {
+      await page.evaluate((id) => window.pantin.open(id), id);
+      await page.evaluate(() => window.pantin.step(5));
+      await page.waitForTimeout(300);
+    }
+  };
+  // 1. the built page's own <meta>, from a plain static server that sends no header
+  await load(page, './');
+  const meta = await page.evaluate(
+    () => document.querySelector('meta[http-equiv="Content-Security-Policy"]')?.getAttribute('content') ?? '',
+  );
+  expect(meta).toContain("script-src 'self' 'wasm-unsafe-eval'");
+  expect(meta).toContain("connect-src 'self'");
+  // scripts: the site's own and WebAssembly, no inline script, no eval
+  expect(meta.match(/script-src[^;]*/)![0].replace("'wasm-unsafe-eval'", '')).not.toContain('unsafe');
+  await openAll();
+  // an inline script is refused: the policy is in force, not only written
+  await page.evaluate(() => {
+    const s = document.createElement('script');
+    s.textContent = 'window.inlineRan = true';
+    document.body.appendChild(s);
+  });
+  expect(await page.evaluate(() => (window as unknown as { inlineRan?: boolean }).inlineRan)).toBeUndefined();
+  const refused = await violations();
+  expect(refused.length, refused.join('; ')).toBe(1);
+  expect(refused[0]).toContain('script-src');
+  // 2. `npm run preview` (scripts/serve.mjs --dist) sends the policy as a header too
+  const port = 43000 + (process.pid % 1000);
+  const server = spawn('node', ['scripts/serve.mjs', '--dist'], {
+    cwd: ROOT,
+    env: { ...process.env, PORT: String(port) },
+  });
+  try {
+    const base = `http://127.0.0.1:${port}/`;
+    let res: Response | null = null;
+    for (let i = 0; i < 50 && !res; i++)
+      res = await fetch(base).catch(() => new Promise<null>((r) => setTimeout(() => r(null), 100)));
+    expect(res?.headers.get('content-security-policy')).toContain("frame-ancestors 'self'");
+    const wasmUrl = await page.evaluate(() =>
+      performance
+        .getEntriesByType('resource')
+        .map((e) => e.name)
+        .find((n) => n.endsWith('.wasm')),
+    );
+    const wasm = await fetch(new URL(new URL(wasmUrl!).pathname, base));
+    expect(wasm.headers.get('content-type')).toBe('application/wasm');
+    expect((await fetch(`${base}../../etc/passwd`)).status).not.toBe(200);
+    await load(page, base);
+    await openAll();
+    expect(await violations()).toEqual([]);
+  } finally {
+    server.kill();
+  }
+  noErrors({ ...watch, consoleErrors: watch.consoleErrors.filter((m) => !m.includes('Content Security Policy')) });
 });
 
 test('uncaught errors and GPU validation errors show a banner and go to console.error', async ({ page, watch }) => {

@@ -1,6 +1,7 @@
 import { defineConfig } from 'vite';
 import { fileURLToPath } from 'node:url';
 import { readFileSync } from 'node:fs';
+import { CSP_DEV_HEADER, CSP_HEADER, CSP_META } from '../scripts/csp.mjs';
 
 const pkg = JSON.parse(readFileSync(new URL('../package.json', import.meta.url), 'utf8')) as { version: string };
 
@@ -11,6 +12,19 @@ export default defineConfig({
   base: './',
   publicDir: 'public',
   define: { __PANTIN_VERSION__: JSON.stringify(pkg.version) },
+  plugins: [
+    {
+      // the built page carries the site's Content-Security-Policy (scripts/csp.mjs) itself
+      name: 'pantin-csp',
+      apply: 'build',
+      // right after the charset (which must come first), before any script
+      transformIndexHtml: (html: string) => {
+        const charset = '<meta charset="utf-8">';
+        if (!html.includes(charset)) throw new Error('web/index.html: the CSP goes after <meta charset="utf-8">');
+        return html.replace(charset, `${charset}\n  <meta http-equiv="Content-Security-Policy" content="${CSP_META}">`);
+      },
+    },
+  ],
   build: {
     // PANTIN_DIST lets parallel builds (e.g. two checkouts' tests) use their own output folder
     outDir: process.env.PANTIN_DIST ?? fileURLToPath(new URL('../dist', import.meta.url)),
@@ -19,6 +33,6 @@ export default defineConfig({
     assetsInlineLimit: 0,
     chunkSizeWarningLimit: 2000,
   },
-  server: { port: 5173, strictPort: false, host: '127.0.0.1' },
-  preview: { port: 4173, host: '127.0.0.1' },
+  server: { port: 5173, strictPort: false, host: '127.0.0.1', headers: { 'Content-Security-Policy': CSP_DEV_HEADER } },
+  preview: { port: 4173, host: '127.0.0.1', headers: { 'Content-Security-Policy': CSP_HEADER } },
 });
