@@ -1,5 +1,7 @@
 // The app shell: index, URL state, clamping, keyboard, language, errors, offline.
 import { spawn } from 'node:child_process';
+import { readdirSync } from 'node:fs';
+import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { test, expect, load, openPaused, noErrors } from './fixtures';
 
@@ -200,6 +202,54 @@ test('every chapter runs under the site’s Content-Security-Policy, from the pa
     server.kill();
   }
   noErrors({ ...watch, consoleErrors: watch.consoleErrors.filter((m) => !m.includes('Content Security Policy')) });
+});
+
+test('after a first visit the site works offline, and a new build replaces the cache', async ({
+  page,
+  context,
+  watch,
+}) => {
+  await load(page, './');
+  const info = (await page.evaluate(() => window.pantin.offline())) as {
+    version: string;
+    cache: string;
+    assets: number;
+  };
+  // every file of the build: scripts, styles, WASM, KaTeX fonts and the motion library
+  const built = readdirSync(join(ROOT, process.env.PANTIN_DIST ?? 'dist'), {
+    recursive: true,
+    withFileTypes: true,
+  }).filter((d) => d.isFile() && d.name !== 'sw.js').length;
+  expect(info.assets).toBe(built);
+  expect(info.cache).toBe(`pantin-${info.version}`);
+  await context.setOffline(true);
+  try {
+    // chapters never opened before, straight from the cache: the page, its code, the WASM, a clip
+    for (const url of ['./?demo=simbicon', './?demo=mocap&clip=run']) {
+      await load(page, url);
+      expect(await page.evaluate(() => window.pantin.step(20))).toBe(20);
+      expect(await page.evaluate(() => window.pantin.time())).toBeGreaterThan(0);
+    }
+    expect(await page.evaluate(() => window.pantin.params().clip)).toBe('run');
+    await page.reload();
+    await page.waitForFunction(() => typeof window.pantin !== 'undefined');
+    await page.evaluate(() => window.pantin.ready());
+    expect(await page.evaluate(() => window.pantin.current())).toBe('mocap');
+  } finally {
+    await context.setOffline(false);
+  }
+  // the cache is named by the build's contents; a new worker (here the same build under another
+  // script URL, which the browser installs as a new worker) deletes the caches of other builds
+  const names = await page.evaluate(async () => {
+    await caches.open('pantin-0123456789abcdef');
+    const reg = await navigator.serviceWorker.register('./sw.js?again=1');
+    const w = reg.installing ?? reg.waiting;
+    if (w) await new Promise<void>((r) => w.addEventListener('statechange', () => w.state === 'activated' && r()));
+    return caches.keys();
+  });
+  expect(names).not.toContain('pantin-0123456789abcdef');
+  expect(names).toContain(info.cache);
+  noErrors(watch);
 });
 
 test('uncaught errors and GPU validation errors show a banner and go to console.error', async ({ page, watch }) => {

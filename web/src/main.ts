@@ -6,6 +6,7 @@ import { deviceLost, errors, installGlobalHandlers, noWebGPUPage, showError } fr
 import { initialLang, lang, setLang, t } from './app/i18n';
 import { renderIndex } from './app/index-page';
 import { resolveMeta } from './app/core-params';
+import { offlineInfo, registerOffline } from './app/offline';
 import { fromQuery } from './app/params';
 import { demos, findDemo, loadDemo } from './app/registry';
 import { DemoPage } from './app/shell';
@@ -149,6 +150,7 @@ const api: PantinApi = {
   errors,
   notices: () => [...(page?.notices ?? [])],
   exploded: () => page?.exploded ?? null,
+  offline: offlineInfo,
   lang: (l?: Lang) => {
     if (l && l !== lang()) {
       setLang(l);
@@ -184,6 +186,7 @@ const api: PantinApi = {
   },
 };
 window.pantin = api;
+void registerOffline();
 
 setLang(initialLang(new URLSearchParams(location.search)));
 document.documentElement.lang = lang();

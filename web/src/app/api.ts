@@ -1,5 +1,6 @@
 // window.pantin: the automation API. Tests and benchmarks drive demos only through it;
 // it is documented in README.md ("Automation API").
+import type { OfflineInfo } from './offline';
 import type { DemoPage, Timings } from './shell';
 import type { DemoState, Lang, ParamSpec, ParamValue, ParamValues } from './types';
 
@@ -66,6 +67,8 @@ export interface PantinApi {
   notices(): string[];
   /** Why the demo paused itself (non-finite or runaway state), or null. */
   exploded(): string | null;
+  /** Once the offline cache's service worker is active (built site): what it caches; null without one (dev server). */
+  offline(): Promise<OfflineInfo | null>;
   lang(l?: Lang): Lang;
   url(): string;
   /** Deliberately trigger an error path, to check that it reaches the banner: 'gpu-validation' issues an invalid WebGPU call. */
