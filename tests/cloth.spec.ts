@@ -39,6 +39,16 @@ test('dragging a vertex through the automation API moves it; the canvas is not b
   noErrors(watch);
 });
 
+test('debug mode draws every link of the PBD/XPBD cloth coloured by its projection', async ({ page, watch }) => {
+  await load(page, './?demo=cloth');
+  await openPaused(page, 'cloth', { nx: 16, ny: 12, solver_a: 'pbd', solver_b: 'xpbd', debug: true });
+  await page.evaluate(() => window.pantin.step(3));
+  // a drawn frame with the links (the shell draws after stepping; pixels() waits for a frame)
+  const px = await page.evaluate(() => window.pantin.pixels());
+  expect(px.distinctColors).toBeGreaterThan(20);
+  noErrors(watch);
+});
+
 test('the mouse grabs the vertex under the pointer and drags it, with the camera held still', async ({
   page,
   watch,

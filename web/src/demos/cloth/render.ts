@@ -35,7 +35,7 @@ export function render(s: Scene) {
       let max = 1e-12;
       for (const d of dp) max = Math.max(max, d);
       const pos = new Float32Array(6 * dp.length);
-      const col = new Float32Array(8 * dp.length);
+      const col = new Float32Array(4 * dp.length); // one rgba per segment
       for (let k = 0; k < dp.length; k++) {
         const i = pairs[2 * k]!;
         const j = pairs[2 * k + 1]!;
@@ -44,7 +44,7 @@ export function render(s: Scene) {
           6 * k,
         );
         const sc = Math.sqrt(dp[k]! / max);
-        col.set([sc, 0.2, 1 - sc, 1, sc, 0.2, 1 - sc, 1], 8 * k);
+        col.set([sc, 0.2, 1 - sc, 1], 4 * k);
       }
       if (dp.length) r.lines(pos, col);
     }
