@@ -252,6 +252,116 @@ test('after a first visit the site works offline, and a new build replaces the c
   noErrors(watch);
 });
 
+/** A seeded generator (mulberry32): the same links every run, another set with PANTIN_FUZZ_SEED. */
+function rng(seed: number) {
+  let a = seed >>> 0;
+  return () => {
+    a = (a + 0x6d2b79f5) >>> 0;
+    let t = a;
+    t = Math.imul(t ^ (t >>> 15), t | 1);
+    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+}
+
+/** Hostile and odd query values: huge, tiny, non-finite, other numerals, markup, long, empty. */
+const HOSTILE = [
+  '1e308',
+  '-1e400',
+  '1e-320',
+  'NaN',
+  'Infinity',
+  '-Infinity',
+  '0x10',
+  ' 3 ',
+  '1,5',
+  '３',
+  '١٢',
+  '½',
+  '-0',
+  '',
+  '1e',
+  '--1',
+  'true',
+  'yes',
+  'on',
+  '2',
+  '<script>alert(1)</script>',
+  '%00',
+  '\u0000',
+  '😀',
+  'é',
+  'walk\n',
+  'x'.repeat(20_000),
+  '9'.repeat(400),
+  '__proto__',
+  'constructor',
+  'toString',
+  '[object Object]',
+];
+
+test('hostile links are clamped or refused with short notices, never thrown, in every chapter', async ({
+  page,
+  watch,
+}) => {
+  const seed = Number(process.env.PANTIN_FUZZ_SEED ?? 20261220);
+  const rounds = Number(process.env.PANTIN_FUZZ_ROUNDS ?? 2);
+  const rand = rng(seed);
+  const pick = <T>(xs: T[]) => xs[Math.floor(rand() * xs.length)]!;
+  await load(page, './');
+  const ready = (await page.evaluate(() => window.pantin.demos())).filter((d) => d.status === 'ready').map((d) => d.id);
+  for (let round = 0; round < rounds; round++)
+    for (const id of ready) {
+      await openPaused(page, id);
+      const specs = (await page.evaluate(() => window.pantin.paramSpecs())) as {
+        key: string;
+        kind: string;
+        min?: number;
+        max?: number;
+        options?: { value: string }[];
+        resets?: boolean;
+      }[];
+      const q = new URLSearchParams({ demo: id });
+      for (let i = 0; i < 8; i++) {
+        const s = pick(specs);
+        const v = rand() < 0.6 ? pick(HOSTILE) : String((rand() - 0.5) * 10 ** Math.floor(rand() * 12));
+        q.append(s.key, v);
+      }
+      q.append(pick(['__proto__', 'x'.repeat(5000), 'é', 'demo2']), pick(HOSTILE));
+      const url = `./?${q.toString()}`;
+      await load(page, url);
+      const what = `${id}, seed ${seed}, round ${round}: ${url.slice(0, 300)}`;
+      expect(await page.evaluate(() => window.pantin.current()), what).toBe(id);
+      const values = (await page.evaluate(() => window.pantin.params())) as Record<string, unknown>;
+      for (const s of specs) {
+        const v = values[s.key];
+        if (s.kind === 'bool') expect(typeof v, `${what}: ${s.key}`).toBe('boolean');
+        else if (s.kind === 'enum')
+          expect(
+            s.options!.map((o) => o.value),
+            `${what}: ${s.key}`,
+          ).toContain(v);
+        else {
+          expect(Number.isFinite(v), `${what}: ${s.key} = ${String(v)}`).toBe(true);
+          expect(v as number, `${what}: ${s.key}`).toBeGreaterThanOrEqual(s.min!);
+          expect(v as number, `${what}: ${s.key}`).toBeLessThanOrEqual(s.max!);
+        }
+      }
+      const notices = (await page.evaluate(() => window.pantin.notices())) as string[];
+      for (const n of notices) expect(n.length, `${what}: ${n.slice(0, 80)}`).toBeLessThan(300);
+      expect(await page.evaluate(() => window.pantin.errors()), what).toEqual([]);
+      // and the same values through the API, on the parameters that do not rebuild the scene
+      for (const s of specs.filter((s) => !s.resets).slice(0, 6)) {
+        const applied = await page.evaluate(([k, v]) => window.pantin.set(k!, v!), [s.key, pick(HOSTILE)]);
+        expect(applied === undefined || applied === null, `${what}: set ${s.key}`).toBe(false);
+      }
+      // it steps, or (extreme but valid values: dt at its largest) pauses itself and says why
+      const [n, why] = await page.evaluate(() => [window.pantin.step(2), window.pantin.exploded()] as const);
+      if (n !== 2) expect(why, `${what}: stepped ${n} of 2 without a reason`).toBeTruthy();
+    }
+  noErrors(watch);
+});
+
 test('uncaught errors and GPU validation errors show a banner and go to console.error', async ({ page, watch }) => {
   await load(page, './?demo=collisions');
   await page.evaluate(() =>

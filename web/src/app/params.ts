@@ -13,6 +13,12 @@ function fmt(x: number): string {
   return Number.isInteger(x) ? String(x) : String(Number(x.toPrecision(6)));
 }
 
+/** A value as a notice quotes it: at most 40 characters (a hostile link can be very long). */
+function show(raw: unknown): string {
+  const s = String(raw);
+  return s.length > 40 ? `${s.slice(0, 40)}… (${s.length} characters)` : s;
+}
+
 /** Validate one raw value (string from a URL, or a JS value) against its spec. */
 export function coerce(spec: ParamSpec, raw: unknown): Coerced {
   const def = spec.default;
@@ -22,7 +28,7 @@ export function coerce(spec: ParamSpec, raw: unknown): Coerced {
       const s = String(raw).toLowerCase();
       if (['1', 'true', 'on', 'yes'].includes(s)) return { value: true, notice: null };
       if (['0', 'false', 'off', 'no'].includes(s)) return { value: false, notice: null };
-      return { value: def, notice: `${spec.key}=${String(raw)} is not a boolean; using ${String(def)}` };
+      return { value: def, notice: `${spec.key}=${show(raw)} is not a boolean; using ${String(def)}` };
     }
     case 'enum': {
       const s = String(raw);
@@ -34,14 +40,14 @@ export function coerce(spec: ParamSpec, raw: unknown): Coerced {
       }
       return {
         value: def,
-        notice: `${spec.key}=${s} is not one of ${opts.map((o) => o.value).join(', ')}; using ${String(def)}`,
+        notice: `${spec.key}=${show(s)} is not one of ${opts.map((o) => o.value).join(', ')}; using ${String(def)}`,
       };
     }
     case 'int':
     case 'float': {
       const x = typeof raw === 'number' ? raw : Number(String(raw).trim());
       if (String(raw).trim() === '' || !Number.isFinite(x)) {
-        return { value: def, notice: `${spec.key}=${String(raw)} is not a finite number; using ${String(def)}` };
+        return { value: def, notice: `${spec.key}=${show(raw)} is not a finite number; using ${String(def)}` };
       }
       let v = spec.kind === 'int' ? Math.round(x) : x;
       const lo = spec.min ?? -Infinity;
@@ -103,7 +109,7 @@ export function fromQuery(
     if (reserved.includes(k)) continue;
     const spec = byKey.get(k);
     if (!spec) {
-      notices.push(`unknown parameter ${k} ignored`);
+      notices.push(`unknown parameter ${show(k)} ignored`);
       continue;
     }
     const c = coerce(spec, raw);
