@@ -10,8 +10,10 @@ mod pantin_cli;
 
 use pantin_core::articulated::dynamics::{aba, crba_forward, world_bodies, Workspace};
 use pantin_core::articulated::random::{state, Rng};
+use pantin_core::articulated::spatial::Force;
 use pantin_core::simbicon::biped::{self, kinematics};
 use pantin_core::simbicon::gaits::{self, Duration, GAITS};
+use pantin_core::simbicon::planar::{self, PlanarModel, PlanarWorkspace};
 use pantin_core::simbicon::walker::{paper_pushes, Cause, Push};
 use pantin_core::simbicon::{apply_text, report, Config, Walker};
 use serde_json::Value;
@@ -72,6 +74,65 @@ fn aba_with_the_prismatic_base_agrees_with_the_dense_solve() {
             );
         }
     }
+}
+
+#[test]
+fn the_planar_aba_is_the_6d_aba_on_the_biped() {
+    // random states, joint torques (up to the walker's limit) and external forces on every
+    // body (out-of-plane parts too, which neither ABA lets act on planar motion)
+    let model = biped::model(9.81);
+    let pm = PlanarModel::from_model(&model).unwrap();
+    let mut rng = Rng::new(2007);
+    let (mut ws, mut pws) = (Workspace::new(&model), PlanarWorkspace::new(&pm));
+    let n = model.bodies.len();
+    let mut worst: f64 = 0.0;
+    for trial in 0..2000 {
+        let (q, mut qd, mut tau) = state(&mut rng, &model);
+        let scale = [1.0, 10.0, 300.0, 1000.0][trial % 4];
+        for k in 0..model.nv {
+            tau[k] *= scale / 3.0;
+            qd[k] *= 1.0 + (trial % 3) as f64 * 2.0;
+        }
+        let mut r = |s: f64| s * rng.sym();
+        let fext: Vec<Force> = (0..n)
+            .map(|_| Force {
+                ang: glam::DVec3::new(r(50.0), r(50.0), r(scale)),
+                lin: glam::DVec3::new(r(3.0 * scale), r(3.0 * scale), r(500.0)),
+            })
+            .collect();
+        let pf: Vec<planar::Force> = fext
+            .iter()
+            .map(|f| planar::Force {
+                n: f.ang.z,
+                x: f.lin.x,
+                y: f.lin.y,
+            })
+            .collect();
+        // with and without external forces
+        for (f6, f3) in [(&fext[..], &pf[..]), (&[][..], &[][..])] {
+            let (mut a, mut b) = (vec![0.0; model.nv], vec![0.0; model.nv]);
+            aba(&model, &q, &qd, &tau, f6, &mut ws, &mut a);
+            pm.aba(&q, &qd, &tau, f3, &mut pws, &mut b);
+            let norm = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let err = a
+                .iter()
+                .zip(&b)
+                .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+            assert!(
+                err <= 1e-10 * norm,
+                "trial {trial}: 6-D {a:?}, planar {b:?}, |error| {err:e}"
+            );
+            worst = worst.max(err / norm);
+        }
+    }
+    eprintln!("planar vs 6-D ABA: worst relative error {worst:e}");
+    // a model that is not planar is refused
+    let tree = pantin_core::articulated::model::Model::mechanism(
+        &pantin_core::articulated::model::Mechanism::Tree(3),
+        false,
+        9.81,
+    );
+    assert!(PlanarModel::from_model(&tree).is_err());
 }
 
 #[test]

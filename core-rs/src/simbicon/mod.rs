@@ -4,6 +4,8 @@
 //! - [`gaits`]: the paper's Table 1 (12 gaits), defined here;
 //! - [`biped`]: the 7-link planar model as an articulated-chapter [`crate::articulated::Model`]
 //!   (a floating base of two prismatic joints and a hinge) and its planar kinematics;
+//! - [`planar`]: Featherstone's articulated-body algorithm with planar spatial vectors (3-D:
+//!   ω_z, vₓ, v_y) for trees of z-hinges and in-plane slides, read from the [`biped`] model;
 //! - [`walker`]: the FSM, the PD control with balance feedback and the stance-hip rule, the
 //!   penalty ground, pushes, falls; stepped by the articulated chapter's ABA;
 //! - [`report`]: the run's JSON (`pantin simbicon run`), [`cli`] the command;
@@ -17,6 +19,7 @@ pub mod cli;
 pub mod gaits;
 pub mod lab;
 mod params;
+pub mod planar;
 pub mod report;
 pub mod walker;
 
