@@ -7,7 +7,8 @@
 //! - [`planar`]: Featherstone's articulated-body algorithm with planar spatial vectors (3-D:
 //!   ω_z, vₓ, v_y) for trees of z-hinges and in-plane slides, read from the [`biped`] model;
 //! - [`walker`]: the FSM, the PD control with balance feedback and the stance-hip rule, the
-//!   penalty ground, pushes, falls; stepped by the articulated chapter's ABA;
+//!   penalty ground, pushes, falls; stepped by the planar ABA (the articulated chapter's 6-D
+//!   ABA gives the same q̈, the tests check it, at about three times the cost of a step);
 //! - [`report`]: the run's JSON (`pantin simbicon run`), [`cli`] the command;
 //! - [`lab`]: the page's walker (parameters by name, pushes while it runs, what it draws),
 //!   wrapped for WASM by `crate::wasm::simbicon`.

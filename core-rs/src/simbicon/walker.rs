@@ -1,5 +1,8 @@
-//! The SIMBICON controller on the planar biped, stepped in reduced coordinates by the
-//! articulated chapter's ABA ([`crate::articulated::dynamics::aba`]) with symplectic Euler.
+//! The SIMBICON controller on the planar biped, stepped in reduced coordinates by the planar
+//! articulated-body algorithm ([`super::planar`]: 3-D planar spatial vectors, the bodies'
+//! inertias computed once) with symplectic Euler. The planar ABA gives the q̈ of the
+//! articulated chapter's 6-D ABA ([`crate::articulated::dynamics::aba`], to 1e-10 relative in
+//! the tests) about three times faster per step, the whole step included.
 //!
 //! One step of `h` seconds:
 //! 1. planar kinematics ([`biped::kinematics`]) and the ground's penalty forces on the four
@@ -15,16 +18,14 @@
 //!    θd = θd0 + cd·d + cv·v (d: stance ankle → centre of mass, horizontally; v: the centre of
 //!    mass's horizontal velocity), the stance hip by τ_stance = −τ_torso − τ_swing, every
 //!    torque clamped to ±[`Config::torque_limit`];
-//! 4. ABA, then `q̇ += h q̈; q += h q̇`; a non-finite or runaway state stops the run.
+//! 4. the planar ABA, then `q̇ += h q̈; q += h q̇`; a non-finite or runaway state stops the run.
 
-use crate::articulated::dynamics::{aba, Workspace};
 use crate::articulated::model::Model;
-use crate::articulated::spatial::Force;
 use crate::common::hash::Fnv64;
-use glam::DVec3;
 
 use super::biped::{self, kinematics, leg, Kin, NQ, TRUNK, X, Y};
 use super::gaits::{Duration, Gait, Row, MAX_ROWS};
+use super::planar::{Force, PlanarModel, PlanarWorkspace};
 
 /// The ground's penalty contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -250,9 +251,11 @@ pub struct Control {
 pub struct Walker {
     pub config: Config,
     pub model: Model,
+    /// `model` as the planar ABA reads it.
+    pub planar: PlanarModel,
     pub q: Vec<f64>,
     pub qd: Vec<f64>,
-    ws: Workspace,
+    ws: PlanarWorkspace,
     qdd: Vec<f64>,
     tau: Vec<f64>,
     fext: Vec<Force>,
@@ -293,11 +296,13 @@ impl Walker {
             + biped::SHANK_LENGTH
             + biped::FOOT_HEIGHT;
         qd[X] = config.initial_speed;
-        let ws = Workspace::new(&model);
+        let planar = PlanarModel::from_model(&model).expect("the biped is planar");
+        let ws = PlanarWorkspace::new(&planar);
         let kin = kinematics(&q, &qd);
         let n = model.bodies.len();
         let mut w = Walker {
             model,
+            planar,
             q,
             qd,
             ws,
@@ -395,12 +400,9 @@ impl Walker {
             // world force → foot coordinates (rotation by the foot's angle), moment about the ankle
             let [s3, c3] = self.kin.foot_sc[l];
             self.fext[biped::thigh_body(l) + 2] = Force {
-                ang: DVec3::new(0.0, 0.0, m),
-                lin: DVec3::new(
-                    f_lin[0] * c3 + f_lin[1] * s3,
-                    -f_lin[0] * s3 + f_lin[1] * c3,
-                    0.0,
-                ),
+                n: m,
+                x: f_lin[0] * c3 + f_lin[1] * s3,
+                y: -f_lin[0] * s3 + f_lin[1] * c3,
             };
         }
     }
@@ -575,11 +577,11 @@ impl Walker {
         let [s, c] = self.kin.trunk_sc;
         let h = 0.5 * biped::TRUNK_LENGTH;
         self.fext[biped::TRUNK_BODY] = Force {
-            ang: DVec3::new(0.0, 0.0, -h * c * fx),
-            lin: DVec3::new(fx * c, -fx * s, 0.0),
+            n: -h * c * fx,
+            x: fx * c,
+            y: -fx * s,
         };
-        aba(
-            &self.model,
+        self.planar.aba(
             &self.q,
             &self.qd,
             &self.tau,
