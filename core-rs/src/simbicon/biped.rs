@@ -177,8 +177,27 @@ pub struct Kin {
     pub foot_sc: [[f64; 2]; 2],
 }
 
+/// `[sin, cos]` of every coordinate that is an angle (the trunk's world angle, then each leg's
+/// hip, knee and ankle: coordinates 2..9; the base's x and y get `[0, 1]`), the one `sincos`
+/// per hinge of a step, which [`kinematics_sc`] and the planar ABA share.
+pub fn joint_sincos(q: &[f64]) -> [[f64; 2]; NQ] {
+    let mut sc = [[0.0, 1.0]; NQ];
+    for (k, x) in sc.iter_mut().enumerate().skip(TRUNK) {
+        let (s, c) = libm::sincos(q[k]);
+        *x = [s, c];
+    }
+    sc
+}
+
 /// Planar forward kinematics of the biped.
 pub fn kinematics(q: &[f64], qd: &[f64]) -> Kin {
+    kinematics_sc(q, qd, &joint_sincos(q))
+}
+
+/// [`kinematics`] from the coordinates' sines and cosines ([`joint_sincos`]): the links'
+/// world angles are sums of joint angles, their sines and cosines are composed by the
+/// angle-sum formulas.
+pub fn kinematics_sc(q: &[f64], qd: &[f64], sc: &[[f64; 2]; NQ]) -> Kin {
     let mut k = Kin {
         trunk: q[TRUNK],
         trunk_w: qd[TRUNK],
@@ -186,7 +205,7 @@ pub fn kinematics(q: &[f64], qd: &[f64]) -> Kin {
         ..Kin::default()
     };
     let hv = [qd[X], qd[Y]];
-    let (st, ct) = (libm::sin(q[TRUNK]), libm::cos(q[TRUNK]));
+    let [st, ct] = sc[TRUNK];
     k.trunk_sc = [st, ct];
     let total = TRUNK_MASS + 2.0 * (THIGH_MASS + SHANK_MASS + FOOT_MASS);
     // trunk centre: hip + (L/2)(−sin, cos)
@@ -206,9 +225,11 @@ pub fn kinematics(q: &[f64], qd: &[f64]) -> Kin {
         let w_ft = w_sh + qd[j + 2];
         k.link[l] = [a_th, a_sh, a_ft];
         k.link_w[l] = [w_th, w_sh, w_ft];
-        let (s1, c1) = (libm::sin(a_th), libm::cos(a_th));
-        let (s2, c2) = (libm::sin(a_sh), libm::cos(a_sh));
-        let (s3, c3) = (libm::sin(a_ft), libm::cos(a_ft));
+        // sin (a + b) = sin a cos b + cos a sin b, cos (a + b) = cos a cos b − sin a sin b
+        let add = |[sa, ca]: [f64; 2], [sb, cb]: [f64; 2]| [sa * cb + ca * sb, ca * cb - sa * sb];
+        let [s1, c1] = add([st, ct], sc[j]);
+        let [s2, c2] = add([s1, c1], sc[j + 1]);
+        let [s3, c3] = add([s2, c2], sc[j + 2]);
         k.foot_sc[l] = [s3, c3];
         // u(a) = (sin a, −cos a) points down the link; du/dt = ȧ (cos a, sin a)
         let knee = [q[X] + THIGH_LENGTH * s1, q[Y] - THIGH_LENGTH * c1];

@@ -5,7 +5,8 @@
 //! the tests) about three times faster per step, the whole step included.
 //!
 //! One step of `h` seconds:
-//! 1. planar kinematics ([`biped::kinematics`]) and the ground's penalty forces on the four
+//! 1. planar kinematics ([`biped::kinematics_sc`], from one `sincos` per joint angle that the
+//!    ABA reuses) and the ground's penalty forces on the four
 //!    sole corners (normal spring–damper, clamped at zero pull; tangential spring–damper
 //!    anchored where the corner touched down, its force capped at μ·N by sliding the anchor:
 //!    a regularised Coulomb friction that sticks below the cone and slides on it);
@@ -55,12 +56,21 @@ pub struct Terrain {
 impl Terrain {
     /// Ground height at `x` (m).
     pub fn height(&self, x: f64) -> f64 {
+        self.height_tan(x, libm::tan(self.slope))
+    }
+    /// [`Terrain::height`] with `tan` = tan(slope), computed once a step.
+    fn height_tan(&self, x: f64, tan: f64) -> f64 {
         let drop = if self.step_height > 0.0 && x >= self.step_x {
             self.step_height
         } else {
             0.0
         };
-        (x - self.slope_x).max(0.0) * libm::tan(self.slope) - drop
+        (x - self.slope_x).max(0.0) * tan - drop
+    }
+    /// tan, sin and cos of the slope.
+    fn trig(&self) -> [f64; 3] {
+        let (s, c) = libm::sincos(self.slope);
+        [libm::tan(self.slope), s, c]
     }
     /// The ground's inclination at `x` (rad).
     pub fn angle(&self, x: f64) -> f64 {
@@ -354,8 +364,9 @@ impl Walker {
         (&self.config.rows[s % n], s / n)
     }
 
-    /// Ground forces on the soles into `fext` (foot bodies) and the contact flags.
-    fn contacts(&mut self) {
+    /// Ground forces on the soles into `fext` (foot bodies) and the contact flags; `trig`:
+    /// [`Terrain::trig`].
+    fn contacts(&mut self, trig: [f64; 3]) {
         let g = self.config.ground;
         let t = &self.config.terrain;
         for l in 0..2 {
@@ -369,10 +380,10 @@ impl Walker {
                 let (sa, ca) = if t.angle(p[0]) == 0.0 {
                     (0.0, 1.0)
                 } else {
-                    (libm::sin(t.slope), libm::cos(t.slope))
+                    (trig[1], trig[2])
                 };
                 let (n, tg) = ([-sa, ca], [ca, sa]);
-                let depth = (t.height(p[0]) - p[1]) * ca;
+                let depth = (t.height_tan(p[0], trig[0]) - p[1]) * ca;
                 if depth <= 0.0 {
                     self.anchor[l][c] = None;
                     continue;
@@ -462,9 +473,9 @@ impl Walker {
         }
     }
 
-    fn check_fall(&mut self) {
+    fn check_fall(&mut self, tan: f64) {
         let k = &self.kin;
-        let above = k.hip[1] - self.config.terrain.height(k.hip[0]);
+        let above = k.hip[1] - self.config.terrain.height_tan(k.hip[0], tan);
         let reason = if above < self.config.fall_height {
             format!(
                 "the hip is {above:.3} m above the ground (< {} m)",
@@ -564,9 +575,11 @@ impl Walker {
         if self.ended() {
             return;
         }
-        self.kin = kinematics(&self.q, &self.qd);
-        self.contacts();
-        self.check_fall();
+        let sc = biped::joint_sincos(&self.q);
+        self.kin = biped::kinematics_sc(&self.q, &self.qd, &sc);
+        let trig = self.config.terrain.trig();
+        self.contacts(trig);
+        self.check_fall(trig[0]);
         if self.fall.is_some() {
             return;
         }
@@ -581,9 +594,10 @@ impl Walker {
             x: fx * c,
             y: -fx * s,
         };
-        self.planar.aba(
+        self.planar.aba_sincos(
             &self.q,
             &self.qd,
+            &sc,
             &self.tau,
             &self.fext,
             &mut self.ws,
