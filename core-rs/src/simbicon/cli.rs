@@ -1,11 +1,15 @@
 //! `pantin simbicon`: run the planar SIMBICON walker headless and print its summary.
 
-use serde_json::json;
+use serde_json::{json, Value};
 
+use super::biped::{self, kinematics, Kin, JOINT_NAMES, NQ};
 use super::gaits::{self, Duration, GAITS};
+use super::planar::{PlanarModel, PlanarWorkspace};
 use super::report;
 use super::walker::{paper_pushes, Config, Push};
 use super::{apply_text, Walker};
+use crate::articulated::model::Joint;
+use crate::articulated::random::Rng;
 use crate::common::cli::{emit, options, usage, usage_error, CliResult};
 
 pub const HELP: &str = "\
@@ -29,6 +33,22 @@ pub const HELP: &str = "\
       --seed is accepted for the 3D walker to come (the 2D run has no randomness).
   pantin simbicon gaits
       The paper's Table 1 as the core holds it (JSON).
+  pantin simbicon dynamics [--states N] [--seed S] [--gravity G]
+      The biped's model for an independent check (validation/simbicon): its constants (masses,
+      lengths, foot height, heel offset), its bodies (joint, axis, origin, mass, centre of mass,
+      inertia about z) and N random states (default 10, at most 1000; seed default 1; gravity
+      default 9.81 m/s²): q near standing (base x ±1 m, hip height 0.95 ± 0.1 m, every angle
+      ±0.5 rad), q̇ ±2 m/s or rad/s, τ ±50 N·m on the six joints (0 on the base), each with
+      q̈ of ABA (no external force) and the planar kinematics (centre of mass and its velocity,
+      knees, ankles, sole corners heel then toe and their velocities, per leg A then B).
+  pantin simbicon trace [--gait NAME] [--seconds S] [--every K] [--dt DT] [--set name=value,...]
+                       [--push T:FX:DUR,...] [--slope DEG] [--step-down H@X] [--torque-limit N]
+      Runs the walker as `simbicon run` (same options; default 3 s) and prints every K-th step
+      (default 10), plus the steps at which the FSM changes state and the step before each:
+      step, t, the state q, q̇ the step started from, the FSM state after its transitions,
+      the contact flags of each foot, and the controller's read-outs (stance leg, d, v,
+      targets, τ_torso, the six joint torques after the limit); then the configuration, every
+      transition (step, state, cause) and how the run ended (JSON).
 ";
 
 fn parse_pushes(s: &str) -> CliResult<Vec<Push>> {
@@ -171,14 +191,212 @@ fn cmd_gaits(args: &[String]) -> CliResult<()> {
     emit(&json!({"chapter": "simbicon", "gaits": gaits}), None)
 }
 
+fn kin_json(k: &Kin) -> Value {
+    json!({
+        "com": k.com,
+        "com_v": k.com_v,
+        "knee": k.knee,
+        "ankle": k.ankle,
+        "sole": k.sole,
+        "sole_v": k.sole_v,
+        "link": k.link,
+        "link_w": k.link_w,
+    })
+}
+
+fn cmd_dynamics(args: &[String]) -> CliResult<()> {
+    let o = options(args, &["states", "seed", "gravity"], "simbicon dynamics")?;
+    let states: usize = o.num("states", 10)?;
+    if states > 1000 {
+        return usage("--states must be at most 1000");
+    }
+    let seed: u64 = o.num("seed", 1)?;
+    let g: f64 = o.num("gravity", 9.81)?;
+    if !g.is_finite() {
+        return usage("--gravity must be finite");
+    }
+    let model = biped::model(g);
+    let bodies: Vec<Value> = model
+        .bodies
+        .iter()
+        .map(|b| {
+            let (kind, axis) = match b.joint {
+                Joint::Hinge(a) => ("hinge", a),
+                Joint::Prismatic(a) => ("prismatic", a),
+                Joint::Ball => ("ball", glam::DVec3::ZERO),
+            };
+            json!({
+                "name": b.name,
+                "parent": b.parent.map(|p| p as i64).unwrap_or(-1),
+                "joint": kind,
+                "axis": axis.to_array(),
+                "origin": b.origin.to_array(),
+                "mass": b.mass,
+                "com": b.com.to_array(),
+                "inertia_zz": b.inertia.z_axis.z,
+                "q_index": b.q_index,
+            })
+        })
+        .collect();
+    let coordinates: Vec<&str> = ["x", "y", "trunk"].into_iter().chain(JOINT_NAMES).collect();
+    let mut rng = Rng::new(seed);
+    // the walker's own engine (its q̈ equals the 6-D ABA's: core-rs/tests/simbicon.rs)
+    let planar = PlanarModel::from_model(&model).map_err(crate::common::cli::run_error)?;
+    let mut ws = PlanarWorkspace::new(&planar);
+    let standing = biped::THIGH_LENGTH + biped::SHANK_LENGTH + biped::FOOT_HEIGHT;
+    let mut out = Vec::with_capacity(states);
+    for _ in 0..states {
+        let mut q = vec![0.0; NQ];
+        q[biped::X] = rng.sym();
+        q[biped::Y] = standing + 0.1 * rng.sym();
+        for x in q.iter_mut().skip(biped::TRUNK) {
+            *x = 0.5 * rng.sym();
+        }
+        let qd: Vec<f64> = (0..NQ).map(|_| 2.0 * rng.sym()).collect();
+        let mut tau = vec![0.0; NQ];
+        for x in tau.iter_mut().skip(3) {
+            *x = 50.0 * rng.sym();
+        }
+        let mut qdd = vec![0.0; NQ];
+        planar.aba(&q, &qd, &tau, &[], &mut ws, &mut qdd);
+        let k = kinematics(&q, &qd);
+        out.push(json!({"q": q, "qd": qd, "tau": tau, "qdd": qdd, "kinematics": kin_json(&k)}));
+    }
+    emit(
+        &json!({
+            "chapter": "simbicon",
+            "gravity": g,
+            "constants": {
+                "trunk_mass": biped::TRUNK_MASS,
+                "trunk_length": biped::TRUNK_LENGTH,
+                "thigh_mass": biped::THIGH_MASS,
+                "thigh_length": biped::THIGH_LENGTH,
+                "shank_mass": biped::SHANK_MASS,
+                "shank_length": biped::SHANK_LENGTH,
+                "foot_mass": biped::FOOT_MASS,
+                "foot_length": biped::FOOT_LENGTH,
+                "foot_height": biped::FOOT_HEIGHT,
+                "heel": biped::HEEL,
+            },
+            "coordinates": coordinates,
+            "bodies": bodies,
+            "seed": seed,
+            "states": out,
+        }),
+        None,
+    )
+}
+
+fn cmd_trace(args: &[String]) -> CliResult<()> {
+    let o = options(
+        args,
+        &[
+            "gait",
+            "seconds",
+            "every",
+            "dt",
+            "set",
+            "push",
+            "slope",
+            "step-down",
+            "torque-limit",
+        ],
+        "simbicon trace",
+    )?;
+    let seconds: f64 = o.num("seconds", 3.0)?;
+    if !(seconds > 0.0 && seconds <= 60.0) {
+        return usage("--seconds must be in (0, 60]");
+    }
+    let every: u64 = o.num("every", 10)?;
+    if every == 0 {
+        return usage("--every must be at least 1");
+    }
+    let c = config_of(&o)?;
+    let mut w = Walker::new(c);
+    let n = (seconds / w.config.dt).round() as u64;
+    let mut records: Vec<Value> = Vec::new();
+    // the last step's record, kept until the next step says whether it began a transition
+    let mut last: Option<Value> = None;
+    while w.steps < n && !w.ended() {
+        let (step, q, qd) = (w.steps, w.q.clone(), w.qd.clone());
+        let transitions = w.transitions.len();
+        w.step();
+        if w.steps == step {
+            break; // a fall, found before the step
+        }
+        let c = &w.control;
+        let rec = json!({
+            "step": step,
+            "t": step as f64 * w.config.dt,
+            "q": q,
+            "qd": qd,
+            "state": w.state,
+            "contact": w.contact,
+            "stance": c.stance,
+            "d": c.d,
+            "v": c.v,
+            "targets": c.targets,
+            "torso": c.torso,
+            "tau": c.tau,
+        });
+        let changed = w.transitions.len() > transitions;
+        if changed {
+            records.extend(last.take());
+        }
+        if changed || step % every == 0 {
+            records.push(rec);
+            last = None;
+        } else {
+            last = Some(rec);
+        }
+    }
+    let cfg = &w.config;
+    let rows: Vec<Value> = cfg.rows[..cfg.n_rows]
+        .iter()
+        .map(|r| {
+            json!({
+                "dt": match r.dt { Duration::Timed(t) => json!(t), Duration::FootContact => json!("fc") },
+                "cd": r.cd, "cv": r.cv, "tor": r.tor, "swh": r.swh,
+                "swk": r.swk, "swa": r.swa, "stk": r.stk, "sta": r.sta,
+            })
+        })
+        .collect();
+    let transitions: Vec<Value> = w
+        .transitions
+        .iter()
+        .map(|t| json!({"step": t.step, "time": t.time, "state": t.state, "cause": t.cause.name()}))
+        .collect();
+    emit(
+        &json!({
+            "chapter": "simbicon",
+            "gait": cfg.gait,
+            "config": {
+                "dt": cfg.dt, "kp": cfg.kp, "kd": cfg.kd, "torque_limit": cfg.torque_limit,
+                "gravity": cfg.gravity, "balance_feedback": cfg.balance_feedback,
+                "world_frame": cfg.world_frame, "stance_hip_rule": cfg.stance_hip_rule,
+                "rows": rows,
+            },
+            "every": every,
+            "steps": w.steps,
+            "fall": w.fall.as_ref().map(|f| json!({"time": f.time, "state": f.state, "reason": f.reason})),
+            "stopped": w.stopped,
+            "transitions": transitions,
+            "records": records,
+        }),
+        None,
+    )
+}
+
 /// `pantin simbicon ...`.
 pub fn run(args: &[String]) -> CliResult<()> {
     match args.first().map(String::as_str) {
         Some("run") => cmd_run(&args[1..]),
         Some("gaits") => cmd_gaits(&args[1..]),
+        Some("dynamics") => cmd_dynamics(&args[1..]),
+        Some("trace") => cmd_trace(&args[1..]),
         Some(c) => usage(format!(
-            "unknown simbicon command '{c}' (run, gaits, params)"
+            "unknown simbicon command '{c}' (run, gaits, dynamics, trace, params)"
         )),
-        None => usage("simbicon needs a command: run, gaits or params"),
+        None => usage("simbicon needs a command: run, gaits, dynamics, trace or params"),
     }
 }
