@@ -30,7 +30,21 @@ pub const HELP: &str = "\
       (survived: no fall within 4 s after the push or before the next one), the FSM states
       with their times and causes (timer or contact), a hash of every step's state, wall_s
       and realtime_factor (simulated seconds per wall-clock second).
-      --seed is accepted for the 3D walker to come (the 2D run has no randomness).
+      --seed is accepted (neither walker has randomness).
+  pantin simbicon run --model 3d [--gait walk] [--seconds S] [--dt DT] [--set name=value,...]
+                     [--push T:FX:DUR,...|T:FLAT:FSAG:DUR[@PHASE],...|paper3d[:SCALE]]
+                     [--torque-limit N] [--skeleton FILE.bvh] [--seed N] [--out FILE]
+      The paper's 3D walk on the ragdoll of the DeepMimic humanoid (the ragdoll chapter's
+      builder on the motion library's walk clip, or FILE), standing upright: ABA with a
+      floating base, penalty ground on the feet's sole corners, dt 2e-4 s. Pushes act on the
+      chest in the heading frame (FLAT positive to the right, FSAG/FX forward); @PHASE starts
+      the push at that phase of the first state 0 at or after T. paper3d: the paper's 8 pushes
+      (0.4 s, phase 0.1), 6 s apart from 6 s, scaled by SCALE (default this body's mass / 90 kg,
+      the paper's biped): run it with --seconds 54. --set takes torso.kp, hip.kd, ankle.limit,
+      ... (groups torso hip knee ankle waist neck shoulder elbow), s0_swh, c1_cd, ... (sagittal
+      s, coronal c rows), dt, friction, ground_stiffness, ground_damping, heading,
+      initial_speed, fall_height, fall_angle, elbow_target, balance_feedback=off. Prints the
+      2D run's fields plus mass, lateral_drift, heading and step_width.
   pantin simbicon gaits
       The paper's Table 1 as the core holds it (JSON).
   pantin simbicon dynamics [--states N] [--seed S] [--gravity G]
@@ -144,18 +158,20 @@ fn cmd_run(args: &[String]) -> CliResult<()> {
             "torque-limit",
             "seed",
             "out",
+            "skeleton",
         ],
         "simbicon run",
     )?;
-    match o.get("model").unwrap_or("2d") {
-        "2d" => {}
-        "3d" => return usage("--model 3d: the 3D walker is not built yet"),
-        m => return usage(format!("--model must be 2d or 3d, got '{m}'")),
-    }
     let _seed: u64 = o.num("seed", 0)?;
     let seconds: f64 = o.num("seconds", 20.0)?;
     if !(seconds > 0.0 && seconds <= 3600.0) {
         return usage("--seconds must be in (0, 3600]");
+    }
+    match o.get("model").unwrap_or("2d") {
+        "2d" if o.get("skeleton").is_some() => return usage("--skeleton: for --model 3d"),
+        "2d" => {}
+        "3d" => return super::cli3d::run(&o, seconds),
+        m => return usage(format!("--model must be 2d or 3d, got '{m}'")),
     }
     let c = config_of(&o)?;
     let mut w = Walker::new(c);

@@ -13,16 +13,22 @@
 //! - [`lab`]: the page's walker (parameters by name, pushes while it runs, what it draws),
 //!   wrapped for WASM by `crate::wasm::simbicon`.
 //!
-//! The 3D walker is not built yet.
+//! - [`body3d`], [`walker3d`], [`report3d`], [`cli3d`]: the second scene, the paper's 3D walk
+//!   on the ragdoll of the DeepMimic humanoid (`pantin simbicon run --model 3d`; not in the
+//!   page yet).
 
 pub mod biped;
+pub mod body3d;
 pub mod cli;
+pub mod cli3d;
 pub mod gaits;
 pub mod lab;
 mod params;
 pub mod planar;
 pub mod report;
+pub mod report3d;
 pub mod walker;
+pub mod walker3d;
 
 pub use params::{apply, apply_text, PARAMS};
 pub use walker::{Config, Walker};
