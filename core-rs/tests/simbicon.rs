@@ -547,7 +547,7 @@ fn pantin_simbicon_run_prints_the_summary() {
         vec!["simbicon", "run", "--gait", "moonwalk"],
         vec!["simbicon", "run", "--set", "kp=-1"],
         vec!["simbicon", "run", "--push", "1:100"],
-        vec!["simbicon", "run", "--model", "3d"],
+        vec!["simbicon", "run", "--model", "3d", "--gait", "run"],
     ] {
         let out = pantin_cli::pantin(&bad);
         assert_eq!(out.status.code(), Some(2), "{bad:?}");
@@ -593,3 +593,6 @@ fn out_of_range_parameters_are_refused_and_a_non_finite_state_stops_the_run() {
 
 #[path = "simbicon/lab.rs"]
 mod lab;
+
+#[path = "simbicon/walker3d.rs"]
+mod walker3d;
