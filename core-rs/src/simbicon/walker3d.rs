@@ -366,10 +366,11 @@ pub struct Walker3d {
     pub qd: Vec<f64>,
     ws: Workspace,
     qdd: Vec<f64>,
+    /// The generalized forces of the last step (ball joints: the torque in the child's frame).
     pub tau: Vec<f64>,
     fext: Vec<Force>,
     pub bw: Vec<BodyWorld>,
-    /// Tangential anchors (x, z) of each foot's corners in contact.
+    /// Tangential anchors (x, z) of each foot's corners in contact (`None`: off the ground).
     pub anchor: [[Option<[f64; 2]>; 4]; 2],
     pub steps: u64,
     pub state: usize,
