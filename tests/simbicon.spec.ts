@@ -158,6 +158,54 @@ test('without balance feedback it falls within 10 s; the page pauses, says why, 
   noErrors(watch);
 });
 
+test('the 3D scene walks the DeepMimic ragdoll, bit for bit the CLI’s 3D walk, and takes a sideways push', async ({
+  page,
+  watch,
+}) => {
+  await load(page, './?demo=simbicon&model=3d');
+  await openPaused(page, 'simbicon', { model: '3d' });
+  expect(await page.evaluate(() => window.pantin.call('scene'))).toBe('3d');
+  const p = (await page.evaluate(() => window.pantin.params())) as Record<string, unknown>;
+  // the 3D walk's own defaults follow the scene
+  expect([p.dt, p.friction, p.ground_stiffness, p.ground_damping]).toEqual([2e-4, 0.8, 5e4, 500]);
+  expect(await simulate(page, 2)).toBe(10000);
+  const web = (await page.evaluate(() => window.pantin.call('summary'))) as Record<string, unknown>;
+  const cli = pantinCli(['simbicon', 'run', '--model', '3d', '--seconds', '2']);
+  expect(web.hash).toBe(cli.hash);
+  expect(web.states).toEqual(cli.states);
+  expect(web.fell).toBe(false);
+  const v = (await page.evaluate(() => window.pantin.call('view'))) as {
+    footfalls: number;
+    distance: number;
+    legs: string[];
+    tau: number[];
+  };
+  expect(v.footfalls).toBeGreaterThanOrEqual(3);
+  // from standing it walks 0.42 m in its first 2 s (11.6 m in 20 s: `pantin simbicon run --model 3d`)
+  expect(web.distance).toBe(cli.distance);
+  expect(v.distance).toBeGreaterThan(0.3);
+  expect(v.legs).toEqual(['right', 'left']);
+  expect(v.tau).toHaveLength(12);
+  // a 100 N push to the right for 0.1 s: the chest is pushed, the walk goes on
+  await page.evaluate(() => {
+    window.pantin.set('push_direction', 'right');
+    window.pantin.set('push_force', 100);
+  });
+  await page.evaluate(() => window.pantin.call('push'));
+  await simulate(page, 0.05);
+  const during = (await page.evaluate(() => window.pantin.call('view'))) as { push: number; pushLat: number };
+  expect([during.push, during.pushLat]).toEqual([0, 100]);
+  await simulate(page, 2);
+  const after = (await page.evaluate(() => window.pantin.call('summary'))) as { fell: boolean; pushes: unknown[] };
+  expect(after.fell).toBe(false);
+  expect(after.pushes).toHaveLength(1);
+  // back to the planar biped: its own defaults again
+  await page.evaluate(() => window.pantin.set('model', '2d'));
+  await page.waitForFunction(() => window.pantin.state().t === 0);
+  expect((await page.evaluate(() => window.pantin.params())).dt).toBe(1e-4);
+  noErrors(watch);
+});
+
 test('URL values out of range are clamped with a notice', async ({ page, watch }) => {
   await load(page, './?demo=simbicon&kp=5000&s0_dt=-1&gait=run');
   const p = (await page.evaluate(() => window.pantin.params())) as Record<string, unknown>;

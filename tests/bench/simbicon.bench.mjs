@@ -1,5 +1,6 @@
 // SIMBICON walker speed: the paper's planar biped walking (gait walk, dt 0.1 ms, the paper's
-// settings), natively (`pantin simbicon run`, release: its `wall_s` covers the stepping and the
+// settings), and the 3D walk on the DeepMimic ragdoll (model=3d, dt 0.2 ms; issue target: at
+// least real time in WASM), natively (`pantin simbicon run`, release: its `wall_s` covers the stepping and the
 // summary) and as WASM in Chromium (the chapter's `pantin.step(n)`, rendering off: the page's
 // step, with its plot point every 1/60 s simulated). Both simulate the same seconds from
 // standing and must end in the same state hash (WASM = native bit for bit).
@@ -7,21 +8,33 @@
 // ≥ 50 in WASM), WASM ÷ native, and the cost per simulated second. Each runner repeats the
 // case REPEATS times, interleaved, and keeps its fastest run.
 export const name = 'simbicon';
-export const description = 'SIMBICON 2D walker, walk at dt 0.1 ms: real-time factor native vs WASM in Chromium';
+export const description =
+  'SIMBICON walkers (2D walk at dt 0.1 ms; 3D walk on the ragdoll at 0.2 ms): real-time factor native vs WASM in Chromium';
 
 const SIM_SECONDS = 10;
+const SIM_SECONDS_3D = 5;
 const REPEATS = 3;
 const TARGET_WASM = 50;
 
 export async function run(ctx) {
-  await ctx.page.goto(`${ctx.base}?demo=simbicon`);
+  const rows = [];
+  for (const [model, seconds, target] of [
+    ['2d', SIM_SECONDS, TARGET_WASM],
+    ['3d', SIM_SECONDS_3D, 1],
+  ])
+    rows.push(...(await runModel(ctx, model, seconds, target)));
+  return rows;
+}
+
+async function runModel(ctx, model, seconds, target) {
+  await ctx.page.goto(`${ctx.base}?demo=simbicon&model=${model}`);
   await ctx.page.waitForFunction(() => typeof window.pantin !== 'undefined');
-  await ctx.page.evaluate(async () => {
+  await ctx.page.evaluate(async (m) => {
     await window.pantin.ready();
-    await window.pantin.open('simbicon', {});
+    await window.pantin.open('simbicon', { model: m });
     window.pantin.pause();
     window.pantin.rendering(false); // no frames while timing
-  });
+  }, model);
   /** One timed page run from standing: { seconds, wall, hash }. */
   const webRun = () =>
     ctx.page.evaluate(async (s) => {
@@ -34,9 +47,9 @@ export async function run(ctx) {
       const sum = await window.pantin.call('summary');
       if (sum.fell) throw new Error(`the walk fell at ${sum.fall_time} s`);
       return { seconds: sum.seconds, wall, hash: sum.hash };
-    }, SIM_SECONDS);
+    }, seconds);
   const nativeRun = () => {
-    const v = ctx.native(['simbicon', 'run', '--seconds', String(SIM_SECONDS)]);
+    const v = ctx.native(['simbicon', 'run', '--model', model, '--seconds', String(seconds)]);
     return { seconds: v.seconds, wall: v.wall_s, hash: v.hash };
   };
   await webRun(); // V8 compiles WASM in tiers: one untimed run first
@@ -52,7 +65,7 @@ export async function run(ctx) {
       throw new Error(
         `a run ended in ${r.hash} after ${r.seconds} s, native in ${native.hash} after ${native.seconds} s`,
       );
-  const c = `walk, ${SIM_SECONDS} s from standing`;
+  const c = `${model} walk, ${seconds} s from standing`;
   const factor = (r) => r.seconds / r.wall;
   return [
     { case: c, runner: 'native (release)', value: factor(native), unit: '× real time', ratio: 1, baseline: 'native' },
@@ -69,8 +82,8 @@ export async function run(ctx) {
       runner: 'WASM vs the target',
       value: factor(web),
       unit: '× real time',
-      ratio: factor(web) / TARGET_WASM,
-      baseline: `${TARGET_WASM}× real time`,
+      ratio: factor(web) / target,
+      baseline: `${target}× real time`,
       target: 1,
     },
     {

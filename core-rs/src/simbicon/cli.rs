@@ -134,6 +134,9 @@ pub fn config_of(o: &crate::common::cli::Options) -> CliResult<Config> {
             if k.trim() == "gait" {
                 return usage("--set: choose the gait with --gait");
             }
+            if k.trim() == "model" {
+                return usage("--set: choose the model with --model");
+            }
             set(&mut c, k.trim(), v.trim(), "set")?;
         }
     }

@@ -14,8 +14,8 @@
 //!   wrapped for WASM by `crate::wasm::simbicon`.
 //!
 //! - [`body3d`], [`walker3d`], [`report3d`], [`cli3d`]: the second scene, the paper's 3D walk
-//!   on the ragdoll of the DeepMimic humanoid (`pantin simbicon run --model 3d`; not in the
-//!   page yet).
+//!   on the ragdoll of the DeepMimic humanoid (`pantin simbicon run --model 3d`), and
+//!   [`lab3d`], the page's 3D walker (`model=3d`).
 
 pub mod biped;
 pub mod body3d;
@@ -23,6 +23,7 @@ pub mod cli;
 pub mod cli3d;
 pub mod gaits;
 pub mod lab;
+pub mod lab3d;
 mod params;
 pub mod planar;
 pub mod report;

@@ -9,7 +9,18 @@ use super::gaits::{self, Duration, Gait, MAX_ROWS, NAMES};
 use super::walker::Config;
 use crate::common::params::{find, Default, ParamDef};
 
-const DIRECTIONS: [&str; 2] = ["forward", "backward"];
+const DIRECTIONS: [&str; 4] = ["forward", "backward", "left", "right"];
+/// The two scenes: the paper's planar biped, the DeepMimic ragdoll's 3D walk.
+pub const MODELS: [&str; 2] = ["2d", "3d"];
+
+/// Defaults of the 3D scene where they differ from the planar biped's (Config3d::walk: its
+/// ground carries 8 sole corners, its time step is the one it walks at).
+const DT_3D: [(&str, Default); 1] = [("3d", Default::Num(2e-4))];
+const STIFFNESS_3D: [(&str, Default); 1] = [("3d", Default::Num(5e4))];
+const DAMPING_3D: [(&str, Default); 1] = [("3d", Default::Num(500.0))];
+const FRICTION_3D: [(&str, Default); 1] = [("3d", Default::Num(0.8))];
+const FALL_HEIGHT_3D: [(&str, Default); 1] = [("3d", Default::Num(0.55))];
+const FALL_ANGLE_3D: [(&str, Default); 1] = [("3d", Default::Num(1.0))];
 
 /// Field `j` of row `k` of gait `g`, in the order of a row's parameters (fc, dt, cd, cv, tor,
 /// swh, swk, swa, stk, sta); a flag as 0/1, a contact-ended state's dt as 0. Rows the gait
@@ -152,34 +163,35 @@ const S1: [ParamDef; 10] = row_params!(1);
 const S2: [ParamDef; 10] = row_params!(2);
 const S3: [ParamDef; 10] = row_params!(3);
 
-const fn table() -> [ParamDef; 62] {
-    let head: [ParamDef; 22] = [
+const fn table() -> [ParamDef; N] {
+    let head: [ParamDef; HEAD] = [
+        ParamDef::choice("model", &MODELS, "2d", "Scene: the paper's planar 7-link biped (2d) or the DeepMimic ragdoll's 3D walk (3d)").resetting(),
         ParamDef::choice("gait", &NAMES, "walk", "Gait of the paper's Table 1 (sets every state's row)").resetting(),
         ParamDef::float("kp", "N·m/rad", 0.0, 2000.0, 1.0, 300.0, "PD stiffness kp at every joint"),
         ParamDef::float("kd", "N·m·s/rad", 0.0, 200.0, 0.5, 30.0, "PD damping kd at every joint"),
         ParamDef::float("torque_limit", "N·m", 1.0, 2000.0, 1.0, 1000.0, "Torque limit |τ| at every joint"),
-        ParamDef::float("friction", "", 0.0, 2.0, 0.01, 0.65, "Ground friction coefficient μ"),
-        ParamDef::log("ground_stiffness", "N/m", 1e3, 1e6, 1e5, "Ground penalty stiffness (normal and tangential)").resetting(),
-        ParamDef::float("ground_damping", "N·s/m", 0.0, 20000.0, 10.0, 6000.0, "Ground penalty damping (normal and tangential)").resetting(),
+        ParamDef::float("friction", "", 0.0, 2.0, 0.01, 0.65, "Ground friction coefficient μ").with_default_by("model", &FRICTION_3D),
+        ParamDef::log("ground_stiffness", "N/m", 1e3, 1e6, 1e5, "Ground penalty stiffness (normal and tangential)").resetting().with_default_by("model", &STIFFNESS_3D),
+        ParamDef::float("ground_damping", "N·s/m", 0.0, 20000.0, 10.0, 6000.0, "Ground penalty damping (normal and tangential)").resetting().with_default_by("model", &DAMPING_3D),
         ParamDef::float("slope", "°", -15.0, 15.0, 0.5, 0.0, "Ground slope, positive uphill").resetting(),
         ParamDef::float("slope_x", "m", 0.0, 100.0, 0.1, 1.0, "Where the slope begins (flat before it)").resetting(),
         ParamDef::float("step_height", "m", 0.0, 0.5, 0.01, 0.0, "Height of a downward step ahead (0: none)").resetting(),
         ParamDef::float("step_x", "m", 0.2, 100.0, 0.1, 3.0, "Distance of the step from the start").resetting(),
-        ParamDef::log("dt", "s", 2e-5, 5e-4, 1e-4, "Time step h").resetting(),
+        ParamDef::log("dt", "s", 2e-5, 5e-4, 1e-4, "Time step h").resetting().with_default_by("model", &DT_3D),
         ParamDef::flag("balance_feedback", true, "Balance feedback θd = θd0 + cd·d + cv·v on the swing hip (off: cd = cv = 0)"),
         ParamDef::flag("world_frame", true, "Torso and swing hip controlled in the world frame (off: relative to the stance thigh and the trunk)"),
         ParamDef::flag("stance_hip_rule", true, "Stance hip τ_stance = −τ_torso − τ_swing (off: a plain PD on the stance hip)"),
         ParamDef::float("push_force", "N", 0.0, 2000.0, 10.0, 600.0, "Push force on the trunk"),
         ParamDef::float("push_duration", "s", 0.01, 1.0, 0.01, 0.1, "Push duration"),
         ParamDef::choice("push_direction", &DIRECTIONS, "forward", "Push direction"),
-        ParamDef::float("fall_height", "m", 0.1, 1.0, 0.01, 0.5, "A fall: the hip lower than this above the ground"),
-        ParamDef::float("fall_angle", "rad", 0.5, 3.0, 0.01, 1.4, "A fall: the trunk further than this from upright"),
+        ParamDef::float("fall_height", "m", 0.1, 1.0, 0.01, 0.5, "A fall: the hip (3d: the pelvis) lower than this above the ground").with_default_by("model", &FALL_HEIGHT_3D),
+        ParamDef::float("fall_angle", "rad", 0.5, 3.0, 0.01, 1.4, "A fall: the trunk (3d: the pelvis) further than this from upright").with_default_by("model", &FALL_ANGLE_3D),
         ParamDef::float("initial_speed", "m/s", -2.0, 3.0, 0.01, 0.0, "Initial forward speed of the standing biped").resetting(),
         ParamDef::float("gravity", "m/s²", 0.0, 20.0, 0.01, 9.81, "Gravity g").resetting(),
     ];
-    let mut t = [head[0]; 62];
+    let mut t = [head[0]; N];
     let mut i = 0;
-    while i < 22 {
+    while i < HEAD {
         t[i] = head[i];
         i += 1;
     }
@@ -188,7 +200,7 @@ const fn table() -> [ParamDef; 62] {
     while r < 4 {
         let mut j = 0;
         while j < 10 {
-            t[22 + 10 * r + j] = rows[r][j];
+            t[HEAD + 10 * r + j] = rows[r][j];
             j += 1;
         }
         r += 1;
@@ -196,7 +208,10 @@ const fn table() -> [ParamDef; 62] {
     t
 }
 
-const TABLE: [ParamDef; 62] = table();
+/// The shared parameters, then the rows.
+const HEAD: usize = 23;
+const N: usize = HEAD + 10 * MAX_ROWS;
+const TABLE: [ParamDef; N] = table();
 pub const PARAMS: &[ParamDef] = &TABLE;
 
 /// Sets parameter `name` of `config` to `value` (checked against the table; enums as a name
@@ -246,6 +261,8 @@ pub fn apply(config: &mut Config, name: &str, value: f64) -> Result<(), String> 
         "gravity" => config.gravity = x,
         // the push panel's values: the CLI's pushes come from --push
         "push_force" | "push_duration" | "push_direction" => {}
+        // the scene: the lab builds the walker of its model
+        "model" => {}
         _ => {
             let (k, field) = name
                 .strip_prefix('s')

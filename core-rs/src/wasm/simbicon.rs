@@ -199,3 +199,200 @@ impl SimbiconLabJs {
         self.lab.walker.config.torque_limit
     }
 }
+
+#[wasm_bindgen(typescript_custom_section)]
+const SIMBICON_READOUT_3D: &'static str = r#"
+/** The 3D walker now (SimbiconLab3dJs.readout). */
+export interface SimbiconReadout3d {
+  time: number;
+  steps: number;
+  state: number;
+  cause: string;
+  stateSince: number;
+  /** Stance leg (0: right, 1: left). */
+  stance: number;
+  /** Balance feedback inputs in the heading frame: d (m) and v (m/s), sagittal then coronal. */
+  d: Float64Array;
+  v: Float64Array;
+  /** The swing hip's targets with the feedback (rad): sagittal, coronal. */
+  swing: Float64Array;
+  /** Centre of mass x, y, z (m) and velocity (m/s). */
+  com: Float64Array;
+  /** The pelvis's tilt from upright (rad) and height (m). */
+  tilt: number;
+  pelvisHeight: number;
+  heading: number;
+  contactA: boolean;
+  contactB: boolean;
+  distance: number;
+  footfalls: number;
+  /** The push under way: sagittal, lateral (N). */
+  push: Float64Array;
+  /** |τ| per joint (N·m) in the order of joint_names, and the largest so far. */
+  tau: Float64Array;
+  maxTau: Float64Array;
+  fallTime: number;
+  fallState: number;
+  fallReason: string;
+  fallPush: number;
+  stopped: string;
+}
+"#;
+
+/// [`crate::simbicon::lab3d::Lab3d`] for JS: the chapter's 3D scene.
+#[wasm_bindgen]
+pub struct SimbiconLab3dJs {
+    lab: crate::simbicon::lab3d::Lab3d,
+}
+
+#[wasm_bindgen]
+impl SimbiconLab3dJs {
+    /// The 3D walker on the ragdoll of clip `name` (BVH text: the library's walk), with the
+    /// chapter's parameters (JSON by name). Throws naming what is wrong.
+    #[wasm_bindgen(constructor)]
+    pub fn new(params_json: &str, name: &str, bvh_text: &str) -> Result<SimbiconLab3dJs, JsError> {
+        crate::simbicon::lab3d::Lab3d::from_json(params_json, name, bvh_text)
+            .map(|lab| SimbiconLab3dJs { lab })
+            .map_err(js_err)
+    }
+
+    pub fn set(&mut self, name: &str, value_json: &str) -> Result<(), JsError> {
+        self.lab.set(name, value_json).map_err(js_err)
+    }
+
+    pub fn step(&mut self, n: u32) -> u32 {
+        self.lab.step(u64::from(n)) as u32
+    }
+
+    /// A push on the chest from now: sagittal (forward +) and lateral (right +) newtons.
+    pub fn push(&mut self, sagittal: f64, lateral: f64, duration: f64) -> Result<(), JsError> {
+        self.lab
+            .push_now(sagittal, lateral, duration)
+            .map_err(js_err)
+    }
+
+    #[wasm_bindgen(unchecked_return_type = "SimbiconReadout3d")]
+    pub fn readout(&self) -> JsValue {
+        let w = &self.lab.walker;
+        let c = &w.control;
+        let last = w.transitions.last();
+        let f64s = |x: &[f64]| JsValue::from(js_sys::Float64Array::from(x));
+        let fall = w.fall.as_ref();
+        let t = w.time();
+        let [lat, sag] = w.push_at(t);
+        let [tilt, height] = self.lab.pelvis();
+        let tau: Vec<f64> = crate::simbicon::body3d::JOINT_BODIES
+            .iter()
+            .map(|&b| {
+                let m = &w.body.model.bodies[b];
+                let n = m.joint.nv();
+                (0..n)
+                    .map(|k| w.tau[m.v_index + k] * w.tau[m.v_index + k])
+                    .sum::<f64>()
+                    .sqrt()
+            })
+            .collect();
+        record(&[
+            ("time", t.into()),
+            ("steps", (w.steps as f64).into()),
+            ("state", (w.state as f64).into()),
+            (
+                "cause",
+                JsValue::from_str(last.map_or("start", |s| s.cause.name())),
+            ),
+            ("stateSince", last.map_or(0.0, |s| s.time).into()),
+            ("stance", (c.stance as f64).into()),
+            ("d", f64s(&c.d)),
+            ("v", f64s(&c.v)),
+            ("swing", f64s(&c.swing)),
+            (
+                "com",
+                f64s(&[w.com.x, w.com.y, w.com.z, w.com_v.x, w.com_v.y, w.com_v.z]),
+            ),
+            ("tilt", tilt.into()),
+            ("pelvisHeight", height.into()),
+            ("heading", c.heading.into()),
+            ("contactA", w.contact[0].into()),
+            ("contactB", w.contact[1].into()),
+            ("distance", w.distance().into()),
+            (
+                "footfalls",
+                (w.footfalls.len().saturating_sub(1) as f64).into(),
+            ),
+            // + 0.0: an empty sum is −0.0
+            ("push", f64s(&[sag + 0.0, lat + 0.0])),
+            ("tau", f64s(&tau)),
+            ("maxTau", f64s(&w.max_torque)),
+            ("fallTime", fall.map_or(-1.0, |f| f.time).into()),
+            ("fallState", fall.map_or(-1.0, |f| f.state as f64).into()),
+            (
+                "fallReason",
+                JsValue::from_str(fall.map_or("", |f| f.reason.as_str())),
+            ),
+            (
+                "fallPush",
+                fall.and_then(|f| f.push).map_or(-1.0, |i| i as f64).into(),
+            ),
+            (
+                "stopped",
+                JsValue::from_str(w.stopped.as_deref().unwrap_or("")),
+            ),
+        ])
+    }
+
+    /// The bodies' capsules: per body a, b (world, m) and the radius, 7 numbers.
+    pub fn capsules(&self) -> Vec<f64> {
+        self.lab.capsules()
+    }
+
+    /// The sole corners: 8 points, xyz.
+    pub fn soles(&self) -> Vec<f64> {
+        self.lab.soles()
+    }
+
+    /// The chest's centre (world, m), where pushes act.
+    pub fn chest(&self) -> Vec<f64> {
+        self.lab.chest().to_array().to_vec()
+    }
+
+    pub fn n_states(&self) -> usize {
+        4
+    }
+
+    pub fn time(&self) -> f64 {
+        self.lab.walker.time()
+    }
+
+    pub fn ended(&self) -> bool {
+        self.lab.walker.ended()
+    }
+
+    pub fn summary_json(&self) -> String {
+        self.lab.summary().to_string()
+    }
+
+    pub fn hash(&self) -> String {
+        self.lab.walker.hash.hex()
+    }
+
+    /// The twelve actuated joints' names, in the order of `tau`.
+    pub fn joint_names(&self) -> Vec<String> {
+        crate::simbicon::body3d::JOINT_NAMES
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    }
+
+    /// Each joint's torque limit (N·m), in the order of `joint_names`.
+    pub fn limits(&self) -> Vec<f64> {
+        self.lab.limits().to_vec()
+    }
+
+    /// The parameters of the chapter's table the 3D walk reads.
+    pub fn used_params(&self) -> Vec<String> {
+        crate::simbicon::lab3d::USED_3D
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    }
+}

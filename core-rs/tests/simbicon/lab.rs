@@ -162,3 +162,29 @@ fn the_drawing_is_where_the_walker_is() {
     assert!((pts[3].1 - (2.0 * rise - 0.2)).abs() < 1e-12);
     assert!((pts[4].1 - (3.0 * rise - 0.2)).abs() < 1e-12);
 }
+
+#[test]
+fn the_pages_3d_scene_is_the_clis_3d_walk() {
+    use pantin_core::simbicon::lab3d::config_from_json as config_3d;
+    use pantin_core::simbicon::walker3d::Config3d;
+    // every parameter at its default for model = 3d, as the page sends them
+    let t: Value = serde_json::from_str(&table_json("simbicon", PARAMS)).unwrap();
+    let mut m = Map::new();
+    for p in t["params"].as_array().unwrap() {
+        let d = p["default_by"]["values"]
+            .get("3d")
+            .filter(|_| p["default_by"]["param"] == "model")
+            .cloned()
+            .unwrap_or_else(|| p["default"].clone());
+        m.insert(p["name"].as_str().unwrap().to_string(), d);
+    }
+    m.insert("model".into(), json!("3d"));
+    assert_eq!(
+        config_3d(&Value::Object(m.clone()).to_string()).unwrap(),
+        Config3d::walk()
+    );
+    m.insert("friction".into(), json!(5.0));
+    assert!(config_3d(&Value::Object(m).to_string())
+        .unwrap_err()
+        .contains("friction"));
+}

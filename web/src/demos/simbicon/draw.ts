@@ -2,7 +2,8 @@
 // B behind, the stance leg darker), the target pose as ghost limbs, the centre of mass with the
 // balance feedback's d and v as arrows, and the push on the trunk.
 import type { DemoContext } from '../../app/types';
-import type { SimbiconLabJs, SimbiconReadout } from '../../pkg/pantin_core.js';
+import type { SimbiconLab3dJs, SimbiconLabJs, SimbiconReadout } from '../../pkg/pantin_core.js';
+import type { View } from './view';
 
 type RGBA = [number, number, number, number];
 const TRUNK: RGBA = [0.93, 0.62, 0.3, 1];
@@ -119,5 +120,49 @@ export function drawScene(ctx: DemoContext, lab: SimbiconLabJs | null, r: Simbic
     const len = PUSH_SCALE * r.push;
     arrow(pr, tx! - len, ty!, tx!, ty!, 0.25);
     rd.lines(new Float32Array(pr), PUSH_ARROW);
+  }
+}
+
+/** The 3D scene: the ground, the ragdoll's capsules (the stance leg darker), the sole corners
+ * in contact, the centre of mass with d and v in the ground plane, the push on the chest. */
+export function drawScene3d(ctx: DemoContext, lab: SimbiconLab3dJs, r: View) {
+  const rd = ctx.renderer;
+  const cam = rd.camera;
+  const [cx, cy, cz, vx, , vz] = r.com as [number, number, number, number, number, number];
+  cam.target = [cx, cam.target[1], cz];
+  rd.ground({ size: 200, gridStep: 0.5 });
+  const caps = lab.capsules();
+  const n = caps.length / 7;
+  const a = new Float32Array(3 * n);
+  const b = new Float32Array(3 * n);
+  const rad = new Float32Array(n);
+  const col = new Float32Array(4 * n);
+  // bodies after the pelvis, chest and neck: the arms (2 each), then the legs (3 each: right, left)
+  const legOf = (k: number) => (k >= n - 6 ? (k >= n - 3 ? 1 : 0) : -1);
+  for (let k = 0; k < n; k++) {
+    a.set([caps[7 * k]!, caps[7 * k + 1]!, caps[7 * k + 2]!], 3 * k);
+    b.set([caps[7 * k + 3]!, caps[7 * k + 4]!, caps[7 * k + 5]!], 3 * k);
+    rad[k] = caps[7 * k + 6]!;
+    const l = legOf(k);
+    const c = l < 0 ? TRUNK : LEG[l]!;
+    const dim = l === r.stance ? STANCE_DIM : 1;
+    col.set([c[0] * dim, c[1] * dim, c[2] * dim, c[3]], 4 * k);
+  }
+  rd.capsules(a, b, rad, col);
+  const soles = lab.soles();
+  rd.spheres(new Float32Array(soles), 0.012, [0.9, 0.9, 0.9, 1]);
+  rd.spheres(new Float32Array([cx, cy, cz]), 0.035, [1, 1, 1, 1]);
+  // v: the centre of mass's horizontal velocity, drawn on the ground under it
+  const vr: number[] = [];
+  const y = 0.01;
+  vr.push(cx, y, cz, cx + V_SCALE * vx, y, cz + V_SCALE * vz);
+  vr.push(cx, y, cz, cx, cy, cz);
+  rd.lines(new Float32Array(vr), V_ARROW);
+  if (r.push !== 0 || r.pushLat !== 0) {
+    const [px, py, pz] = lab.chest();
+    // forward is +x at heading 0; right is +z (the 3D walker's frame)
+    const fx = PUSH_SCALE * r.push;
+    const fz = PUSH_SCALE * r.pushLat;
+    rd.lines(new Float32Array([px! - fx, py!, pz! - fz, px!, py!, pz!]), PUSH_ARROW);
   }
 }

@@ -1,14 +1,17 @@
-// Chapter 11: SIMBICON walking. The paper's planar biped and its controller run in the Rust core
-// (SimbiconLabJs, WASM: core-rs/src/simbicon/); this page forwards the parameters (a live change
-// for the gains, rows, ablations and friction; a new walker for those that reset: the gait, the
-// terrain, the time step), records the plots, pauses and explains a fall, applies pushes and runs
-// the paper's push test on a second walker. Its parts: the panel and plots (panel.ts) and the
+// Chapter 11: SIMBICON walking. Two scenes, both run in the Rust core (WASM,
+// core-rs/src/simbicon/): the paper's planar biped (SimbiconLabJs) and the paper's 3D walk on the
+// DeepMimic ragdoll (SimbiconLab3dJs, model=3d, on the library's walk clip). This page forwards
+// the parameters (a live change for the gains, rows, ablations and friction; a new walker for
+// those that reset: the scene, the gait, the terrain, the time step), records the plots, pauses
+// and explains a fall, applies pushes and runs the paper's push test (2D) on a second walker.
+// Its parts: the two scenes behind one read-out (view.ts), the panel and plots (panel.ts) and the
 // drawing (draw.ts).
 import type { DemoContext, DemoInstance, DemoState, ParamValue } from '../../app/types';
 import { loadCore } from '../../app/wasm';
-import type { SimbiconLabJs, SimbiconReadout } from '../../pkg/pantin_core.js';
-import { drawScene } from './draw';
+import { libraryClip } from '../../app/motions';
+import { drawScene, drawScene3d } from './draw';
 import { createPanel, type PushTestResult } from './panel';
+import { viewOf, type Scene, type View } from './view';
 
 /** The push test's protocol: 10 pushes 5 s apart from t = 5 s, judged up to 4 s after the last. */
 const PUSH_TEST_SECONDS = 55;
@@ -20,23 +23,52 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   const P = ctx.params;
   const table = JSON.parse(core.chapterParams('simbicon')) as { params: { name: string; resets: boolean }[] };
   const resets = new Set(table.params.filter((p) => p.resets).map((p) => p.name));
-  let lab: SimbiconLabJs | null = null;
-  let last: SimbiconReadout | null = null;
+  let scene: Scene | null = null;
+  let last: View | null = null;
+  /** The library's walk (the 3D walker's body), fetched when the 3D scene first opens. */
+  let walkText: string | null = null;
   let frames = 0;
   let disposed = false;
   let pushTestRun: Promise<PushTestResult> | null = null;
   let lastPushTest: PushTestResult | null = null;
 
   const build = () => {
-    lab?.free();
-    lab = new core.SimbiconLabJs(JSON.stringify(P));
-    last = lab.readout();
+    scene?.lab.free();
+    scene = null;
+    scene =
+      P.model === '3d'
+        ? { kind: '3d', lab: new core.SimbiconLab3dJs(JSON.stringify(P), 'walk', walkText ?? '') }
+        : { kind: '2d', lab: new core.SimbiconLabJs(JSON.stringify(P)) };
+    last = viewOf(scene);
   };
-  const pushForce = () => (P.push_direction === 'backward' ? -1 : 1) * Number(P.push_force);
+  /** Builds the scene, fetching the walk clip first for the 3D one. */
+  const rebuild = async () => {
+    if (P.model === '3d' && walkText === null) walkText = (await libraryClip('walk')).text;
+    build();
+    if (P.model === '3d' && P.gait !== 'walk')
+      ctx.notice({
+        en: `The 3D scene walks the paper's 3D walk: the gait (${String(P.gait)}), kp, kd, the torque limit, the rows and the frame ablations are the planar biped's.`,
+        fr: `La scène 3D marche selon la marche 3D de l’article : l’allure (${String(P.gait)}), kp, kd, le couple max, les lignes et les ablations de repère sont ceux du bipède plan.`,
+      });
+  };
+  /** The push of the panel: sagittal and lateral newtons (lateral pushes exist in 3D only). */
+  const pushForces = (): [number, number] => {
+    const f = Number(P.push_force);
+    switch (P.push_direction) {
+      case 'backward':
+        return [-f, 0];
+      case 'left':
+        return [0, -f];
+      case 'right':
+        return [0, f];
+      default:
+        return [f, 0];
+    }
+  };
 
   /** Pauses with the reason once the walker fell or stopped. */
   function check() {
-    if (!lab || !last || !lab.ended()) return;
+    if (!scene || !last || !scene.lab.ended()) return;
     const r = last;
     if (r.stopped) {
       ctx.explode({
@@ -45,12 +77,15 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       });
       return;
     }
-    const push =
-      r.fallPush >= 0
-        ? (JSON.parse(lab.summary_json()) as { pushes: { time: number; force: number }[] }).pushes[r.fallPush]
-        : null;
-    const pushEn = push ? ` after the push of ${push.force.toFixed(0)} N at ${push.time.toFixed(2)} s` : '';
-    const pushFr = push ? ` après la poussée de ${push.force.toFixed(0)} N à ${push.time.toFixed(2)} s` : '';
+    const pushes = (
+      JSON.parse(scene.lab.summary_json()) as {
+        pushes: { time: number; force?: number; sagittal?: number; lateral?: number }[];
+      }
+    ).pushes;
+    const push = r.fallPush >= 0 ? pushes[r.fallPush] : undefined;
+    const pushN = push ? (push.force ?? Math.hypot(push.sagittal ?? 0, push.lateral ?? 0)).toFixed(0) : '';
+    const pushEn = push ? ` after the push of ${pushN} N at ${push.time.toFixed(2)} s` : '';
+    const pushFr = push ? ` après la poussée de ${pushN} N à ${push.time.toFixed(2)} s` : '';
     const hintEn = P.balance_feedback ? '' : ' The balance feedback is off: switch it on to see the walk recover.';
     const hintFr = P.balance_feedback
       ? ''
@@ -65,15 +100,29 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   }
 
   function push() {
-    if (!lab) return;
-    lab.push(pushForce(), Number(P.push_duration));
-    last = lab.readout();
+    if (!scene) return;
+    const [sag, lat] = pushForces();
+    const dur = Number(P.push_duration);
+    if (scene.kind === '3d') scene.lab.push(sag, lat, dur);
+    else if (lat !== 0)
+      ctx.notice({
+        en: 'The planar biped has no sideways: push it forward or backward (left and right are the 3D scene’s).',
+        fr: 'Le bipède plan n’a pas de côté : poussez-le vers l’avant ou l’arrière (gauche et droite sont pour la scène 3D).',
+      });
+    else scene.lab.push(sag, dur);
+    last = viewOf(scene);
   }
 
   /** The paper's protocol on a fresh walker of the same parameters, in slices; resolves with the pushes. */
   function pushTest(): Promise<PushTestResult> {
     if (pushTestRun) return pushTestRun;
-    const force = pushForce();
+    if (P.model === '3d')
+      return Promise.reject(
+        new Error(
+          'the push test runs the paper’s 2D protocol: `pantin simbicon run --model 3d --push paper3d` is the 3D one',
+        ),
+      );
+    const [force] = pushForces();
     const duration = Number(P.push_duration);
     const t = new core.SimbiconLabJs(JSON.stringify(P));
     t.paper_protocol(force, duration);
@@ -116,9 +165,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     return pushTestRun;
   }
 
-  build();
-  const current = (): SimbiconLabJs | null => lab;
-  const panel = createPanel(ctx, { push, pushTest: () => void pushTest() }, current()?.joint_names() ?? []);
+  await rebuild();
+  const panel = createPanel(ctx, { push, pushTest: () => void pushTest().catch((e: Error) => ctx.notice(e.message)) });
   const onKey = (e: KeyboardEvent) => {
     const tag = (e.target as HTMLElement | null)?.tagName;
     if (tag === 'INPUT' || tag === 'SELECT' || tag === 'TEXTAREA') return;
@@ -134,39 +182,47 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
   const inst: DemoInstance = {
     dt: () => Number(P.dt),
     step(n) {
-      if (!lab) return;
+      const sc = scene;
+      if (!sc) return;
       // about 60 plot points per simulated second
       const every = Math.max(1, Math.round(1 / 60 / Number(P.dt)));
-      const limit = lab.torque_limit();
       let left = n;
       while (left > 0) {
-        const k = lab.step(Math.min(left, every));
+        const k = sc.lab.step(Math.min(left, every));
         left -= k;
-        last = lab.readout();
-        panel.record(last, limit);
-        if (lab.ended()) break;
+        last = viewOf(sc);
+        panel.record(last);
+        if (sc.lab.ended()) break;
       }
       check();
     },
     reset() {
       build();
       panel.clearPlots();
-      panel.update(lab);
+      panel.update(last);
     },
     paramChanged(key: string, value: ParamValue) {
       if (resets.has(key)) {
-        build();
         panel.clearPlots();
-      } else lab?.set(key, JSON.stringify(value));
-      panel.update(lab);
+        rebuild().then(
+          () => panel.update(last),
+          (e: unknown) => ctx.notice(`simbicon: ${e instanceof Error ? e.message : String(e)}`),
+        );
+        return;
+      }
+      scene?.lab.set(key, JSON.stringify(value));
+      if (scene) last = viewOf(scene);
+      panel.update(last);
     },
     frame() {
-      if (++frames % 6 === 0) panel.update(lab);
+      if (++frames % 6 === 0) panel.update(last);
     },
     render() {
-      drawScene(ctx, lab, last);
+      const sc = scene;
+      if (sc?.kind === '3d' && last) drawScene3d(ctx, sc.lab, last);
+      else drawScene(ctx, sc?.kind === '2d' ? sc.lab : null, sc?.kind === '2d' ? sc.lab.readout() : null);
     },
-    time: () => lab?.time() ?? 0,
+    time: () => scene?.lab.time() ?? 0,
     getState(): DemoState {
       const r = last;
       if (!r) return { t: 0 };
@@ -175,11 +231,11 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         steps: r.steps,
         state: r.state,
         stance: r.stance,
-        d: r.d,
-        v: r.v,
-        targets: r.targets,
-        tau: r.tau,
-        com: r.com,
+        d: new Float64Array(r.d),
+        v: new Float64Array(r.v),
+        swing: new Float64Array(r.swing),
+        tau: new Float64Array(r.tau),
+        com: new Float64Array(r.com),
         trunk: r.trunk,
         distance: r.distance,
         footfalls: r.footfalls,
@@ -190,32 +246,39 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       throw new Error('simbicon: the state lives in the core; reset, or change a parameter');
     },
     actions: {
-      /** The walker now (SimbiconReadout, arrays as plain arrays). */
+      /** The scene's core read-out (SimbiconReadout or SimbiconReadout3d), arrays as plain arrays. */
       readout: () => {
-        const r = lab?.readout();
-        return r && { ...r, targets: [...r.targets], tau: [...r.tau], maxTau: [...r.maxTau], com: [...r.com] };
+        const r = scene?.lab.readout();
+        if (!r) return null;
+        return Object.fromEntries(
+          Object.entries(r).map(([k, v]) => [k, v instanceof Float64Array ? Array.from(v) : (v as unknown)]),
+        );
       },
-      /** The same JSON as `pantin simbicon run` prints (without the wall-clock fields). */
-      summary: () => (lab ? JSON.parse(lab.summary_json()) : null),
+      /** The read-out both scenes share (view.ts). */
+      view: () => last,
+      /** Which scene runs: '2d' or '3d'. */
+      scene: () => scene?.kind ?? null,
+      /** The same JSON as `pantin simbicon run [--model 3d]` prints (without the wall-clock fields). */
+      summary: () => (scene ? JSON.parse(scene.lab.summary_json()) : null),
       /** FNV-1a 64 of every step's state (the CLI's `hash` for the same parameters and steps). */
-      hash: () => lab?.hash() ?? '',
+      hash: () => scene?.lab.hash() ?? '',
       /** A push now with the panel's force, duration and direction. */
       push: () => push(),
-      /** Runs the paper's push test on a fresh walker; resolves with its result. */
+      /** Runs the paper's push test on a fresh walker (2D); resolves with its result. */
       pushTest: () => pushTest(),
       lastPushTest: () => lastPushTest,
       /** Points pushed to each plot since the last reset. */
       plotPoints: () => panel.points(),
       /** The number of FSM states of the gait (2 N). */
-      states: () => lab?.n_states() ?? 0,
+      states: () => scene?.lab.n_states() ?? 0,
     },
     dispose() {
       disposed = true;
       window.removeEventListener('keydown', onKey);
-      lab?.free();
-      lab = null;
+      scene?.lab.free();
+      scene = null;
     },
   };
-  panel.update(lab);
+  panel.update(last);
   return inst;
 }

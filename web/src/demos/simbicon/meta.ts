@@ -53,6 +53,19 @@ export const meta: DemoMeta = {
   status: 'ready',
   params: [
     {
+      key: 'model',
+      label: l('scene', 'scène'),
+      group: gaitG,
+      help: l(
+        '3D: the paper’s 3D walk on the DeepMimic ragdoll (its own rows and gains)',
+        '3D : la marche 3D de l’article sur la poupée DeepMimic (ses lignes et gains à elle)',
+      ),
+      options: [
+        opt('2d', 'planar biped (the paper’s 2D model)', 'bipède plan (le modèle 2D de l’article)'),
+        opt('3d', '3D ragdoll (the paper’s 3D walk)', 'poupée 3D (la marche 3D de l’article)'),
+      ],
+    },
+    {
       key: 'gait',
       label: l('gait (Table 1)', 'allure (tableau 1)'),
       group: gaitG,
@@ -111,7 +124,12 @@ export const meta: DemoMeta = {
       key: 'push_direction',
       label: l('push direction', 'sens de la poussée'),
       group: pushG,
-      options: [opt('forward', 'forward', 'vers l’avant'), opt('backward', 'backward', 'vers l’arrière')],
+      options: [
+        opt('forward', 'forward', 'vers l’avant'),
+        opt('backward', 'backward', 'vers l’arrière'),
+        opt('left', 'left (3D)', 'à gauche (3D)'),
+        opt('right', 'right (3D)', 'à droite (3D)'),
+      ],
     },
     {
       key: 'dt',
@@ -132,13 +150,15 @@ export const meta: DemoMeta = {
 <p><b>World frame.</b> The torso and the swing hip are controlled in the world frame, not relative to their parent: $\\tau_{torso} = k_p(\\theta_{tor} - \\theta_{trunk}) - k_d\\,\\omega_{trunk}$ is a torque the hips must apply to the trunk. The stance hip supplies what the swing hip does not: $$\\tau_{stance} = -\\tau_{torso} - \\tau_{swing}.$$</p>
 <p><b>Balance feedback</b> on the swing hip’s target: $$\\theta_d = \\theta_{d0} + c_d\\,d + c_v\\,v,$$ with $d$ the horizontal distance from the stance ankle to the centre of mass and $v$ the centre of mass’s horizontal velocity. Falling forward ($d, v > 0$) swings the leg further forward: the next step lands ahead and catches the body, as an inverted pendulum is caught by placing its foot.</p>
 <p><b>What to try.</b> Switch the balance feedback off: it falls within a few steps. Push it (the button or the key p) and watch the next steps adapt; run the paper’s push test. Put the torso in the parent frame, or a plain PD on the stance hip, and see the trunk wobble or fall. Switch gaits: every gait of Table 1 uses the same controller with other numbers.</p>
-<p><b>The model</b> (paper §7): 7 links in the sagittal plane (trunk 70 kg, 0.48 m; thighs 5 kg, 0.45 m; shanks 4 kg, 0.45 m; feet 1 kg, 0.2 m), simulated in reduced coordinates by the articulated-body algorithm of chapter 7 at the paper’s 0.1 ms, a penalty ground under the four sole corners with friction $\\mu$.</p>`,
+<p><b>The model</b> (paper §7): 7 links in the sagittal plane (trunk 70 kg, 0.48 m; thighs 5 kg, 0.45 m; shanks 4 kg, 0.45 m; feet 1 kg, 0.2 m), simulated in reduced coordinates by the articulated-body algorithm of chapter 7 at the paper’s 0.1 ms, a penalty ground under the four sole corners with friction $\\mu$.</p>
+<p><b>The 3D scene</b> runs the same controller on the ragdoll of the DeepMimic humanoid (chapter 6’s bodies, 52 kg): the swing hip gets feedback in both planes, sagittal and coronal, $$\\theta_d^{sag} = \\theta_{d0} + c_d\\,d_{sag} + c_v\\,v_{sag}, \\qquad \\theta_d^{cor} = c_d\\,d_{cor} + c_v\\,v_{cor},$$ in the character’s heading frame, with the paper’s 3D walk parameters (its own rows and gains: the planar biped’s gait, kp, kd, limit and rows do not apply). It walks; it does not yet survive the paper’s 3D chest pushes scaled to its mass (README, “The 3D walk”).</p>`,
     fr: `<p><b>SIMBICON</b> (Yin, Loken et van de Panne, SIGGRAPH 2007) fait marcher un bipède simulé avec quatre ingrédients : une machine à états finis, un contrôle PD vers des angles cibles, un tronc et une hanche libre dans le repère du monde, et une ligne de rétroaction d’équilibre.</p>
 <p><b>La machine à états.</b> Chaque état donne des angles cibles pour chaque articulation. Une marche en a quatre : l’état 0 (jambe A en appui, la jambe libre se lève) dure son $dt$ ; l’état 1 (la jambe libre redescend) finit quand le pied libre touche le sol ; les états 2 et 3 les reprennent en miroir, jambes échangées. Le tableau 1 de l’article donne une ligne par paire miroir ; le panneau montre les curseurs de chaque ligne.</p>
 <p><b>Contrôle PD</b> à chaque articulation : $$\\tau = k_p(\\theta_d - \\theta) - k_d\\,\\dot\\theta,$$ les mêmes gains partout (l’article : $k_p = 300$ N·m/rad, $k_d = 30$ N·m·s/rad), chaque couple borné par $|\\tau| \\le \\tau_{max}$.</p>
 <p><b>Repère du monde.</b> Le tronc et la hanche libre sont contrôlés dans le repère du monde, pas relativement à leur parent : $\\tau_{tronc} = k_p(\\theta_{tor} - \\theta_{tronc}) - k_d\\,\\omega_{tronc}$ est un couple que les hanches doivent appliquer au tronc. La hanche d’appui fournit ce que la hanche libre ne donne pas : $$\\tau_{appui} = -\\tau_{tronc} - \\tau_{libre}.$$</p>
 <p><b>Rétroaction d’équilibre</b> sur la cible de la hanche libre : $$\\theta_d = \\theta_{d0} + c_d\\,d + c_v\\,v,$$ avec $d$ la distance horizontale de la cheville d’appui au centre de masse et $v$ la vitesse horizontale du centre de masse. En tombant vers l’avant ($d, v > 0$), la jambe avance davantage : le pas suivant se pose devant et rattrape le corps, comme on rattrape un pendule inversé en plaçant son pied.</p>
 <p><b>À essayer.</b> Coupez la rétroaction d’équilibre : il tombe en quelques pas. Poussez-le (le bouton ou la touche p) et regardez les pas suivants s’adapter ; lancez le test de poussées de l’article. Mettez le tronc dans le repère parent, ou un simple PD sur la hanche d’appui, et voyez le tronc osciller ou tomber. Changez d’allure : chaque allure du tableau 1 est le même contrôleur avec d’autres nombres.</p>
-<p><b>Le modèle</b> (article §7) : 7 segments dans le plan sagittal (tronc 70 kg, 0,48 m ; cuisses 5 kg, 0,45 m ; jambes 4 kg, 0,45 m ; pieds 1 kg, 0,2 m), simulé en coordonnées réduites par l’algorithme des corps articulés du chapitre 7 au pas de l’article, 0,1 ms, un sol par pénalité sous les quatre coins des semelles avec un frottement $\\mu$.</p>`,
+<p><b>Le modèle</b> (article §7) : 7 segments dans le plan sagittal (tronc 70 kg, 0,48 m ; cuisses 5 kg, 0,45 m ; jambes 4 kg, 0,45 m ; pieds 1 kg, 0,2 m), simulé en coordonnées réduites par l’algorithme des corps articulés du chapitre 7 au pas de l’article, 0,1 ms, un sol par pénalité sous les quatre coins des semelles avec un frottement $\\mu$.</p>
+<p><b>La scène 3D</b> applique le même contrôleur à la poupée de l’humanoïde DeepMimic (les corps du chapitre 6, 52 kg) : la hanche libre reçoit une rétroaction dans les deux plans, sagittal et frontal, $$\\theta_d^{sag} = \\theta_{d0} + c_d\\,d_{sag} + c_v\\,v_{sag}, \\qquad \\theta_d^{fro} = c_d\\,d_{fro} + c_v\\,v_{fro},$$ dans le repère de cap du personnage, avec les paramètres de la marche 3D de l’article (ses lignes et gains à elle : l’allure, kp, kd, la limite et les lignes du bipède plan ne s’y appliquent pas). Il marche ; il ne résiste pas encore aux poussées 3D de l’article sur la poitrine, ramenées à sa masse (README, « The 3D walk »).</p>`,
   },
 };

@@ -2,10 +2,22 @@
 // button and the push test) and the four plots: FSM state, centre-of-mass speed, torso angle
 // and its target, torque per joint with the limit.
 import type { DemoContext, Plot } from '../../app/types';
-import type { SimbiconLabJs, SimbiconReadout } from '../../pkg/pantin_core.js';
+import type { View } from './view';
 
 export const JOINT_COLORS = ['#ff9f43', '#f6d55c', '#e66', '#5fb3ff', '#7bd389', '#c9a0ff'];
 const JOINT_FR: Record<string, string> = {
+  waist: 'taille',
+  neck: 'cou',
+  shoulder_r: 'épaule droite',
+  elbow_r: 'coude droit',
+  shoulder_l: 'épaule gauche',
+  elbow_l: 'coude gauche',
+  hip_r: 'hanche droite',
+  knee_r: 'genou droit',
+  ankle_r: 'cheville droite',
+  hip_l: 'hanche gauche',
+  knee_l: 'genou gauche',
+  ankle_l: 'cheville gauche',
   hip_a: 'hanche A',
   knee_a: 'genou A',
   ankle_a: 'cheville A',
@@ -33,10 +45,10 @@ export interface PushTestResult {
 }
 
 export interface Panel {
-  /** Status, FSM, feedback terms and torque bars from the lab's readout. */
-  update(lab: SimbiconLabJs | null): void;
+  /** Status, FSM, feedback terms and torque bars. */
+  update(v: View | null): void;
   /** One point on every plot. */
-  record(r: SimbiconReadout, limit: number): void;
+  record(v: View): void;
   clearPlots(): void;
   /** The push test's progress (0–1) or its result. */
   pushTest(progress: number | null, result: PushTestResult | null): void;
@@ -44,11 +56,7 @@ export interface Panel {
   points(): Record<string, number>;
 }
 
-export function createPanel(
-  ctx: DemoContext,
-  actions: { push(): void; pushTest(): void },
-  jointNames: string[],
-): Panel {
+export function createPanel(ctx: DemoContext, actions: { push(): void; pushTest(): void }): Panel {
   const fr = () => ctx.lang() === 'fr';
   const L = (en: string, frText: string) => (fr() ? frText : en);
   const box = document.createElement('div');
@@ -81,7 +89,10 @@ export function createPanel(
       series: [{ label: 'v', color: '#5fb3ff' }],
     }),
     torso: ctx.addPlot({
-      title: { en: 'Torso angle (world) and its target', fr: 'Angle du tronc (monde) et sa cible' },
+      title: {
+        en: 'Torso angle (world) and its target (3D: the pelvis’s tilt)',
+        fr: 'Angle du tronc (monde) et sa cible (3D : inclinaison du bassin)',
+      },
       xLabel: 't [s]',
       yLabel: 'rad',
       mode: 'time',
@@ -92,13 +103,19 @@ export function createPanel(
       ],
     }),
     torque: ctx.addPlot({
-      title: { en: 'Joint torques and the limit', fr: 'Couples articulaires et la limite' },
+      title: {
+        en: 'Leg torques and the hips’ limit (legs A, B; 3D: |τ|, right, left)',
+        fr: 'Couples des jambes et la limite des hanches (jambes A, B ; 3D : |τ|, droite, gauche)',
+      },
       xLabel: 't [s]',
       yLabel: 'N·m',
       mode: 'time',
       window: 600,
       series: [
-        ...jointNames.map((n, i) => ({ label: n, color: JOINT_COLORS[i]! })),
+        ...['hip A·R', 'knee A·R', 'ankle A·R', 'hip B·L', 'knee B·L', 'ankle B·L'].map((n, i) => ({
+          label: n,
+          color: JOINT_COLORS[i]!,
+        })),
         { label: '+limit', color: '#888', dash: [2, 4] },
         { label: '−limit', color: '#888', dash: [2, 4] },
       ],
@@ -118,13 +135,13 @@ export function createPanel(
     );
   }
 
-  function update(lab: SimbiconLabJs | null) {
+  function update(r: View | null) {
     texts();
-    if (!lab) return;
-    const r = lab.readout();
-    const n = lab.n_states();
+    if (!r) return;
+    const n = r.nStates;
     const half = n / 2;
-    const leg = r.stance === 0 ? 'A' : 'B';
+    const leg = r.legs[r.stance]!;
+    const legFr = r.kind === '2d' ? leg : leg === 'right' ? 'droite' : 'gauche';
     const cause =
       r.cause === 'contact'
         ? L('swing-foot contact', 'contact du pied libre')
@@ -145,40 +162,48 @@ export function createPanel(
       status.className = '';
       status.innerHTML = L(
         `<b>State ${r.state}</b>, leg ${leg} in stance; began at ${r.stateSince.toFixed(3)} s by ${cause}.`,
-        `<b>État ${r.state}</b>, jambe ${leg} en appui ; commencé à ${r.stateSince.toFixed(3)} s par ${cause}.`,
+        `<b>État ${r.state}</b>, jambe ${legFr} en appui ; commencé à ${r.stateSince.toFixed(3)} s par ${cause}.`,
       );
     }
     el('fsm').innerHTML = Array.from({ length: n }, (_, s) => {
       const row = s % half;
       return `<span class="${s === r.state ? 'on' : ''}" data-state="${s}" title="${L('row', 'ligne')} ${row}">${s}</span>`;
     }).join('→');
-    const [tor, swh] = [r.targets[0]!, r.targets[1]!];
+    const f = (x: number, k = 3) => x.toFixed(k);
+    const feedback =
+      r.kind === '2d'
+        ? `d = ${f(r.d[0]!)} m, v = ${f(r.v[0]!)} m/s → θd ${L('of the swing hip', 'de la hanche libre')} = ${f(r.swing[0]!)} rad; ` +
+          `${L('torso target', 'cible du tronc')} ${f(r.trunkTarget!, 2)} rad, ${L('trunk', 'tronc')} ${f(r.trunk)} rad.`
+        : `${L('sagittal', 'sagittal')}: d = ${f(r.d[0]!)} m, v = ${f(r.v[0]!)} m/s → θd = ${f(r.swing[0]!)} rad; ` +
+          `${L('coronal', 'frontal')}: d = ${f(r.d[1]!)} m, v = ${f(r.v[1]!)} m/s → θd = ${f(r.swing[1]!)} rad; ` +
+          `${L('pelvis tilt', 'inclinaison du bassin')} ${f(r.trunk)} rad.`;
+    const speed = r.time > 0 ? r.distance / r.time : 0;
+    const push = Math.hypot(r.push, r.pushLat);
     el('feedback').innerHTML =
-      `d = ${r.d.toFixed(3)} m, v = ${r.v.toFixed(3)} m/s → θd ${L('of the swing hip', 'de la hanche libre')} = ${swh.toFixed(3)} rad; ` +
-      `${L('torso target', 'cible du tronc')} ${tor.toFixed(2)} rad, ${L('trunk', 'tronc')} ${r.trunk.toFixed(3)} rad.<br>` +
-      `${L('Walked', 'Parcouru')} ${r.distance.toFixed(2)} m ${L('in', 'en')} ${r.footfalls} ${L('steps', 'pas')}, ` +
-      `${L('mean speed', 'vitesse moyenne')} ${(r.time > 0 ? r.distance / r.time : 0).toFixed(2)} m/s; ${L('hip', 'hanche')} ${r.hipHeight.toFixed(3)} m ${L('above the ground', 'au-dessus du sol')}` +
-      (r.push !== 0 ? `; <b>${L('push', 'poussée')} ${r.push.toFixed(0)} N</b>` : '');
-    const limit = lab.torque_limit();
+      `${feedback}<br>${L('Walked', 'Parcouru')} ${r.distance.toFixed(2)} m ${L('in', 'en')} ${r.footfalls} ${L('steps', 'pas')}, ` +
+      `${L('mean speed', 'vitesse moyenne')} ${speed.toFixed(2)} m/s; ${r.kind === '2d' ? L('hip', 'hanche') : L('pelvis', 'bassin')} ${r.height.toFixed(3)} m ${L('above the ground', 'au-dessus du sol')}` +
+      (push !== 0 ? `; <b>${L('push', 'poussée')} ${push.toFixed(0)} N</b>` : '');
     el('torques').innerHTML =
-      `<tr><th>${L('joint', 'articulation')}</th><th>|τ| / ${L('limit', 'limite')} ${limit.toFixed(0)} N·m</th><th>τ [N·m]</th><th>max |τ|</th></tr>` +
-      jointNames
+      `<tr><th>${L('joint', 'articulation')}</th><th>|τ| / ${L('limit', 'limite')}</th><th>τ [N·m]</th><th>max |τ|</th><th>${L('limit', 'limite')}</th></tr>` +
+      r.joints
         .map((name, i) => {
           const tau = r.tau[i]!;
-          const w = Math.min(100, (100 * Math.abs(tau)) / limit);
-          return `<tr><td><span class="swatch" style="background:${JOINT_COLORS[i]}"></span>${fr() ? (JOINT_FR[name] ?? name) : name}</td>
-            <td><div class="simbicon-bar"><div style="width:${w.toFixed(1)}%;background:${JOINT_COLORS[i]}"></div></div></td>
-            <td>${tau.toFixed(1)}</td><td>${r.maxTau[i]!.toFixed(0)}</td></tr>`;
+          const lim = r.limits[i]!;
+          const w = Math.min(100, (100 * Math.abs(tau)) / lim);
+          const color = JOINT_COLORS[i % JOINT_COLORS.length]!;
+          return `<tr><td><span class="swatch" style="background:${color}"></span>${fr() ? (JOINT_FR[name] ?? name) : name}</td>
+            <td><div class="simbicon-bar"><div style="width:${w.toFixed(1)}%;background:${color}"></div></div></td>
+            <td>${tau.toFixed(1)}</td><td>${r.maxTau[i]!.toFixed(0)}</td><td>${lim.toFixed(0)}</td></tr>`;
         })
         .join('');
   }
 
-  function record(r: SimbiconReadout, limit: number) {
+  function record(r: View) {
     const t = r.time;
     plots.state!.push(t, [r.state]);
-    plots.speed!.push(t, [r.com[2]!]);
-    plots.torso!.push(t, [r.trunk, r.targets[0]!]);
-    plots.torque!.push(t, [...Array.from(r.tau), limit, -limit]);
+    plots.speed!.push(t, [r.com[3]!]);
+    plots.torso!.push(t, [r.trunk, r.trunkTarget ?? Number.NaN]);
+    plots.torque!.push(t, [...r.legTau, r.legLimit, -r.legLimit]);
     for (const k of Object.keys(counts)) counts[k]!++;
   }
 
