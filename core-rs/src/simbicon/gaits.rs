@@ -35,6 +35,26 @@ pub struct Row {
     pub sta: f64,
 }
 
+impl Row {
+    /// Sets the gain or target called `field` (`cd`, `cv`, `tor`, `swh`, `swk`, `swa`, `stk`,
+    /// `sta`: the parameter names' suffixes) to `x`; false for another name.
+    pub fn set(&mut self, field: &str, x: f64) -> bool {
+        let slot = match field {
+            "cd" => &mut self.cd,
+            "cv" => &mut self.cv,
+            "tor" => &mut self.tor,
+            "swh" => &mut self.swh,
+            "swk" => &mut self.swk,
+            "swa" => &mut self.swa,
+            "stk" => &mut self.stk,
+            "sta" => &mut self.sta,
+            _ => return false,
+        };
+        *slot = x;
+        true
+    }
+}
+
 /// A gait: its name (snake case, as the CLI and the page spell it), the paper's name for it,
 /// and its rows (at most [`MAX_ROWS`]).
 #[derive(Clone, Copy, Debug, PartialEq)]

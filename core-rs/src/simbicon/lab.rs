@@ -60,6 +60,18 @@ pub fn set_value(c: &mut Config, name: &str, x: &Value) -> Result<(), String> {
     }
 }
 
+/// The value (JSON text) of a parameter changed while a walker runs; refused for a parameter
+/// that rebuilds the walker.
+pub fn live_value(name: &str, value_json: &str) -> Result<Value, String> {
+    let def = find(PARAMS, name).ok_or_else(|| format!("simbicon has no parameter '{name}'"))?;
+    if def.resets {
+        return Err(format!(
+            "simbicon: {name} rebuilds the walker: make a new one"
+        ));
+    }
+    serde_json::from_str(value_json).map_err(|e| format!("simbicon: {name} = {value_json}: {e}"))
+}
+
 /// Whether `name` is a row parameter (`s{k}_*`) of a row the gait of `c` does not have.
 fn beyond_rows(c: &Config, name: &str) -> bool {
     let row = name

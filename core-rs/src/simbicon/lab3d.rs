@@ -177,6 +177,20 @@ impl Lab3d {
         self.walker.bw[body3d::CHEST].com
     }
 
+    /// Each actuated joint's torque now (N·m; a ball joint's: the torque vector's length), in
+    /// the order of [`body3d::JOINT_NAMES`].
+    pub fn joint_torques(&self) -> Vec<f64> {
+        let w = &self.walker;
+        body3d::JOINT_BODIES
+            .iter()
+            .map(|&b| {
+                let m = &w.body.model.bodies[b];
+                let t = &w.tau[m.v_index..m.v_index + m.joint.nv()];
+                t.iter().map(|x| x * x).sum::<f64>().sqrt()
+            })
+            .collect()
+    }
+
     /// Each actuated joint's torque limit (N·m), in the order of [`body3d::JOINT_NAMES`].
     pub fn limits(&self) -> [f64; 12] {
         let g = &self.walker.config.gains;

@@ -295,15 +295,11 @@ pub fn apply(config: &mut Config, name: &str, value: f64) -> Result<(), String> 
                         r.dt = Duration::Timed(x);
                     }
                 }
-                "cd" => r.cd = x,
-                "cv" => r.cv = x,
-                "tor" => r.tor = x,
-                "swh" => r.swh = x,
-                "swk" => r.swk = x,
-                "swa" => r.swa = x,
-                "stk" => r.stk = x,
-                "sta" => r.sta = x,
-                _ => return Err(format!("simbicon: '{name}' is not settable")),
+                _ => {
+                    if !r.set(field, x) {
+                        return Err(format!("simbicon: '{name}' is not settable"));
+                    }
+                }
             }
         }
     }

@@ -1,9 +1,10 @@
 //! A run's summary as JSON: the numbers `pantin simbicon run` prints and the tests read.
 
-use serde_json::{json, Value};
+use serde_json::{json, Map, Value};
 
 use super::biped::JOINT_NAMES;
-use super::walker::Walker;
+use super::walker::{Fall, Transition, Walker};
+use crate::common::hash::Fnv64;
 
 /// A push is judged over this long after it ends (s), or until the next push begins.
 pub const PUSH_WINDOW: f64 = 4.0;
@@ -90,36 +91,26 @@ pub fn summary(w: &Walker, com_x: &[(f64, f64)]) -> Value {
     } else {
         json!(lens.iter().sum::<f64>() / lens.len() as f64)
     };
-    let max_torque: serde_json::Map<String, Value> = JOINT_NAMES
-        .iter()
-        .zip(w.max_torque)
-        .map(|(n, x)| (n.to_string(), json!(x)))
-        .collect();
-    let states: Vec<Value> = w
-        .transitions
-        .iter()
-        .map(|s| json!({"time": s.time, "state": s.state, "cause": s.cause.name()}))
-        .collect();
     let c = &w.config;
-    json!({
-        "chapter": "simbicon",
+    let mut v = common(Run {
+        seconds: t,
+        dt: c.dt,
+        steps: w.steps,
+        fall: w.fall.as_ref(),
+        stopped: w.stopped.as_deref(),
+        transitions: &w.transitions,
+        joints: &JOINT_NAMES,
+        max_torque: &w.max_torque,
+        hash: &w.hash,
+    });
+    v.extend(obj(json!({
         "model": "2d",
         "gait": c.gait,
-        "seconds": t,
-        "dt": c.dt,
-        "sim_steps": w.steps,
-        "fell": w.fall.is_some(),
-        "fall_time": w.fall.as_ref().map(|f| f.time),
-        "fall": w.fall.as_ref().map(|f| json!({
-            "time": f.time, "state": f.state, "reason": f.reason, "push": f.push,
-        })),
-        "stopped": w.stopped,
         "distance": distance,
         "steps": steps,
         "mean_speed": if t > 0.0 { distance / t } else { 0.0 },
         "step_length": step_length,
         "windows": windows(w, 10.0, com_x),
-        "max_torque": max_torque,
         "torque_limit": c.torque_limit,
         "settings": {
             "kp": c.kp, "kd": c.kd, "friction": c.ground.friction,
@@ -129,9 +120,60 @@ pub fn summary(w: &Walker, com_x: &[(f64, f64)]) -> Value {
             "world_frame": c.world_frame, "stance_hip_rule": c.stance_hip_rule,
         },
         "pushes": pushes(w),
+    })));
+    Value::Object(v)
+}
+
+/// What both walkers' summaries say of a run in the same words.
+pub struct Run<'a> {
+    pub seconds: f64,
+    pub dt: f64,
+    pub steps: u64,
+    pub fall: Option<&'a Fall>,
+    pub stopped: Option<&'a str>,
+    pub transitions: &'a [Transition],
+    pub joints: &'a [&'a str],
+    pub max_torque: &'a [f64],
+    pub hash: &'a Fnv64,
+}
+
+/// The shared fields of a summary: the run's length and step, its fall or stop, the FSM's
+/// states with their times and causes, the largest torque per joint, the hash.
+pub fn common(r: Run) -> Map<String, Value> {
+    let max_torque: Map<String, Value> = r
+        .joints
+        .iter()
+        .zip(r.max_torque)
+        .map(|(n, x)| (n.to_string(), json!(x)))
+        .collect();
+    let states: Vec<Value> = r
+        .transitions
+        .iter()
+        .map(|s| json!({"time": s.time, "state": s.state, "cause": s.cause.name()}))
+        .collect();
+    obj(json!({
+        "chapter": "simbicon",
+        "seconds": r.seconds,
+        "dt": r.dt,
+        "sim_steps": r.steps,
+        "fell": r.fall.is_some(),
+        "fall_time": r.fall.map(|f| f.time),
+        "fall": r.fall.map(|f| json!({
+            "time": f.time, "state": f.state, "reason": f.reason, "push": f.push,
+        })),
+        "stopped": r.stopped,
+        "max_torque": max_torque,
         "states": states,
-        "hash": w.hash.hex(),
-    })
+        "hash": r.hash.hex(),
+    }))
+}
+
+/// The object of a `json!({...})`.
+pub fn obj(v: Value) -> Map<String, Value> {
+    match v {
+        Value::Object(m) => m,
+        _ => Map::new(),
+    }
 }
 
 /// The centre of mass's x sampled every 0.1 s of a run (for the summary's windows), the same

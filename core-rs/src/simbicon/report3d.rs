@@ -4,7 +4,7 @@
 use serde_json::{json, Value};
 
 use super::body3d::JOINT_NAMES;
-use super::report::PUSH_WINDOW;
+use super::report::{common, obj, Run, PUSH_WINDOW};
 use super::walker3d::Walker3d;
 
 /// Each push: its resolved start, and whether the walker was still up at the end of its window
@@ -66,34 +66,25 @@ pub fn summary(w: &Walker3d) -> Value {
             json!(pairs.iter().map(|p| p[k]).sum::<f64>() / pairs.len() as f64)
         }
     };
-    let max_torque: serde_json::Map<String, Value> = JOINT_NAMES
-        .iter()
-        .zip(w.max_torque)
-        .map(|(n, x)| (n.to_string(), json!(x)))
-        .collect();
-    let states: Vec<Value> = w
-        .transitions
-        .iter()
-        .map(|s| json!({"time": s.time, "state": s.state, "cause": s.cause.name()}))
-        .collect();
     let c = &w.config;
     let g = &c.gains;
     let pd = |p: &super::walker3d::Pd| json!({"kp": p.kp, "kd": p.kd, "limit": p.limit});
-    json!({
-        "chapter": "simbicon",
+    let mut v = common(Run {
+        seconds: t,
+        dt: c.dt,
+        steps: w.steps,
+        fall: w.fall.as_ref(),
+        stopped: w.stopped.as_deref(),
+        transitions: &w.transitions,
+        joints: &JOINT_NAMES,
+        max_torque: &w.max_torque,
+        hash: &w.hash,
+    });
+    v.extend(obj(json!({
         "model": "3d",
         "skeleton": w.body.model.label,
         "mass": w.body.mass,
         "gait": c.gait,
-        "seconds": t,
-        "dt": c.dt,
-        "sim_steps": w.steps,
-        "fell": w.fall.is_some(),
-        "fall_time": w.fall.as_ref().map(|f| f.time),
-        "fall": w.fall.as_ref().map(|f| json!({
-            "time": f.time, "state": f.state, "reason": f.reason, "push": f.push,
-        })),
-        "stopped": w.stopped,
         "distance": distance,
         "lateral_drift": w.com.z - w.com0.z,
         "heading": w.heading(),
@@ -101,7 +92,6 @@ pub fn summary(w: &Walker3d) -> Value {
         "mean_speed": if t > 0.0 { distance / t } else { 0.0 },
         "step_length": mean(0),
         "step_width": mean(1),
-        "max_torque": max_torque,
         "settings": {
             "torso": pd(&g.torso), "hip": pd(&g.hip), "knee": pd(&g.knee), "ankle": pd(&g.ankle),
             "waist": pd(&g.waist), "neck": pd(&g.neck), "shoulder": pd(&g.shoulder),
@@ -110,9 +100,8 @@ pub fn summary(w: &Walker3d) -> Value {
             "balance_feedback": c.balance_feedback,
         },
         "pushes": pushes(w),
-        "states": states,
-        "hash": w.hash.hex(),
-    })
+    })));
+    Value::Object(v)
 }
 
 /// Runs `w` for `seconds` and returns the summary.

@@ -316,15 +316,11 @@ impl Config3d {
                         self.rows[k].coronal.dt = Duration::Timed(x);
                         self.rows[k].sagittal.dt = Duration::Timed(x);
                     }
-                    "cd" => r.cd = x,
-                    "cv" => r.cv = x,
-                    "tor" => r.tor = x,
-                    "swh" => r.swh = x,
-                    "swk" => r.swk = x,
-                    "swa" => r.swa = x,
-                    "stk" => r.stk = x,
-                    "sta" => r.sta = x,
-                    _ => return Err(format!("simbicon 3d: no parameter '{name}'")),
+                    _ => {
+                        if !r.set(field, x) {
+                            return Err(format!("simbicon 3d: no parameter '{name}'"));
+                        }
+                    }
                 }
             }
         }

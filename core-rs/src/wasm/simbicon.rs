@@ -6,6 +6,7 @@ use wasm_bindgen::prelude::*;
 use super::*;
 use crate::simbicon::biped::JOINT_NAMES;
 use crate::simbicon::lab::Lab;
+use crate::simbicon::walker::{Fall, Transition};
 
 #[wasm_bindgen(typescript_custom_section)]
 const SIMBICON_READOUT: &'static str = r#"
@@ -51,6 +52,52 @@ export interface SimbiconReadout {
 }
 "#;
 
+fn f64s(x: &[f64]) -> JsValue {
+    JsValue::from(js_sys::Float64Array::from(x))
+}
+
+/// What both walkers' read-outs say in the same words.
+struct Fsm<'a> {
+    time: f64,
+    steps: u64,
+    state: usize,
+    stance: usize,
+    transitions: &'a [Transition],
+    fall: Option<&'a Fall>,
+    stopped: Option<&'a str>,
+}
+
+/// The shared fields of a read-out: time, steps, the FSM state and how and when it began, the
+/// stance leg, the fall (−1 and '' while there is none) and the stop.
+fn run_fields(r: Fsm) -> Vec<(&'static str, JsValue)> {
+    let last = r.transitions.last();
+    vec![
+        ("time", r.time.into()),
+        ("steps", (r.steps as f64).into()),
+        ("state", (r.state as f64).into()),
+        (
+            "cause",
+            JsValue::from_str(last.map_or("start", |s| s.cause.name())),
+        ),
+        ("stateSince", last.map_or(0.0, |s| s.time).into()),
+        ("stance", (r.stance as f64).into()),
+        ("fallTime", r.fall.map_or(-1.0, |f| f.time).into()),
+        ("fallState", r.fall.map_or(-1.0, |f| f.state as f64).into()),
+        (
+            "fallReason",
+            JsValue::from_str(r.fall.map_or("", |f| f.reason.as_str())),
+        ),
+        (
+            "fallPush",
+            r.fall
+                .and_then(|f| f.push)
+                .map_or(-1.0, |i| i as f64)
+                .into(),
+        ),
+        ("stopped", JsValue::from_str(r.stopped.unwrap_or(""))),
+    ]
+}
+
 /// [`Lab`] for JS.
 #[wasm_bindgen]
 pub struct SimbiconLabJs {
@@ -93,22 +140,19 @@ impl SimbiconLabJs {
     pub fn readout(&self) -> JsValue {
         let w = &self.lab.walker;
         let c = &w.control;
-        let last = w.transitions.last();
         let [cx, cy, vx, vy] = self.lab.com();
-        let f64s = |x: &[f64]| JsValue::from(js_sys::Float64Array::from(x));
-        let fall = w.fall.as_ref();
         let t = w.time();
         let hip = w.kin.hip;
-        record(&[
-            ("time", t.into()),
-            ("steps", (w.steps as f64).into()),
-            ("state", (w.state as f64).into()),
-            (
-                "cause",
-                JsValue::from_str(last.map_or("start", |s| s.cause.name())),
-            ),
-            ("stateSince", last.map_or(0.0, |s| s.time).into()),
-            ("stance", (c.stance as f64).into()),
+        let mut f = run_fields(Fsm {
+            time: t,
+            steps: w.steps,
+            state: w.state,
+            stance: c.stance,
+            transitions: &w.transitions,
+            fall: w.fall.as_ref(),
+            stopped: w.stopped.as_deref(),
+        });
+        f.extend([
             ("d", c.d.into()),
             ("v", c.v.into()),
             ("targets", f64s(&c.targets)),
@@ -129,21 +173,8 @@ impl SimbiconLabJs {
             ),
             // + 0.0: an empty sum is −0.0
             ("push", (w.push_at(t) + 0.0).into()),
-            ("fallTime", fall.map_or(-1.0, |f| f.time).into()),
-            ("fallState", fall.map_or(-1.0, |f| f.state as f64).into()),
-            (
-                "fallReason",
-                JsValue::from_str(fall.map_or("", |f| f.reason.as_str())),
-            ),
-            (
-                "fallPush",
-                fall.and_then(|f| f.push).map_or(-1.0, |i| i as f64).into(),
-            ),
-            (
-                "stopped",
-                JsValue::from_str(w.stopped.as_deref().unwrap_or("")),
-            ),
-        ])
+        ]);
+        record(&f)
     }
 
     /// The biped's capsules: per body a, b (world, m) and the radius, 7 numbers.
@@ -275,33 +306,19 @@ impl SimbiconLab3dJs {
     pub fn readout(&self) -> JsValue {
         let w = &self.lab.walker;
         let c = &w.control;
-        let last = w.transitions.last();
-        let f64s = |x: &[f64]| JsValue::from(js_sys::Float64Array::from(x));
-        let fall = w.fall.as_ref();
         let t = w.time();
         let [lat, sag] = w.push_at(t);
         let [tilt, height] = self.lab.pelvis();
-        let tau: Vec<f64> = crate::simbicon::body3d::JOINT_BODIES
-            .iter()
-            .map(|&b| {
-                let m = &w.body.model.bodies[b];
-                let n = m.joint.nv();
-                (0..n)
-                    .map(|k| w.tau[m.v_index + k] * w.tau[m.v_index + k])
-                    .sum::<f64>()
-                    .sqrt()
-            })
-            .collect();
-        record(&[
-            ("time", t.into()),
-            ("steps", (w.steps as f64).into()),
-            ("state", (w.state as f64).into()),
-            (
-                "cause",
-                JsValue::from_str(last.map_or("start", |s| s.cause.name())),
-            ),
-            ("stateSince", last.map_or(0.0, |s| s.time).into()),
-            ("stance", (c.stance as f64).into()),
+        let mut f = run_fields(Fsm {
+            time: t,
+            steps: w.steps,
+            state: w.state,
+            stance: c.stance,
+            transitions: &w.transitions,
+            fall: w.fall.as_ref(),
+            stopped: w.stopped.as_deref(),
+        });
+        f.extend([
             ("d", f64s(&c.d)),
             ("v", f64s(&c.v)),
             ("swing", f64s(&c.swing)),
@@ -321,23 +338,10 @@ impl SimbiconLab3dJs {
             ),
             // + 0.0: an empty sum is −0.0
             ("push", f64s(&[sag + 0.0, lat + 0.0])),
-            ("tau", f64s(&tau)),
+            ("tau", f64s(&self.lab.joint_torques())),
             ("maxTau", f64s(&w.max_torque)),
-            ("fallTime", fall.map_or(-1.0, |f| f.time).into()),
-            ("fallState", fall.map_or(-1.0, |f| f.state as f64).into()),
-            (
-                "fallReason",
-                JsValue::from_str(fall.map_or("", |f| f.reason.as_str())),
-            ),
-            (
-                "fallPush",
-                fall.and_then(|f| f.push).map_or(-1.0, |i| i as f64).into(),
-            ),
-            (
-                "stopped",
-                JsValue::from_str(w.stopped.as_deref().unwrap_or("")),
-            ),
-        ])
+        ]);
+        record(&f)
     }
 
     /// The bodies' capsules: per body a, b (world, m) and the radius, 7 numbers.
