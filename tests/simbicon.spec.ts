@@ -206,6 +206,24 @@ test('the 3D scene walks the DeepMimic ragdoll, bit for bit the CLI’s 3D walk,
   noErrors(watch);
 });
 
+test('a runaway state (the largest dt on the stiffest ground) pauses with the reason and what to lower', async ({
+  page,
+  watch,
+}) => {
+  await load(page, './?demo=simbicon&dt=0.0005&ground_stiffness=1000000');
+  await openPaused(page, 'simbicon', { dt: 0.0005, ground_stiffness: 1e6 });
+  expect(await simulate(page, 0.1)).toBe(200);
+  const why = await page.evaluate(() => window.pantin.exploded());
+  expect(why).toContain('runaway');
+  expect(why).toContain('dt = 0.500 ms');
+  expect(why).toContain('Lower dt or the ground stiffness');
+  await expect(page.locator('#pantin-explosion')).toContainText('blew up');
+  expect(((await readout(page)) as Readout).stopped).toContain('runaway');
+  await page.evaluate(() => window.pantin.reset());
+  expect(await page.evaluate(() => window.pantin.exploded())).toBeNull();
+  noErrors(watch);
+});
+
 test('URL values out of range are clamped with a notice', async ({ page, watch }) => {
   await load(page, './?demo=simbicon&kp=5000&s0_dt=-1&gait=run');
   const p = (await page.evaluate(() => window.pantin.params())) as Record<string, unknown>;
