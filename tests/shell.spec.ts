@@ -3,6 +3,7 @@ import { spawn } from 'node:child_process';
 import { readdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import AxeBuilder from '@axe-core/playwright';
 import { test, expect, load, openPaused, noErrors } from './fixtures';
 
 const ROOT = fileURLToPath(new URL('..', import.meta.url));
@@ -359,6 +360,54 @@ test('hostile links are clamped or refused with short notices, never thrown, in 
       const [n, why] = await page.evaluate(() => [window.pantin.step(2), window.pantin.exploded()] as const);
       if (n !== 2) expect(why, `${what}: stepped ${n} of 2 without a reason`).toBeTruthy();
     }
+  noErrors(watch);
+});
+
+test('the index and every chapter pass axe-core in both languages; the view answers the keyboard', async ({
+  page,
+  watch,
+}) => {
+  await load(page, './');
+  const ready = (await page.evaluate(() => window.pantin.demos())).filter((d) => d.status === 'ready').map((d) => d.id);
+  const found: string[] = [];
+  for (const lang of ['en', 'fr'] as const) {
+    await page.evaluate((l) => window.pantin.lang(l), lang);
+    for (const id of [null, ...ready]) {
+      if (id) await page.evaluate((id) => window.pantin.open(id), id);
+      else await page.evaluate(() => window.pantin.index());
+      await page.evaluate(() => window.pantin.ready());
+      await page.waitForTimeout(300);
+      const r = await new AxeBuilder({ page }).analyze();
+      for (const v of r.violations)
+        found.push(
+          `${lang} ${id ?? 'index'}: ${v.impact} ${v.id} (${v.nodes.map((n) => n.target.join(' ')).join('; ')})`,
+        );
+    }
+  }
+  // none at all, the moderate ones included (landmarks, regions)
+  expect(found).toEqual([]);
+  // the canvas: a text alternative kept current, orbit and zoom from the keyboard
+  await page.evaluate(() => window.pantin.lang('en'));
+  await load(page, './?demo=simbicon');
+  await openPaused(page, 'simbicon');
+  await page.evaluate(() => window.pantin.step(5000));
+  await page.waitForFunction(() =>
+    (document.querySelector('#pantin-canvas')?.getAttribute('aria-label') ?? '').includes('t = 0.50 s'),
+  );
+  const label = await page.locator('#pantin-canvas').getAttribute('aria-label');
+  expect(label).toContain('SIMBICON walking.');
+  expect(label).toContain('in state ');
+  expect(label).toContain('(Pause)');
+  expect(label).toContain('arrows orbit');
+  // paused: the picture changes only by the camera (simbicon's follows the walker, which stands still)
+  await page.locator('#pantin-canvas').focus();
+  const before = await page.screenshot({ clip: { x: 0, y: 60, width: 600, height: 600 } });
+  await page.keyboard.press('ArrowLeft');
+  await page.keyboard.press('ArrowLeft');
+  await page.keyboard.press('-');
+  await page.waitForTimeout(600);
+  const after = await page.screenshot({ clip: { x: 0, y: 60, width: 600, height: 600 } });
+  expect(before.equals(after)).toBe(false);
   noErrors(watch);
 });
 

@@ -8,7 +8,12 @@ export function renderMath(html: string): string {
     katex.renderToString(tex, { displayMode: true, throwOnError: false, output: 'html' });
   const inline = (tex: string) =>
     katex.renderToString(tex, { displayMode: false, throwOnError: false, output: 'html' });
-  return html
-    .replace(/\$\$([\s\S]+?)\$\$/g, (_m, tex: string) => display(tex))
-    .replace(/\$([^$\n]+?)\$/g, (_m, tex: string) => inline(tex));
+  return (
+    html
+      // a wide formula scrolls sideways: focusable, so that the keyboard can scroll it too
+      .replace(/\$\$([\s\S]+?)\$\$/g, (_m, tex: string) =>
+        display(tex).replace('<span class="katex-display">', '<span class="katex-display" tabindex="0">'),
+      )
+      .replace(/\$([^$\n]+?)\$/g, (_m, tex: string) => inline(tex))
+  );
 }

@@ -60,6 +60,10 @@ const S = {
     en: 'space: play/pause · s: step · r: reset',
     fr: 'espace : lecture/pause · s : un pas · r : réinitialiser',
   },
+  canvasKeys: {
+    en: 'With the view focused: arrows orbit, shift + arrows pan, + and − zoom.',
+    fr: 'Vue active : les flèches tournent, maj + flèches déplacent, + et − zooment.',
+  },
   exploded: { en: 'Simulation paused: the state blew up', fr: 'Simulation en pause : l’état a divergé' },
   resetNow: { en: 'Reset', fr: 'Réinitialiser' },
   dismiss: { en: 'Dismiss', fr: 'Fermer' },

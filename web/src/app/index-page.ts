@@ -17,8 +17,8 @@ export function renderIndex(
       <span class="spacer"></span>
       <button class="lang" data-act="lang">${lang() === 'en' ? 'FR' : 'EN'}</button>
     </header>
-    <p class="lead">${t('courseSub')}</p>
-    <ol class="chapters" id="chapters"></ol>`;
+    <main><p class="lead">${t('courseSub')}</p>
+    <ol class="chapters" id="chapters"></ol></main>`;
   root.appendChild(page);
   if (plannedNotice) {
     const n = document.createElement('p');

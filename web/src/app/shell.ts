@@ -28,6 +28,8 @@ export interface Timings {
 }
 
 const FRAME_BUDGET_MS = 25;
+/** The canvas's text alternative is rewritten at most this often (ms). */
+const DESCRIBE_MS = 1000;
 /** The real-time figure is measured over the last REAL_TIME_WINDOW_MS of play, once it spans at
  * least REAL_TIME_MIN_MS (a GPU demo submits its steps in bursts a few frames long). */
 const REAL_TIME_WINDOW_MS = 2000;
@@ -58,6 +60,8 @@ export class DemoPage {
   private clock!: HTMLElement;
   private perf!: HTMLElement;
   private realTimeEl!: HTMLElement;
+  private canvas!: HTMLCanvasElement;
+  private describedAt = 0;
   readonly notices: string[] = [];
   exploded: string | null = null;
   private keyHandler = (e: KeyboardEvent) => this.onKey(e);
@@ -85,9 +89,9 @@ export class DemoPage {
         <button class="link" data-act="link">${t('copyLink')}</button>
         <button class="lang" data-act="lang">${lang() === 'en' ? 'FR' : 'EN'}</button>
       </header>
-      <div class="body">
+      <main class="body">
         <div class="stage">
-          <canvas id="pantin-canvas" tabindex="0"></canvas>
+          <canvas id="pantin-canvas" tabindex="0" role="img"></canvas>
           <div class="notices" id="pantin-notices"></div>
           <div class="transport">
             <button data-act="play" title="space"></button>
@@ -109,9 +113,10 @@ export class DemoPage {
           <details class="slide" open><summary>${t('explanation')} <small>(${t('slides')} ${m.slides})</small></summary>
             <div class="explanation"></div></details>
         </aside>
-      </div>`;
+      </main>`;
     this.root.appendChild(page);
     const canvas = page.querySelector('canvas') as HTMLCanvasElement;
+    this.canvas = canvas;
     this.noticeEl = page.querySelector('.notices') as HTMLElement;
     this.playBtn = page.querySelector('[data-act=play]') as HTMLButtonElement;
     this.clock = page.querySelector('.clock') as HTMLElement;
@@ -156,6 +161,7 @@ export class DemoPage {
       explode: (reason, title) => this.explode(reason, title),
       notice: (msg) => this.notice(tr(msg)),
     });
+    this.describeCanvas();
     this.notices.push(...initialNotices);
     if (initialNotices.length) this.notice(`${t('clamped')}: ${initialNotices.join('; ')}`);
     this.updatePlayButton();
@@ -314,6 +320,17 @@ export class DemoPage {
     this.realTimeEl.classList.toggle('slow', r < 0.9 * this.speed);
   }
 
+  /** The canvas's text alternative: the chapter, what its scene shows now, the time, a pause. */
+  describeCanvas(now = performance.now()): void {
+    this.describedAt = now;
+    const what = this.demo.describe ? ` ${tr(this.demo.describe())}` : '';
+    const paused = this.exploded ? ` (${t('pause')}) ${this.exploded}` : this.playing ? '' : ` (${t('pause')})`;
+    this.canvas.setAttribute(
+      'aria-label',
+      `${tr(this.meta.title)}.${what} t = ${this.demo.time().toFixed(2)} s.${paused} ${t('canvasKeys')}`,
+    );
+  }
+
   query(): string {
     return toQuery(this.meta.id, this.meta.params, this.params, lang());
   }
@@ -361,6 +378,7 @@ export class DemoPage {
         this.renderer.endFrame();
       }
       this.clock.textContent = `t = ${this.demo.time().toFixed(3)} s`;
+      if (now - this.describedAt > DESCRIBE_MS) this.describeCanvas(now);
       this.perf.textContent = `${t('stepMs')} ${this.stepMsAvg.toFixed(3)} ms`;
       this.showRealTime();
     } catch (e) {

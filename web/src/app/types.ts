@@ -156,6 +156,8 @@ export interface DemoInstance {
   time(): number;
   getState(): DemoState;
   setState(s: Record<string, ArrayLike<number> | number>): void;
+  /** What the canvas shows now, in a sentence (its text alternative, kept current by the shell). */
+  describe?(): Text;
   /** Demo-specific automation actions (pantin.call(name, ...args)). */
   actions?: Record<string, (...args: unknown[]) => unknown>;
   dispose(): void;

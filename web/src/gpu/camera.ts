@@ -68,7 +68,8 @@ export class OrbitCamera {
   }
 
   /**
-   * Left-drag orbits, right-drag (or shift + left-drag, or middle-drag) pans, the wheel zooms.
+   * Left-drag orbits, right-drag (or shift + left-drag, or middle-drag) pans, the wheel zooms;
+   * with the canvas focused, the arrow keys orbit (shift + arrows pan) and + / − zoom.
    * Attaching again first detaches from the previous canvas.
    */
   attach(canvas: HTMLCanvasElement): void {
@@ -89,6 +90,27 @@ export class OrbitCamera {
     on('pointercancel', (e) => this.onUp(e));
     on('wheel', (e) => this.onWheel(e), { passive: false });
     on('contextmenu', (e) => e.preventDefault());
+    on('keydown', (e) => this.onKey(e));
+  }
+
+  /** The keyboard's orbit, pan and zoom (the canvas has the focus). */
+  private onKey(e: KeyboardEvent): void {
+    if (!this.enabled) return;
+    const step = 40; // as a 40-pixel drag
+    const arrows: Record<string, [number, number]> = {
+      ArrowLeft: [-step, 0],
+      ArrowRight: [step, 0],
+      ArrowUp: [0, -step],
+      ArrowDown: [0, step],
+    };
+    const a = arrows[e.key];
+    if (a) {
+      if (e.shiftKey) this.pan(a[0], a[1]);
+      else this.orbitBy(a[0], a[1]);
+    } else if (e.key === '+' || e.key === '=') this.zoomBy(-120);
+    else if (e.key === '-' || e.key === '_') this.zoomBy(120);
+    else return;
+    e.preventDefault();
   }
 
   /** Removes the listeners installed by `attach`. */
@@ -122,15 +144,23 @@ export class OrbitCamera {
     const dy = e.clientY - drag.y;
     drag.x = e.clientX;
     drag.y = e.clientY;
-    if (drag.mode === 'orbit') {
-      this.yaw -= dx * ORBIT_SPEED;
-      this.pitch = Math.min(
-        Math.PI / 2 - POLE_MARGIN,
-        Math.max(-Math.PI / 2 + POLE_MARGIN, this.pitch + dy * ORBIT_SPEED),
-      );
-    } else {
-      this.pan(dx, dy);
-    }
+    if (drag.mode === 'orbit') this.orbitBy(dx, dy);
+    else this.pan(dx, dy);
+  }
+
+  /** Orbits as a drag of (dx, dy) screen pixels. */
+  private orbitBy(dx: number, dy: number): void {
+    this.yaw -= dx * ORBIT_SPEED;
+    this.pitch = Math.min(
+      Math.PI / 2 - POLE_MARGIN,
+      Math.max(-Math.PI / 2 + POLE_MARGIN, this.pitch + dy * ORBIT_SPEED),
+    );
+  }
+
+  /** Zooms as the wheel's `pixels` (positive: out). */
+  private zoomBy(pixels: number): void {
+    const d = this.distance * Math.exp(pixels * ZOOM_SPEED);
+    this.distance = Math.min(this.maxDistance, Math.max(this.minDistance, d));
   }
 
   private onUp(e: PointerEvent): void {
@@ -143,9 +173,7 @@ export class OrbitCamera {
   private onWheel(e: WheelEvent): void {
     if (!this.enabled) return;
     e.preventDefault();
-    const pixels = e.deltaMode === 1 ? e.deltaY * 16 : e.deltaMode === 2 ? e.deltaY * 400 : e.deltaY;
-    const d = this.distance * Math.exp(pixels * ZOOM_SPEED);
-    this.distance = Math.min(this.maxDistance, Math.max(this.minDistance, d));
+    this.zoomBy(e.deltaMode === 1 ? e.deltaY * 16 : e.deltaMode === 2 ? e.deltaY * 400 : e.deltaY);
   }
 
   /** Moves the target so that the point under the cursor follows it (screen pixels). */

@@ -52,6 +52,9 @@ export function mocapPanel(ctx: DemoContext, player: Player, open: (file: Blob, 
     labels() {
       picker.labels();
       el('rangeLabel').textContent = fr() ? 'Images' : 'Frames';
+      el('scrub').setAttribute('aria-label', fr() ? 'Image du clip' : 'Frame of the clip');
+      el('from').setAttribute('aria-label', fr() ? 'Première image exportée' : 'First frame to export');
+      el('to').setAttribute('aria-label', fr() ? 'Dernière image exportée' : 'Last frame to export');
       el('exportRange').textContent = fr() ? 'Exporter la sélection' : 'Export selection';
       el('exportAll').textContent = fr() ? 'Exporter le clip' : 'Export clip';
     },

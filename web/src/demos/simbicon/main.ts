@@ -223,6 +223,23 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       else drawScene(ctx, sc?.kind === '2d' ? sc.lab : null, sc?.kind === '2d' ? sc.lab.readout() : null);
     },
     time: () => scene?.lab.time() ?? 0,
+    describe() {
+      const r = last;
+      if (!r) return { en: '', fr: '' };
+      const who =
+        r.kind === '2d'
+          ? { en: 'The planar biped', fr: 'Le bipède plan' }
+          : { en: 'The 3D ragdoll', fr: 'La poupée 3D' };
+      if (r.fallTime >= 0)
+        return {
+          en: `${who.en} fell at ${r.fallTime.toFixed(2)} s.`,
+          fr: `${who.fr} est tombé à ${r.fallTime.toFixed(2)} s.`,
+        };
+      return {
+        en: `${who.en} walks in state ${r.state}, leg ${r.legs[r.stance]} in stance, ${r.distance.toFixed(1)} m in ${r.footfalls} steps.`,
+        fr: `${who.fr} marche dans l’état ${r.state}, jambe ${r.legs[r.stance]} en appui, ${r.distance.toFixed(1)} m en ${r.footfalls} pas.`,
+      };
+    },
     getState(): DemoState {
       const r = last;
       if (!r) return { t: 0 };
