@@ -411,6 +411,53 @@ test('the index and every chapter pass axe-core in both languages; the view answ
   noErrors(watch);
 });
 
+test('soak: every chapter plays, then 3 rounds of switching leave the heap, WASM and GPU buffers flat', async ({
+  page,
+  watch,
+}) => {
+  // short in npm test; PANTIN_SOAK_SECONDS=60 PANTIN_SOAK_ROUNDS=50 for the long run
+  const seconds = Number(process.env.PANTIN_SOAK_SECONDS ?? 2);
+  const rounds = Number(process.env.PANTIN_SOAK_ROUNDS ?? 3);
+  test.setTimeout(120_000 + 30_000 * rounds + 20_000 * seconds);
+  const cdp = await page.context().newCDPSession(page);
+  /** After a forced garbage collection: JS heap (bytes), WASM memory (bytes), live GPU buffers. */
+  const measure = async () => {
+    await cdp.send('HeapProfiler.collectGarbage');
+    await page.waitForTimeout(200); // finalizers run after the collection
+    await cdp.send('HeapProfiler.collectGarbage');
+    const heap = (await cdp.send('Runtime.getHeapUsage')).usedSize;
+    const m = (await page.evaluate(() => window.pantin.memory())) as { wasmBytes: number; gpuBuffers: number };
+    return { heap, ...m };
+  };
+  await load(page, './');
+  const ready = (await page.evaluate(() => window.pantin.demos())).filter((d) => d.status === 'ready').map((d) => d.id);
+  const visit = async (id: string, play: number) => {
+    await page.evaluate((id) => window.pantin.open(id), id);
+    await page.evaluate(() => window.pantin.play());
+    await page.waitForTimeout(play);
+    expect(await page.evaluate(() => window.pantin.errors()), id).toEqual([]);
+  };
+  // play each chapter, then one round of switching: the warm-up (caches, pipelines, WASM growth)
+  for (const id of ready) await visit(id, 1000 * seconds);
+  for (const id of ready) await visit(id, 200);
+  const base = await measure();
+  const levels = [base];
+  for (let r = 0; r < rounds; r++) {
+    for (const id of ready) await visit(id, 200);
+    levels.push(await measure());
+  }
+  const last = levels[levels.length - 1]!;
+  const mb = (x: number) => (x / 2 ** 20).toFixed(1);
+  console.log(
+    `soak: ${ready.length} chapters, ${rounds} rounds: heap ${levels.map((l) => mb(l.heap)).join(' → ')} MB, ` +
+      `WASM ${levels.map((l) => mb(l.wasmBytes)).join(' → ')} MB, GPU buffers ${levels.map((l) => l.gpuBuffers).join(' → ')}`,
+  );
+  expect(last.heap - base.heap, 'JS heap growth after the warm-up').toBeLessThan(4 * 2 ** 20);
+  expect(last.wasmBytes - base.wasmBytes, 'WASM memory growth after the warm-up').toBeLessThanOrEqual(8 * 2 ** 20);
+  expect(last.gpuBuffers - base.gpuBuffers, 'live GPU buffers after the warm-up').toBeLessThanOrEqual(8);
+  noErrors(watch);
+});
+
 test('uncaught errors and GPU validation errors show a banner and go to console.error', async ({ page, watch }) => {
   await load(page, './?demo=collisions');
   await page.evaluate(() =>

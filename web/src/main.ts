@@ -1,12 +1,13 @@
 // Router: ?demo=<id>&<param>=<value>...&lang=fr. No demo → the course index.
 import './app/style.css';
-import { initGpu, NoWebGPUError, type Gpu } from './gpu';
+import { initGpu, liveGpuBuffers, NoWebGPUError, type Gpu } from './gpu';
 import { pixelStats, requirePage, type PantinApi } from './app/api';
 import { deviceLost, errors, installGlobalHandlers, noWebGPUPage, showError } from './app/errors';
 import { initialLang, lang, setLang, t } from './app/i18n';
 import { renderIndex } from './app/index-page';
 import { resolveMeta } from './app/core-params';
 import { offlineInfo, registerOffline } from './app/offline';
+import { wasmMemoryBytes } from './app/wasm';
 import { fromQuery } from './app/params';
 import { demos, findDemo, loadDemo } from './app/registry';
 import { DemoPage } from './app/shell';
@@ -151,6 +152,7 @@ const api: PantinApi = {
   notices: () => [...(page?.notices ?? [])],
   exploded: () => page?.exploded ?? null,
   offline: offlineInfo,
+  memory: () => ({ wasmBytes: wasmMemoryBytes(), gpuBuffers: liveGpuBuffers() }),
   lang: (l?: Lang) => {
     if (l && l !== lang()) {
       setLang(l);

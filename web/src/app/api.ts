@@ -67,6 +67,9 @@ export interface PantinApi {
   notices(): string[];
   /** Why the demo paused itself (non-finite or runaway state), or null. */
   exploded(): string | null;
+  /** Memory now: the core's WASM linear memory (bytes; it only grows) and the GPU buffers alive
+   * (created, not destroyed, not collected). The JS heap is read by the tests through CDP. */
+  memory(): { wasmBytes: number; gpuBuffers: number };
   /** Once the offline cache's service worker is active (built site): what it caches; null without one (dev server). */
   offline(): Promise<OfflineInfo | null>;
   lang(l?: Lang): Lang;

@@ -8,6 +8,12 @@ const WASM_URL = new URL('../pkg/pantin_core_bg.wasm', import.meta.url);
 
 let compiled: Promise<WebAssembly.Module> | null = null;
 let ready: Promise<typeof core> | null = null;
+let memory: WebAssembly.Memory | null = null;
+
+/** The byte length of the core's linear memory (0 before it loads): it only grows. */
+export function wasmMemoryBytes(): number {
+  return memory?.buffer.byteLength ?? 0;
+}
 
 /** The compiled core (streaming compile; plain compile where the server's MIME type is not application/wasm). */
 export function coreModule(): Promise<WebAssembly.Module> {
@@ -22,6 +28,9 @@ export function coreModule(): Promise<WebAssembly.Module> {
 export function loadCore(): Promise<typeof core> {
   ready ??= coreModule()
     .then((module) => init({ module_or_path: module }))
-    .then(() => core);
+    .then((exports) => {
+      memory = exports.memory;
+      return core;
+    });
   return ready;
 }

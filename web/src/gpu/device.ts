@@ -20,6 +20,37 @@ export interface Gpu {
   adapterInfo: string;
 }
 
+/** GPU buffers alive now: created, not destroyed, and not garbage-collected (the soak test's
+ * leak check, `pantin.memory()`). */
+let liveBuffers = 0;
+const collected = new FinalizationRegistry<{ gone: boolean }>((state) => {
+  if (!state.gone) liveBuffers--;
+});
+
+export function liveGpuBuffers(): number {
+  return liveBuffers;
+}
+
+/** Counts the device's buffers from creation to destroy() or collection. */
+function countBuffers(device: GPUDevice): void {
+  const create = device.createBuffer.bind(device);
+  device.createBuffer = (desc: GPUBufferDescriptor) => {
+    const b = create(desc);
+    const state = { gone: false };
+    liveBuffers++;
+    collected.register(b, state);
+    const destroy = b.destroy.bind(b);
+    b.destroy = () => {
+      if (!state.gone) {
+        state.gone = true;
+        liveBuffers--;
+      }
+      destroy();
+    };
+    return b;
+  };
+}
+
 /** Limits raised to what the adapter offers: large grids and cloths need big storage buffers. */
 const RAISED_LIMITS = [
   'maxStorageBufferBindingSize',
@@ -81,6 +112,7 @@ export async function initGpu(onLost: (msg: string) => void, onError: (msg: stri
     throw new NoWebGPUError(`requestDevice failed: ${messageOf(e)}`);
   }
 
+  countBuffers(device);
   void device.lost.then((info) => {
     if (info.reason !== 'destroyed') onLost(`GPU device lost (${info.reason}): ${info.message || 'no message'}`);
   });
