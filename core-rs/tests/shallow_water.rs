@@ -11,3 +11,5 @@ mod interface;
 mod oracle;
 #[path = "shallow_water/physics.rs"]
 mod physics;
+#[path = "shallow_water/scenario_fuzz.rs"]
+mod scenario_fuzz;

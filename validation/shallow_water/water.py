@@ -175,7 +175,10 @@ def _number(d: dict, key: str, default=None, *, positive=False, integer=False, l
         raise ScenarioError(f"{key}: {v!r} is not a finite number")
     if integer and int(v) != v:
         raise ScenarioError(f"{key}: {v!r} is not an integer")
-    if positive and not v > 0:
+    # the kernels take it as a float32 (as the Rust reader does): 1e308 is not finite there
+    if not integer and abs(v) > float(np.finfo(np.float32).max):
+        raise ScenarioError(f"{key}: {v!r} is beyond the range of the float32 fields (±3.4e38)")
+    if positive and not (np.float32(v) > 0 if not integer else v > 0):
         raise ScenarioError(f"{key}: {v!r} must be > 0")
     if lo is not None and v < lo:
         raise ScenarioError(f"{key}: {v!r} must be ≥ {lo}")
@@ -228,8 +231,10 @@ def parse_scenario(d: dict, base: Path, name: str = "scenario") -> Scenario:
             raise ScenarioError(f"fields.{k}: {f!r} is not a file name")
         try:
             arrays[k] = np.load(base / f, allow_pickle=False)
-        except (OSError, ValueError) as e:
-            raise ScenarioError(f"fields.{k}: cannot read {f} ({e})") from e
+        # a damaged header makes numpy raise what its header parser raises (ValueError,
+        # SyntaxError, tokenize.TokenError, EOFError...): every one is a file it cannot read
+        except Exception as e:  # noqa: BLE001
+            raise ScenarioError(f"fields.{k}: cannot read {f} ({type(e).__name__}: {e})") from e
     fl = check_fields(nx, ny, arrays)
     return Scenario(
         nx=nx,

@@ -51,10 +51,11 @@ pub fn parse(bytes: &[u8]) -> Result<Array, String> {
         return Err("Fortran-order arrays are not supported (save a C-order array)".into());
     }
     let shape_text = value("shape")?;
-    let close = shape_text
-        .find(')')
+    let inner = shape_text
+        .strip_prefix('(')
+        .and_then(|t| t.find(')').map(|close| &t[..close]))
         .ok_or("malformed shape in the .npy header")?;
-    let shape: Vec<usize> = shape_text[1..close]
+    let shape: Vec<usize> = inner
         .split(',')
         .map(str::trim)
         .filter(|s| !s.is_empty())
@@ -63,13 +64,15 @@ pub fn parse(bytes: &[u8]) -> Result<Array, String> {
                 .map_err(|_| format!("bad dimension '{s}'"))
         })
         .collect::<Result<_, _>>()?;
-    let count: usize = shape.iter().product();
+    let size = shape
+        .iter()
+        .try_fold(item, |n: usize, &d| n.checked_mul(d))
+        .ok_or_else(|| format!("shape {shape:?} is too large"))?;
     let body = &bytes[start + hlen..];
-    if body.len() != count * item {
+    if body.len() != size {
         return Err(format!(
-            "{} data bytes for shape {shape:?} of {item}-byte items (expected {})",
-            body.len(),
-            count * item
+            "{} data bytes for shape {shape:?} of {item}-byte items (expected {size})",
+            body.len()
         ));
     }
     let data = if item == 4 {

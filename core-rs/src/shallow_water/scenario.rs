@@ -155,19 +155,24 @@ pub fn scheme_code(s: &str) -> Result<u32, String> {
         .ok_or_else(|| format!("scheme: '{s}' is not one of {}", SCHEMES.join(", ")))
 }
 
+/// A number of the scenario, finite as the f32 the solvers hold it in (1e308 is not).
 fn number(d: &Value, key: &str, default: Option<f64>) -> Result<f64, String> {
     match d.get(key) {
         None => default.ok_or_else(|| format!("{key}: missing")),
         Some(v) => match v.as_f64() {
-            Some(x) if x.is_finite() && !v.is_boolean() => Ok(x),
+            Some(x) if (x as f32).is_finite() && !v.is_boolean() => Ok(x),
+            Some(x) if x.is_finite() => Err(format!(
+                "{key}: {v} is beyond the range of the f32 fields (±3.4e38)"
+            )),
             _ => Err(format!("{key}: {v} is not a finite number")),
         },
     }
 }
 
+/// A number > 0, also once rounded to f32 (1e-320 is 0 there).
 fn positive(d: &Value, key: &str, default: Option<f64>) -> Result<f64, String> {
     let x = number(d, key, default)?;
-    if x > 0.0 {
+    if x as f32 > 0.0 {
         Ok(x)
     } else {
         Err(format!("{key}: {x} must be > 0"))
