@@ -411,7 +411,7 @@ test('the index and every chapter pass axe-core in both languages; the view answ
   noErrors(watch);
 });
 
-test('soak: every chapter plays, then 3 rounds of switching leave the heap, WASM and GPU buffers flat', async ({
+test('soak: every chapter plays, then rounds of switching leave the heap, WASM and GPU buffers flat', async ({
   page,
   watch,
 }) => {
