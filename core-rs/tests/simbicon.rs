@@ -1,7 +1,8 @@
 //! Chapter `simbicon`: the planar SIMBICON walker (Yin, Loken & van de Panne 2007, §7) — the
-//! engine (ABA with the planar floating base), the FSM's timing, the paper's 2D results, and
-//! every gait of Table 1. Where a result of the paper is not reproduced, the test is named
-//! for it and asserts what happens instead (see README, "SIMBICON (core only so far)").
+//! engine (ABA with the planar floating base, and the planar ABA the walker steps with), the
+//! FSM's timing, the paper's 2D results, and every gait of Table 1; the page's walkers
+//! ([`lab`]) and the 3D walk ([`walker3d`]). Where a result of the paper is not reproduced, the
+//! test is named for it and asserts what happens instead (see README, "SIMBICON").
 
 use std::path::PathBuf;
 
