@@ -24,7 +24,8 @@ export function renderIndex(
     const n = document.createElement('p');
     n.className = 'notice planned-notice';
     n.textContent = `${plannedNotice}: ${t('notPlanned')}`;
-    page.insertBefore(n, page.querySelector('.chapters'));
+    const main = page.querySelector('main') as HTMLElement;
+    main.insertBefore(n, main.querySelector('.chapters'));
   }
   const list = page.querySelector('#chapters') as HTMLElement;
   for (const d of demos) {
