@@ -11,3 +11,5 @@ mod bvh_fuzz;
 mod bvh_invariants;
 #[path = "mocap/skeleton.rs"]
 mod skeleton;
+#[path = "common/xorshift.rs"]
+mod xorshift;

@@ -13,3 +13,5 @@ mod oracle;
 mod physics;
 #[path = "shallow_water/scenario_fuzz.rs"]
 mod scenario_fuzz;
+#[path = "common/xorshift.rs"]
+mod xorshift;

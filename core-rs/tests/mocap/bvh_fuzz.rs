@@ -11,20 +11,7 @@ use std::path::PathBuf;
 
 use super::bvh_invariants::{check, Outcome};
 
-/// xorshift64*: a small deterministic generator (no dependency).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-}
+use super::xorshift::Rng;
 
 /// Header and the first few frames of every corpus file (whole files would make each
 /// mutation cost megabytes).

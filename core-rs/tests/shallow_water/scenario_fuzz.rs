@@ -13,20 +13,7 @@ use pantin_core::shallow_water::npy;
 use pantin_core::shallow_water::scenario::Scenario;
 use serde_json::{json, Value};
 
-/// xorshift64*: a small deterministic generator.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        self.0.wrapping_mul(0x2545_f491_4f6c_dd1d)
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-}
+use super::xorshift::Rng;
 
 fn iterations() -> usize {
     std::env::var("PANTIN_FUZZ_ITERS")
