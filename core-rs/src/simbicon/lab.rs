@@ -17,17 +17,7 @@ use crate::common::params::find;
 /// gait first, so that the rows given override its rows). Rows the gait does not have
 /// (`s2_*` for a two-row walk) are ignored: the page sends every row.
 pub fn config_from_json(params_json: &str) -> Result<Config, String> {
-    let v: Value = serde_json::from_str(params_json)
-        .map_err(|e| format!("simbicon: the parameters are not a JSON object: {e}"))?;
-    let map: Map<String, Value> = match v {
-        Value::Object(m) => m,
-        _ => return Err("simbicon: the parameters are not a JSON object".into()),
-    };
-    for k in map.keys() {
-        if find(PARAMS, k).is_none() {
-            return Err(format!("simbicon has no parameter '{k}'"));
-        }
-    }
+    let map = params_object(params_json)?;
     let gait = map.get("gait").and_then(Value::as_str).unwrap_or("walk");
     let g = super::gaits::gait(gait).ok_or_else(|| {
         format!(
@@ -42,6 +32,19 @@ pub fn config_from_json(params_json: &str) -> Result<Config, String> {
         }
     }
     Ok(c)
+}
+
+/// The page's parameters (JSON text) as an object of the table's names; both scenes read it.
+pub fn params_object(params_json: &str) -> Result<Map<String, Value>, String> {
+    let v: Value = serde_json::from_str(params_json)
+        .map_err(|e| format!("simbicon: the parameters are not a JSON object: {e}"))?;
+    let Value::Object(map) = v else {
+        return Err("simbicon: the parameters are not a JSON object".into());
+    };
+    if let Some(k) = map.keys().find(|k| find(PARAMS, k).is_none()) {
+        return Err(format!("simbicon has no parameter '{k}'"));
+    }
+    Ok(map)
 }
 
 /// Sets parameter `name` of `c` to the JSON value `x` (a number, a flag, an option's name); a

@@ -38,11 +38,7 @@ pub const USED_3D: [&str; 13] = [
 /// The 3D configuration of a JSON object of the chapter's parameters (each checked against the
 /// table; absent ones at their 3D defaults).
 pub fn config_from_json(params_json: &str) -> Result<Config3d, String> {
-    let v: Value = serde_json::from_str(params_json)
-        .map_err(|e| format!("simbicon: the parameters are not a JSON object: {e}"))?;
-    let Value::Object(map) = v else {
-        return Err("simbicon: the parameters are not a JSON object".into());
-    };
+    let map = super::lab::params_object(params_json)?;
     let mut c = Config3d::walk();
     for (k, x) in &map {
         set_value(&mut c, k, x)?;

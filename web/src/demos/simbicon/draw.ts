@@ -2,7 +2,7 @@
 // B behind, the stance leg darker), the target pose as ghost limbs, the centre of mass with the
 // balance feedback's d and v as arrows, and the push on the trunk.
 import type { DemoContext } from '../../app/types';
-import type { SimbiconLab3dJs, SimbiconLabJs, SimbiconReadout } from '../../pkg/pantin_core.js';
+import type { SimbiconLab3dJs, SimbiconLabJs } from '../../pkg/pantin_core.js';
 import type { View } from './view';
 
 type RGBA = [number, number, number, number];
@@ -48,7 +48,7 @@ function heightAt(prof: Float64Array, x: number): number {
   return prof[1] ?? 0;
 }
 
-export function drawScene(ctx: DemoContext, lab: SimbiconLabJs | null, r: SimbiconReadout | null) {
+export function drawScene(ctx: DemoContext, lab: SimbiconLabJs | null, r: View | null) {
   const rd = ctx.renderer;
   const cam = rd.camera;
   const x = r ? r.com[0]! : 0;
@@ -103,10 +103,10 @@ export function drawScene(ctx: DemoContext, lab: SimbiconLabJs | null, r: Simbic
   }
 
   // centre of mass, d (stance ankle → COM, on the ground) and v (from the COM)
-  const [cx, cy, vx] = [r.com[0]!, r.com[1]!, r.com[2]!];
+  const [cx, cy, vx] = [r.com[0]!, r.com[1]!, r.com[3]!];
   rd.spheres(new Float32Array([cx, cy, 0.25]), 0.035, [1, 1, 1, 1]);
   const ar: number[] = [];
-  const ankleX = cx - r.d;
+  const ankleX = cx - r.d[0]!;
   const gy = heightAt(prof, ankleX) + 0.02;
   arrow(ar, ankleX, gy, cx, gy, 0.25);
   ar.push(cx, gy, 0.25, cx, cy, 0.25); // the COM's vertical, down to the d arrow

@@ -220,7 +220,8 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
     render() {
       const sc = scene;
       if (sc?.kind === '3d' && last) drawScene3d(ctx, sc.lab, last);
-      else drawScene(ctx, sc?.kind === '2d' ? sc.lab : null, sc?.kind === '2d' ? sc.lab.readout() : null);
+      // the read-out of the last step (step() keeps it): no core call per frame for it
+      else drawScene(ctx, sc?.kind === '2d' ? sc.lab : null, last);
     },
     time: () => scene?.lab.time() ?? 0,
     describe() {
