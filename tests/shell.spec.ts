@@ -458,6 +458,74 @@ test('soak: every chapter plays, then rounds of switching leave the heap, WASM a
   noErrors(watch);
 });
 
+test('a lost GPU device gives one banner, and restart carries every chapter on from its state', async ({
+  page,
+  watch,
+}) => {
+  test.setTimeout(240_000);
+  await load(page, './');
+  const ready = (await page.evaluate(() => window.pantin.demos())).filter((d) => d.status === 'ready').map((d) => d.id);
+  const time = () => page.evaluate(() => window.pantin.time());
+  const pixels = () => page.evaluate(() => window.pantin.pixels());
+  for (const id of ready) {
+    await page.evaluate((id) => window.pantin.open(id), id);
+    await page.evaluate(() => window.pantin.play());
+    // past the first second: the water has been read back once
+    await page.waitForFunction(() => window.pantin.time() > 0.05 && performance.now() > 0, null, { timeout: 30_000 });
+    await page.waitForTimeout(1500);
+    const before = await pixels();
+    await page.evaluate(() => window.pantin.loseGpu());
+    const banner = page.locator('#pantin-gpu-lost');
+    await expect(banner, id).toBeVisible();
+    await expect(banner, id).toContainText('GPU device was lost (destroyed)');
+    const lost = await page.evaluate(() => window.pantin.gpuLost());
+    expect(lost?.reason, id).toBe('destroyed');
+    // the loop issues no GPU work: the simulation waits where it was, and says so
+    const tLost = await time();
+    await page.waitForTimeout(400);
+    expect(await time(), `${id}: time while lost`).toBe(tLost);
+    expect(await page.evaluate(() => window.pantin.step(3)), `${id}: steps while lost`).toBe(0);
+    expect(await page.locator('#pantin-canvas').getAttribute('aria-label'), id).toContain('GPU device was lost');
+    await expect(page.locator('.banner'), `${id}: one banner`).toHaveCount(1);
+    await banner.locator('button.restart').click();
+    await page.waitForFunction(() => window.pantin.gpuLost() === null, null, { timeout: 30_000 });
+    await expect(page.locator('.banner'), `${id}: no banner after the restart`).toHaveCount(0);
+    const tBack = await time();
+    // WASM chapters carry on exactly where they were; the water from its last read-back (≤ 1 s
+    // of real time older), never from the preset's start
+    if (id === 'shallow_water') expect(tBack, `${id}: restored time`).toBeGreaterThan(0);
+    else expect(tBack, `${id}: restored time`).toBeGreaterThanOrEqual(tLost);
+    await page.waitForFunction((t0) => window.pantin.time() > t0, tBack, { timeout: 30_000 });
+    // and the canvas draws again, much as it did before
+    const after = await pixels();
+    expect(after.distinctColors, `${id}: colours after the restart`).toBeGreaterThan(1);
+    expect(after.nonBackground, `${id}: drawn share after the restart`).toBeGreaterThan(0.5 * before.nonBackground);
+  }
+  expect(watch.pageErrors, 'page errors').toEqual([]);
+  // the losses themselves are logged (one line each), nothing else
+  expect(watch.consoleErrors.filter((e) => !e.includes('GPU device was lost (destroyed)'))).toEqual([]);
+  expect(watch.consoleErrors.length).toBe(ready.length);
+});
+
+test('identical errors collapse into one banner with a count', async ({ page, watch }) => {
+  await load(page, './?demo=collisions');
+  await page.evaluate(() => {
+    for (let i = 0; i < 5; i++)
+      setTimeout(() => {
+        throw new Error('the same failure');
+      }, 0);
+    setTimeout(() => {
+      throw new Error('another failure');
+    }, 0);
+  });
+  const same = page.locator('.banner-error', { hasText: 'the same failure' });
+  await expect(same).toHaveCount(1);
+  await expect(same.locator('.count')).toHaveText('×5');
+  await expect(page.locator('.banner-error', { hasText: 'another failure' })).toHaveCount(1);
+  expect((await page.evaluate(() => window.pantin.errors())).length).toBe(6);
+  expect(watch.pageErrors.length).toBe(6);
+});
+
 test('uncaught errors and GPU validation errors show a banner and go to console.error', async ({ page, watch }) => {
   await load(page, './?demo=collisions');
   await page.evaluate(() =>

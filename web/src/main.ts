@@ -1,8 +1,8 @@
 // Router: ?demo=<id>&<param>=<value>...&lang=fr. No demo → the course index.
 import './app/style.css';
-import { initGpu, liveGpuBuffers, NoWebGPUError, type Gpu } from './gpu';
+import { initGpu, liveGpuBuffers, NoWebGPUError, type Gpu, type GpuLoss } from './gpu';
 import { pixelStats, requirePage, type PantinApi } from './app/api';
-import { deviceLost, errors, installGlobalHandlers, noWebGPUPage, showError } from './app/errors';
+import { errors, installGlobalHandlers, noWebGPUPage, showError } from './app/errors';
 import { initialLang, lang, setLang, t } from './app/i18n';
 import { renderIndex } from './app/index-page';
 import { resolveMeta } from './app/core-params';
@@ -21,15 +21,32 @@ let readyPromise: Promise<void> = Promise.resolve();
 
 async function getGpu(): Promise<Gpu> {
   if (!gpu) {
-    gpu = await initGpu(
-      (msg) => {
-        gpu = null;
-        deviceLost(msg);
-      },
+    const g: Gpu = await initGpu(
+      (loss) => onLost(g, loss),
       (msg) => showError(`GPU validation: ${msg}`),
     );
+    gpu = g;
   }
   return gpu;
+}
+
+/** One place for a device loss: the open page that draws with `g` stops and offers restart;
+ * the next chapter opened asks for a new device anyway. */
+function onLost(g: Gpu, loss: GpuLoss): void {
+  if (gpu === g) gpu = null;
+  const p = page;
+  if (p && p.gpu === g) p.gpuLost(loss, () => void restartGpu(p));
+  else console.warn(`[pantin] a GPU device no page uses was lost (${loss.reason}): ${loss.message}`);
+}
+
+/** "Restart" of the loss banner: a new adapter and device, and the page carries on with them. */
+async function restartGpu(p: DemoPage): Promise<void> {
+  try {
+    const g = await getGpu();
+    if (page === p) await p.restartGpu(g);
+  } catch (e) {
+    showError(`${t('restartFailed')}: ${e instanceof Error ? e.message : String(e)}`, { reload: true });
+  }
 }
 
 function writeUrl(query: string, push: boolean): void {
@@ -144,11 +161,24 @@ const api: PantinApi = {
   },
   pixels: () => {
     const p = requirePage(page);
+    if (p.lost) return Promise.reject(new Error('pantin.pixels(): the GPU device was lost; restart first'));
     if (!p.rendering)
       return Promise.reject(new Error('pantin.pixels(): rendering is off; call pantin.rendering(true) first'));
     return pixelStats(p);
   },
   errors,
+  loseGpu: async () => {
+    const g = requirePage(page).gpu;
+    g.device.destroy();
+    await g.device.lost;
+  },
+  restartGpu: async () => {
+    const p = requirePage(page);
+    if (!p.lost) throw new Error('pantin.restartGpu(): the GPU device was not lost');
+    await restartGpu(p);
+    if (p.lost) throw new Error('pantin.restartGpu(): the restart failed (see errors())');
+  },
+  gpuLost: () => (page?.lost ? { ...page.lost } : null),
   notices: () => [...(page?.notices ?? [])],
   exploded: () => page?.exploded ?? null,
   offline: offlineInfo,

@@ -63,6 +63,13 @@ export interface PantinApi {
   pixels(): Promise<PixelStats>;
   /** Errors shown in banners since load. */
   errors(): string[];
+  /** Destroys the open chapter's GPU device, as a driver reset would (the recovery's test):
+   * resolves once the loss was seen; the page then shows the loss banner with "restart". */
+  loseGpu(): Promise<void>;
+  /** What the loss banner's "restart" does: a new device, and the chapter carries on. */
+  restartGpu(): Promise<void>;
+  /** The device loss the open chapter waits to restart from ({ reason, message }), or null. */
+  gpuLost(): { reason: string; message: string } | null;
   /** Notices (clamped parameters...) of the current demo. */
   notices(): string[];
   /** Why the demo paused itself (non-finite or runaway state), or null. */

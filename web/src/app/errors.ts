@@ -1,5 +1,6 @@
 // One visible place for every error (after webgpu-samples' fail()): a banner that also goes
 // to console.error, the no-WebGPU page, and the device-lost message with a reload button.
+import type { GpuLoss } from '../gpu';
 import { t } from './i18n';
 
 const recorded: string[] = [];
@@ -18,27 +19,57 @@ function bannerHost(): HTMLElement {
   return host;
 }
 
-/** Show an error banner and log it. */
+/** The count shown on a banner that stands for several identical errors. */
+function setCount(b: HTMLElement, n: number): void {
+  b.dataset.count = String(n);
+  const c = b.querySelector('.count') as HTMLElement;
+  c.textContent = n > 1 ? `×${n}` : '';
+}
+
+function banner(text: string, key: string): { b: HTMLElement; fresh: boolean } {
+  // identical errors collapse into one banner with a count (a flood of the same failure, frame
+  // after frame, says no more than the first)
+  for (const old of bannerHost().querySelectorAll<HTMLElement>('.banner')) {
+    if (old.dataset.key === key) {
+      setCount(old, Number(old.dataset.count ?? '1') + 1);
+      return { b: old, fresh: false };
+    }
+  }
+  const b = document.createElement('div');
+  b.className = 'banner banner-error';
+  b.dataset.key = key;
+  b.setAttribute('role', 'alert');
+  const span = document.createElement('span');
+  span.textContent = text;
+  const count = document.createElement('b');
+  count.className = 'count';
+  b.append(span, count);
+  setCount(b, 1);
+  return { b, fresh: true };
+}
+
+function dismissButton(b: HTMLElement): HTMLButtonElement {
+  const x = document.createElement('button');
+  x.textContent = '×';
+  x.title = t('dismiss');
+  x.setAttribute('aria-label', t('dismiss'));
+  x.onclick = () => b.remove();
+  return x;
+}
+
+/** Show an error banner (one per distinct message, with a count) and log it. */
 export function showError(msg: string, opts: { reload?: boolean } = {}): void {
   recorded.push(msg);
   console.error(`[pantin] ${msg}`);
-  const b = document.createElement('div');
-  b.className = 'banner banner-error';
-  b.setAttribute('role', 'alert');
-  const span = document.createElement('span');
-  span.textContent = `${t('error')}: ${msg}`;
-  b.appendChild(span);
+  const { b, fresh } = banner(`${t('error')}: ${msg}`, `error:${msg}`);
+  if (!fresh) return;
   if (opts.reload) {
     const r = document.createElement('button');
     r.textContent = t('reload');
     r.onclick = () => location.reload();
     b.appendChild(r);
   }
-  const x = document.createElement('button');
-  x.textContent = '×';
-  x.title = t('dismiss');
-  x.onclick = () => b.remove();
-  b.appendChild(x);
+  b.appendChild(dismissButton(b));
   bannerHost().appendChild(b);
 }
 
@@ -52,8 +83,35 @@ export function installGlobalHandlers(): void {
   });
 }
 
-export function deviceLost(msg: string): void {
-  showError(`${t('deviceLost')}: ${msg}`, { reload: true });
+/** How a device loss reads in the banner and in errors(). */
+export function lossText(loss: GpuLoss): string {
+  return `${t('deviceLost')} (${loss.reason}): ${loss.message}`;
+}
+
+/**
+ * The one banner of a device loss: what was lost and why (the loss's reason and message), and
+ * "restart" (`onRestart`; without one, "reload"). A second loss before the restart counts on the
+ * same banner. Returns a function that removes it.
+ */
+export function deviceLost(loss: GpuLoss, onRestart?: () => void): () => void {
+  const text = lossText(loss);
+  recorded.push(text);
+  console.error(`[pantin] ${text}`);
+  const { b, fresh } = banner(`${text.replace(/\.+$/, '')}. ${onRestart ? t('gpuLostWhat') : ''}`, 'gpu-lost');
+  if (fresh) {
+    b.id = 'pantin-gpu-lost';
+    const r = document.createElement('button');
+    r.className = 'restart';
+    r.textContent = onRestart ? t('restartGpu') : t('reload');
+    r.onclick = () => {
+      r.disabled = true;
+      if (onRestart) onRestart();
+      else location.reload();
+    };
+    b.append(r, dismissButton(b));
+    bannerHost().appendChild(b);
+  }
+  return () => b.remove();
 }
 
 /** The page shown instead of a blank canvas when WebGPU is missing. */

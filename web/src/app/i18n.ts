@@ -69,6 +69,12 @@ const S = {
   dismiss: { en: 'Dismiss', fr: 'Fermer' },
   reload: { en: 'Reload', fr: 'Recharger' },
   deviceLost: { en: 'The GPU device was lost', fr: 'Le périphérique GPU a été perdu' },
+  gpuLostWhat: {
+    en: 'The simulation is paused where it was; restart asks for a new GPU device and carries on from there.',
+    fr: 'La simulation est en pause là où elle était ; redémarrer demande un nouveau périphérique GPU et reprend de là.',
+  },
+  restartGpu: { en: 'Restart', fr: 'Redémarrer' },
+  restartFailed: { en: 'Restarting the GPU failed', fr: 'Le redémarrage du GPU a échoué' },
   error: { en: 'Error', fr: 'Erreur' },
   notPlanned: {
     en: 'This chapter is planned: its demo is not built yet.',

@@ -2,14 +2,15 @@
 // It owns the fixed-step loop: simulated time advances in steps of demo.dt(), decoupled from
 // the display rate (accumulator), with a per-frame time budget so the tab never freezes, and it
 // shows how much of real time the simulation keeps ("x % of real time" in the transport bar).
-import type { Gpu } from '../gpu';
+import type { Gpu, GpuLoss } from '../gpu';
 import { Renderer } from '../gpu';
+import { deviceLost } from './errors';
 import { renderMath } from './formulas';
 import { lang, t, tr } from './i18n';
 import { ParamPanel } from './panel';
 import { coerce, followDefaults, toQuery } from './params';
 import { PlotHost } from './plots';
-import type { DemoInstance, DemoModule, ParamValue, ParamValues, ResolvedMeta, Text } from './types';
+import type { DemoContext, DemoInstance, DemoModule, ParamValue, ParamValues, ResolvedMeta, Text } from './types';
 
 export interface Timings {
   /** Mean wall time of one fixed step over the last frames (ms). */
@@ -67,12 +68,16 @@ export class DemoPage {
   private keyHandler = (e: KeyboardEvent) => this.onKey(e);
   private disposed = false;
   private crashed = false;
+  /** The device loss this page waits to restart from (the loop issues no GPU work meanwhile). */
+  lost: GpuLoss | null = null;
+  private removeLossBanner: (() => void) | null = null;
+  private ctx!: DemoContext;
 
   constructor(
     private root: HTMLElement,
     readonly meta: ResolvedMeta,
     readonly params: ParamValues,
-    private gpu: Gpu,
+    private gpuNow: Gpu,
     private mod: DemoModule,
     private onUrl: () => void,
   ) {}
@@ -140,7 +145,7 @@ export class DemoPage {
     });
     window.addEventListener('keydown', this.keyHandler);
 
-    this.renderer = new Renderer(this.gpu, canvas);
+    this.renderer = new Renderer(this.gpuNow, canvas);
     this.plots = new PlotHost(page.querySelector('.plots') as HTMLElement);
     this.panel = new ParamPanel(
       page.querySelector('.panel') as HTMLElement,
@@ -150,8 +155,8 @@ export class DemoPage {
       t('parameters'),
     );
     const info = page.querySelector('.info') as HTMLElement;
-    this.demo = await this.mod.create({
-      gpu: this.gpu,
+    this.ctx = {
+      gpu: this.gpuNow,
       renderer: this.renderer,
       canvas,
       params: this.params,
@@ -160,7 +165,8 @@ export class DemoPage {
       info,
       explode: (reason, title) => this.explode(reason, title),
       notice: (msg) => this.notice(tr(msg)),
-    });
+    };
+    this.demo = await this.mod.create(this.ctx);
     this.describeCanvas();
     this.notices.push(...initialNotices);
     if (initialNotices.length) this.notice(`${t('clamped')}: ${initialNotices.join('; ')}`);
@@ -191,9 +197,44 @@ export class DemoPage {
     this.playBtn.textContent = this.playing ? `‖ ${t('pause')}` : `▶ ${t('play')}`;
   }
 
+  /** The GPU this page draws with (and, in a GPU chapter, simulates on). */
+  get gpu(): Gpu {
+    return this.gpuNow;
+  }
+
+  /**
+   * The page's device was lost: the loop stops issuing GPU work (no steps, no frames: the
+   * simulation waits where it was), and one banner says why and offers `restart`.
+   */
+  gpuLost(loss: GpuLoss, restart: () => void): void {
+    this.lost = loss;
+    this.removeLossBanner = deviceLost(loss, restart);
+    this.describeCanvas();
+  }
+
+  /**
+   * Carries on after a loss on `gpu`'s new device: the renderer makes its resources again, the
+   * demo its own (DemoInstance.gpuRestored: a GPU solver's fields from its last read-back), and
+   * the loop resumes where the simulation was.
+   */
+  async restartGpu(gpu: Gpu): Promise<void> {
+    this.gpuNow = gpu;
+    this.ctx.gpu = gpu;
+    this.renderer.restart(gpu);
+    await this.demo.gpuRestored?.(gpu);
+    this.lost = null;
+    this.removeLossBanner?.();
+    this.removeLossBanner = null;
+    this.acc = 0;
+    this.rtSamples = [];
+    this.last = performance.now();
+    this.demo.frame();
+    this.describeCanvas();
+  }
+
   /** Advance exactly n fixed steps (transport "step" button and the automation API). */
   stepN(n: number): number {
-    if (this.exploded) return 0;
+    if (this.exploded || this.lost) return 0;
     const t0 = performance.now();
     this.demo.step(n);
     const ms = performance.now() - t0;
@@ -204,6 +245,7 @@ export class DemoPage {
   }
 
   reset(): void {
+    if (this.lost) return; // restart first: a reset builds on the GPU
     this.demo.reset();
     this.steps = 0;
     this.dropped = 0;
@@ -324,7 +366,13 @@ export class DemoPage {
   describeCanvas(now = performance.now()): void {
     this.describedAt = now;
     const what = this.demo.describe ? ` ${tr(this.demo.describe())}` : '';
-    const paused = this.exploded ? ` (${t('pause')}) ${this.exploded}` : this.playing ? '' : ` (${t('pause')})`;
+    const paused = this.lost
+      ? ` (${t('pause')}) ${t('deviceLost')}.`
+      : this.exploded
+        ? ` (${t('pause')}) ${this.exploded}`
+        : this.playing
+          ? ''
+          : ` (${t('pause')})`;
     this.canvas.setAttribute(
       'aria-label',
       `${tr(this.meta.title)}.${what} t = ${this.demo.time().toFixed(2)} s.${paused} ${t('canvasKeys')}`,
@@ -337,6 +385,12 @@ export class DemoPage {
 
   private loop(now: number): void {
     if (this.disposed) return;
+    if (this.lost) {
+      // no GPU work until the restart; the wall clock does not pile up steps meanwhile
+      this.last = now;
+      this.raf = requestAnimationFrame((t2) => this.loop(t2));
+      return;
+    }
     // A frame makes up for at most four mean frame intervals (at least 0.25 s): after a hidden
     // tab the simulation does not try to catch up in one burst, while a page whose frames are
     // slow or come in bursts (drawing on a CPU WebGPU) still asks for the steps of real time.
@@ -395,6 +449,7 @@ export class DemoPage {
   dispose(): void {
     this.disposed = true;
     cancelAnimationFrame(this.raf);
+    this.removeLossBanner?.();
     window.removeEventListener('keydown', this.keyHandler);
     this.demo?.dispose();
     this.plots?.destroy();

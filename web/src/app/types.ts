@@ -158,6 +158,13 @@ export interface DemoInstance {
   setState(s: Record<string, ArrayLike<number> | number>): void;
   /** What the canvas shows now, in a sentence (its text alternative, kept current by the shell). */
   describe?(): Text;
+  /**
+   * After a device loss, on the new device (now ctx.gpu): make again the GPU resources the demo
+   * made itself (compute pipelines and buffers, height fields) and carry the simulation on from
+   * its state. The renderer has already made its own and the meshes of createMesh again. A demo
+   * that draws only through the renderer needs none.
+   */
+  gpuRestored?(gpu: Gpu): void | Promise<void>;
   /** Demo-specific automation actions (pantin.call(name, ...args)). */
   actions?: Record<string, (...args: unknown[]) => unknown>;
   dispose(): void;

@@ -76,12 +76,38 @@ function messageOf(e: unknown): string {
   return e instanceof Error ? e.message : String(e);
 }
 
+/** Why a device was lost: GPUDeviceLostInfo's reason ('destroyed' or 'unknown') and message. */
+export interface GpuLoss {
+  reason: string;
+  message: string;
+}
+
 /**
- * Opens the GPU. `onLost` is called once if the device is lost for any reason other than
- * `device.destroy()`; `onError` receives every validation / out-of-memory / internal error that
- * no error scope caught.
+ * `p`, or null when it failed because its device was lost meanwhile (a read-back of a device
+ * that a driver reset took away: the loss has its own banner, so the failure is not an error of
+ * its own). Any other failure is passed on.
  */
-export async function initGpu(onLost: (msg: string) => void, onError: (msg: string) => void): Promise<Gpu> {
+export async function unlessLost<T>(device: GPUDevice, p: Promise<T>): Promise<T | null> {
+  try {
+    return await p;
+  } catch (e) {
+    // a map cut short by the loss may reject just before device.lost resolves
+    const lost = await Promise.race([
+      device.lost.then(() => true),
+      new Promise<boolean>((r) => setTimeout(() => r(false), 200)),
+    ]);
+    if (lost) return null;
+    throw e;
+  }
+}
+
+/**
+ * Opens the GPU. `onLost` is called once when the device is lost, whatever the reason (the page
+ * never destroys its device itself: a 'destroyed' loss is a test's `pantin.loseGpu()` or the
+ * browser's); `onError` receives every validation / out-of-memory / internal error that no
+ * error scope caught.
+ */
+export async function initGpu(onLost: (loss: GpuLoss) => void, onError: (msg: string) => void): Promise<Gpu> {
   if (typeof navigator === 'undefined' || !('gpu' in navigator) || !navigator.gpu) {
     throw new NoWebGPUError(
       'navigator.gpu is missing: this browser has no WebGPU, or the page is not served from a secure context (https or localhost)',
@@ -113,9 +139,7 @@ export async function initGpu(onLost: (msg: string) => void, onError: (msg: stri
   }
 
   countBuffers(device);
-  void device.lost.then((info) => {
-    if (info.reason !== 'destroyed') onLost(`GPU device lost (${info.reason}): ${info.message || 'no message'}`);
-  });
+  void device.lost.then((info) => onLost({ reason: info.reason, message: info.message || 'no message' }));
   device.addEventListener('uncapturederror', (ev: GPUUncapturedErrorEvent) => {
     const kind =
       ev.error instanceof GPUValidationError

@@ -168,6 +168,8 @@ export class HeightFieldLayer {
   private readonly waterPipeline: GPURenderPipeline;
   /** This frame's fields, in the order they were listed. */
   private list: HeightFieldImpl[] = [];
+  /** Every field made and not destroyed (weakly held). */
+  private made = new Set<WeakRef<HeightFieldImpl>>();
 
   constructor(kit: PipelineKit) {
     this.device = kit.device;
@@ -204,7 +206,17 @@ export class HeightFieldLayer {
   }
 
   create(opts: HeightFieldOptions): HeightField {
-    return new HeightFieldImpl(this.device, this.layout, opts);
+    const h = new HeightFieldImpl(this.device, this.layout, opts);
+    for (const ref of this.made) if (ref.deref()?.destroyed !== false) this.made.delete(ref);
+    this.made.add(new WeakRef(h));
+    return h;
+  }
+
+  /** A device loss: every field made here is destroyed (no longer drawn; their demos make them
+   * again on the new device, with their solvers' new buffers). */
+  forget(): void {
+    for (const ref of this.made) ref.deref()?.destroy();
+    this.made.clear();
   }
 
   /** Lists `h` for this frame (a destroyed field is skipped). */

@@ -1,5 +1,5 @@
 // Public API of the WebGPU layer: device set-up, orbit camera, immediate-mode renderer, ray picking.
-export { NoWebGPUError, initGpu, liveGpuBuffers, type Gpu } from './device';
+export { NoWebGPUError, initGpu, liveGpuBuffers, unlessLost, type Gpu, type GpuLoss } from './device';
 export { OrbitCamera, type Vec3 } from './camera';
 export {
   Renderer,

@@ -23,19 +23,23 @@ export interface MeshOptions {
 }
 
 class DynamicMeshImpl implements DynamicMesh {
-  readonly positions: GPUBuffer;
-  readonly normals: GPUBuffer;
+  positions!: GPUBuffer;
+  normals!: GPUBuffer;
   /** Triangle indices, or the edge list when drawn as a wireframe. */
-  readonly indices: GPUBuffer;
-  readonly indexCount: number;
+  indices!: GPUBuffer;
+  indexCount!: number;
   /** Per-vertex colour for the wireframe (line pipeline); null for shaded meshes. */
-  readonly edgeColors: GPUBuffer | null;
-  readonly colorUniform: GPUBuffer;
-  readonly bindGroup: GPUBindGroup;
+  edgeColors!: GPUBuffer | null;
+  colorUniform!: GPUBuffer;
+  bindGroup!: GPUBindGroup;
   readonly vertexCount: number;
-  private readonly device: GPUDevice;
+  private device!: GPUDevice;
   private readonly triangles: Uint32Array;
+  private readonly opts: MeshOptions;
   private readonly normalScratch: Float32Array;
+  /** The last positions and normals given (the GPU copies are made again after a device loss). */
+  private readonly lastPositions: Float32Array<ArrayBuffer>;
+  private readonly lastNormals: Float32Array<ArrayBuffer>;
   destroyed = false;
 
   constructor(
@@ -45,22 +49,24 @@ class DynamicMeshImpl implements DynamicMesh {
     vertexCount: number,
     opts: MeshOptions,
   ) {
-    this.device = device;
     this.triangles = triangles;
     this.vertexCount = vertexCount;
+    this.opts = { ...opts };
+    this.normalScratch = new Float32Array(vertexCount * 3);
+    this.lastPositions = new Float32Array(vertexCount * 3);
+    this.lastNormals = new Float32Array(vertexCount * 3);
+    this.build(device, layout);
+  }
+
+  /** The mesh's buffers on `device` (at creation, and on the new device after a loss). */
+  build(device: GPUDevice, layout: GPUBindGroupLayout): void {
+    this.device = device;
+    const { vertexCount, triangles, opts } = this;
     const color = opts.color ?? [0.85, 0.35, 0.25, 1];
     const back = opts.backColor ?? color;
-    this.positions = device.createBuffer({
-      label: 'mesh positions',
-      size: vertexCount * 12,
-      usage: GPUBufferUsage.VERTEX | GPUBufferUsage.COPY_DST,
-    });
-    this.normals = device.createBuffer({
-      label: 'mesh normals',
-      size: vertexCount * 12,
-      usage: GPUBufferUsage.VERTEX | GPUBufferUsage.COPY_DST,
-    });
-    this.normalScratch = new Float32Array(vertexCount * 3);
+    const VERTEX_DST = GPUBufferUsage.VERTEX | GPUBufferUsage.COPY_DST;
+    this.positions = staticBuffer(device, 'mesh positions', this.lastPositions, VERTEX_DST);
+    this.normals = staticBuffer(device, 'mesh normals', this.lastNormals, VERTEX_DST);
     if (opts.wireframe) {
       const edges = uniqueEdges(triangles, vertexCount);
       this.indices = staticBuffer(device, 'mesh edges', edges, GPUBufferUsage.INDEX);
@@ -92,16 +98,23 @@ class DynamicMeshImpl implements DynamicMesh {
     if (positions.length !== n) throw new Error(`DynamicMesh.update: ${positions.length} position floats, need ${n}`);
     if (normals && normals.length !== n)
       throw new Error(`DynamicMesh.update: ${normals.length} normal floats, need ${n}`);
-    this.device.queue.writeBuffer(this.positions, 0, positions.buffer, positions.byteOffset, n * 4);
+    this.lastPositions.set(positions);
+    this.device.queue.writeBuffer(this.positions, 0, this.lastPositions);
     if (this.edgeColors) return; // wireframes are unlit
     const nrm = normals ?? computeNormals(positions, this.triangles, this.normalScratch);
-    this.device.queue.writeBuffer(this.normals, 0, nrm.buffer, nrm.byteOffset, n * 4);
+    this.lastNormals.set(nrm);
+    this.device.queue.writeBuffer(this.normals, 0, this.lastNormals);
+  }
+
+  /** Frees the GPU buffers (a device loss: they are made again by build()). */
+  release(): void {
+    for (const b of [this.positions, this.normals, this.indices, this.edgeColors, this.colorUniform]) b?.destroy();
   }
 
   destroy(): void {
     if (this.destroyed) return;
     this.destroyed = true;
-    for (const b of [this.positions, this.normals, this.indices, this.edgeColors, this.colorUniform]) b?.destroy();
+    this.release();
   }
 }
 
@@ -111,6 +124,8 @@ export class MeshLayer {
   private readonly pipeline: GPURenderPipeline;
   /** This frame's meshes, shaded and wireframe, in the order they were listed. */
   private list: DynamicMeshImpl[] = [];
+  /** Every mesh made and not destroyed (weakly held: a mesh its demo dropped is collected). */
+  private made = new Set<WeakRef<DynamicMeshImpl>>();
 
   constructor(kit: PipelineKit) {
     this.device = kit.device;
@@ -147,7 +162,23 @@ export class MeshLayer {
       if (indices[i]! >= vertexCount)
         throw new Error(`createMesh: index ${indices[i]} at ${i} is ≥ vertexCount ${vertexCount}`);
     }
-    return new DynamicMeshImpl(this.device, this.layout, indices.slice(), vertexCount, opts);
+    const m = new DynamicMeshImpl(this.device, this.layout, indices.slice(), vertexCount, opts);
+    for (const ref of this.made) if (ref.deref()?.destroyed !== false) this.made.delete(ref);
+    this.made.add(new WeakRef(m));
+    return m;
+  }
+
+  /** After a device loss, on the new device's layer: the meshes of `old` made again here, with
+   * their colours and last positions, so that the demos' handles keep working. */
+  adopt(old: MeshLayer): void {
+    for (const ref of old.made) {
+      const m = ref.deref();
+      if (!m || m.destroyed) continue;
+      m.release();
+      m.build(this.device, this.layout);
+      this.made.add(ref);
+    }
+    old.made.clear();
   }
 
   /** Lists `m` for this frame (a destroyed mesh is skipped). */

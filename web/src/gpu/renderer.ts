@@ -50,15 +50,15 @@ export class Renderer {
   /** Direction toward the directional light (normalised when used). */
   lightDir: Vec3 = [0.45, 1.0, 0.35];
 
-  private readonly device: GPUDevice;
+  private device!: GPUDevice;
   private readonly context: GPUCanvasContext;
-  private readonly format: GPUTextureFormat;
+  private format!: GPUTextureFormat;
   /**
    * True when the shaders apply the sRGB curve themselves (canvas formats bgra8unorm / rgba8unorm).
    * We do not render through an '-srgb' view of the canvas texture: with MSAA, SwiftShader resolved
    * such a view without encoding. Blending (water, lines) therefore happens on encoded values.
    */
-  private readonly encodeInShader: boolean;
+  private encodeInShader!: boolean;
   private readonly sampleCount: number;
   private readonly observer: ResizeObserver | null;
 
@@ -67,15 +67,15 @@ export class Renderer {
   private msaaTexture: GPUTexture | null = null;
   private msaaView: GPUTextureView | null = null;
 
-  private readonly frameUniform: GPUBuffer;
-  private readonly frameBindGroup: GPUBindGroup;
+  private frameUniform!: GPUBuffer;
+  private frameBindGroup!: GPUBindGroup;
 
   // The primitives, each with its pipelines, buffers and this frame's draw list.
-  private readonly groundLayer: GroundLayer;
-  private readonly shapeLayer: ShapeLayer;
-  private readonly meshLayer: MeshLayer;
-  private readonly fieldLayer: HeightFieldLayer;
-  private readonly lineLayer: LineLayer;
+  private groundLayer!: GroundLayer;
+  private shapeLayer!: ShapeLayer;
+  private meshLayer!: MeshLayer;
+  private fieldLayer!: HeightFieldLayer;
+  private lineLayer!: LineLayer;
 
   private inFrame = false;
   private captures: PendingCapture[] = [];
@@ -86,14 +86,37 @@ export class Renderer {
 
   constructor(gpu: Gpu, canvas: HTMLCanvasElement, opts: RendererOptions = {}) {
     this.canvas = canvas;
-    const device = gpu.device;
-    this.device = device;
-    this.format = gpu.format;
-    this.encodeInShader = !this.format.endsWith('-srgb');
     this.sampleCount = opts.sampleCount ?? 4;
     const context = canvas.getContext('webgpu');
     if (!context) throw new Error('Renderer: canvas.getContext("webgpu") returned null');
     this.context = context;
+    this.init(gpu);
+
+    this.camera.attach(canvas);
+    this.resize();
+    if (typeof ResizeObserver !== 'undefined') {
+      // Observing the device-pixel box also reports devicePixelRatio changes (zoom, another
+      // monitor). The size itself is taken from CSS size × devicePixelRatio: under Chromium's
+      // device-scale emulation (Playwright) devicePixelContentBoxSize reports CSS pixels.
+      this.observer = new ResizeObserver(() => this.resize());
+      try {
+        this.observer.observe(canvas, { box: 'device-pixel-content-box' });
+      } catch {
+        this.observer.observe(canvas); // browsers without device-pixel-content-box
+      }
+    } else {
+      this.observer = null;
+    }
+  }
+
+  /** Everything the renderer keeps on the device: the canvas configuration, the frame uniform
+   * and the layers with their pipelines and buffers. */
+  private init(gpu: Gpu): void {
+    const device = gpu.device;
+    const context = this.context;
+    this.device = device;
+    this.format = gpu.format;
+    this.encodeInShader = !this.format.endsWith('-srgb');
     context.configure({
       device,
       format: this.format,
@@ -117,22 +140,35 @@ export class Renderer {
     this.meshLayer = new MeshLayer(kit);
     this.fieldLayer = new HeightFieldLayer(kit);
     this.lineLayer = new LineLayer(kit);
+  }
 
-    this.camera.attach(canvas);
-    this.resize();
-    if (typeof ResizeObserver !== 'undefined') {
-      // Observing the device-pixel box also reports devicePixelRatio changes (zoom, another
-      // monitor). The size itself is taken from CSS size × devicePixelRatio: under Chromium's
-      // device-scale emulation (Playwright) devicePixelContentBoxSize reports CSS pixels.
-      this.observer = new ResizeObserver(() => this.resize());
-      try {
-        this.observer.observe(canvas, { box: 'device-pixel-content-box' });
-      } catch {
-        this.observer.observe(canvas); // browsers without device-pixel-content-box
-      }
-    } else {
-      this.observer = null;
-    }
+  /**
+   * After a device loss: the same renderer on `gpu`'s new device. The camera, the canvas and
+   * the meshes made by createMesh carry over (made again with their last positions); a height
+   * field does not (its buffers are a solver's: its demo makes it again), and the old ones are
+   * no longer drawn.
+   */
+  restart(gpu: Gpu): void {
+    if (this.destroyed) throw new Error('Renderer.restart: the renderer was destroyed');
+    const meshes = this.meshLayer;
+    this.releaseDevice();
+    this.fieldLayer.forget();
+    this.init(gpu);
+    this.meshLayer.adopt(meshes);
+    this.inFrame = false;
+  }
+
+  /** Frees what lives on the device (destroying on a lost device is allowed and frees memory). */
+  private releaseDevice(): void {
+    this.shapeLayer.destroy();
+    this.lineLayer.destroy();
+    this.frameUniform.destroy();
+    this.depthTexture?.destroy();
+    this.msaaTexture?.destroy();
+    this.depthTexture = null;
+    this.depthView = null;
+    this.msaaTexture = null;
+    this.msaaView = null;
   }
 
   /** Sets the canvas backing size to its CSS size × devicePixelRatio (kept if the canvas is not laid out). */
@@ -386,11 +422,7 @@ export class Renderer {
     const err = new Error('capturePixels: the renderer was destroyed before the next frame');
     for (const c of this.captures) c.reject(err);
     this.captures = [];
-    this.shapeLayer.destroy();
-    this.lineLayer.destroy();
-    this.frameUniform.destroy();
-    this.depthTexture?.destroy();
-    this.msaaTexture?.destroy();
+    this.releaseDevice();
     this.context.unconfigure();
   }
 }

@@ -93,6 +93,11 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       plots.record();
     },
     actions: integratorActions(s, stability, truth),
+    gpuRestored(gpu) {
+      // the lab is WASM (intact); the sweep runs again on the new device
+      stability.restart(gpu.device);
+      void stability.run();
+    },
     dispose() {
       stability.cancel();
       s.lab.free();

@@ -1,5 +1,6 @@
 // The GPU stability sweep as the page runs it: the current system's grid, E/E0 rows, the marker.
 import type { Plot } from '../../app/types';
+import { unlessLost } from '../../gpu';
 import { M } from './state';
 import { omega, systemId, type Scene } from './system';
 import { SweepKernel, sweepGrid } from './sweep';
@@ -10,8 +11,11 @@ export interface SweepResult {
 }
 
 export interface Stability {
-  kernel: SweepKernel;
-  /** Runs the sweep for the current parameters; null when a newer sweep superseded it. */
+  readonly kernel: SweepKernel;
+  /** After a device loss: the kernel on the new device. */
+  restart(device: GPUDevice): void;
+  /** Runs the sweep for the current parameters; null when a newer sweep superseded it or the
+   * device was lost meanwhile. */
   run(): Promise<SweepResult | null>;
   /** The last completed sweep (null before one completed). */
   last(): SweepResult | null;
@@ -24,11 +28,19 @@ export interface Stability {
 export function createStability(s: Scene, sweepPlot: Plot): Stability {
   const P = s.ctx.params;
   const num = (k: string) => Number(P[k]);
-  const kernel = new SweepKernel(s.ctx.gpu.device);
+  let device = s.ctx.gpu.device;
+  let kernel = new SweepKernel(device);
   let sweepRun = 0;
   let lastSweep: SweepResult | null = null;
   return {
-    kernel,
+    get kernel() {
+      return kernel;
+    },
+    restart(d) {
+      sweepRun++; // a sweep in flight was on the old device
+      device = d;
+      kernel = new SweepKernel(d);
+    },
     async run() {
       const run = ++sweepRun;
       const w = omega(P);
@@ -43,18 +55,22 @@ export function createStability(s: Scene, sweepPlot: Plot): Stability {
       const e0 = energy(x0, v0);
       const logE: number[][] = [];
       for (let m = 0; m < M; m++) {
-        const r = await kernel.run({
-          method: m,
-          system: sys,
-          kOverM: num('k') / num('m'),
-          cOverM: num('c') / num('m'),
-          gOverL: num('g') / num('l'),
-          x0,
-          v0,
-          dt,
-          nsteps,
-        });
-        if (run !== sweepRun) return null; // superseded by a newer sweep
+        const r = await unlessLost(
+          device,
+          kernel.run({
+            method: m,
+            system: sys,
+            kOverM: num('k') / num('m'),
+            cOverM: num('c') / num('m'),
+            gOverL: num('g') / num('l'),
+            x0,
+            v0,
+            dt,
+            nsteps,
+          }),
+        );
+        // superseded by a newer sweep, or the device was lost meanwhile
+        if (r === null || run !== sweepRun) return null;
         const row: number[] = [];
         for (let i = 0; i < grid.length; i++) {
           const e = energy(r.x[i]!, r.v[i]!);

@@ -6,7 +6,6 @@ import type { Setup } from './setup';
 import { WaterSim, copyBandwidth, fieldLength, type Fields } from './sim';
 
 export function waterActions(w: Scene, setup: Setup): NonNullable<DemoInstance['actions']> {
-  const { device, limit } = w;
   return {
     /** All four fields, read back from the GPU: { eta, g, v1, v2 } as plain arrays. */
     fields: async () => {
@@ -25,7 +24,7 @@ export function waterActions(w: Scene, setup: Setup): NonNullable<DemoInstance['
     /** Any grid and fields (README "Scenario files"): the browser runner of the format. */
     loadScenario: (raw: unknown) => {
       const s = raw as ScenarioInput;
-      const { params, fields } = parseScenario(s, limit);
+      const { params, fields } = parseScenario(s, w.limit);
       setup.build(
         s.nx,
         s.ny,
@@ -41,7 +40,7 @@ export function waterActions(w: Scene, setup: Setup): NonNullable<DemoInstance['
       }
       w.scenarioMode = true;
       w.v0 = 0;
-      void setup.pollStats();
+      setup.poll();
       return { nx: w.sim.nx, ny: w.sim.ny };
     },
     /** Brush in grid coordinates (m): mode 'water' | 'raise' | 'lower'. */
@@ -51,7 +50,7 @@ export function waterActions(w: Scene, setup: Setup): NonNullable<DemoInstance['
       w.sim.brush(m === 'water' ? 0 : 1, Number(x), Number(y), Number(r), Number(amount) * (m === 'lower' ? -1 : 1));
       return true;
     },
-    limits: () => ({ maxGrid: limit.n, why: limit.why }),
+    limits: () => ({ maxGrid: w.limit.n, why: w.limit.why }),
     /** The drawn mesh: grid points per drawn cell and vertices per pass (renderer.ts MAX_DRAWN_CELLS). */
     drawn: () => ({ stride: w.field?.stride ?? 0, vertices: w.field?.vertexCount ?? 0 }),
     /** Draw the height field (true, default) or not (benchmarks). */
@@ -62,19 +61,19 @@ export function waterActions(w: Scene, setup: Setup): NonNullable<DemoInstance['
     /** Benchmark: n steps submitted at once, timed until the GPU is done (s per step). */
     timeSteps: async (n: unknown) => {
       const k = Math.max(1, Math.floor(Number(n)));
-      await device.queue.onSubmittedWorkDone();
+      await w.device.queue.onSubmittedWorkDone();
       const t0 = performance.now();
       w.sim.step(k);
-      await device.queue.onSubmittedWorkDone();
+      await w.device.queue.onSubmittedWorkDone();
       w.steps += k;
       return (performance.now() - t0) / 1000 / k;
     },
     /** Benchmark: copy.wgsl bandwidth (bytes/s, read + write) for `bytes` bytes. */
-    copyBandwidth: (bytes: unknown) => copyBandwidth(device, Number(bytes)),
+    copyBandwidth: (bytes: unknown) => copyBandwidth(w.device, Number(bytes)),
     bytesPerCellStep: () => WaterSim.bytesPerCellStep(w.sim.simParams.scheme, w.sim.simParams.autoDt),
     /** Wait until the GPU has finished all submitted work. */
     sync: async () => {
-      await device.queue.onSubmittedWorkDone();
+      await w.device.queue.onSubmittedWorkDone();
       return w.steps;
     },
   };

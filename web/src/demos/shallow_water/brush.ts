@@ -1,11 +1,14 @@
 // The brush: Ctrl + drag adds water or raises/lowers the ground where the picking ray meets the surface.
 import { pointerDrag } from '../../app/pointer';
+import { unlessLost } from '../../gpu';
 import { SIDE } from './presets';
 import type { Scene } from './scene';
 
-async function refreshSurface(w: Scene) {
-  const f = await w.sim.read();
-  w.surface = { g: f.g, eta: f.eta };
+/** Reads the surface back for picking; false when the device was lost meanwhile. */
+async function refreshSurface(w: Scene): Promise<boolean> {
+  const f = await unlessLost(w.device, w.sim.read());
+  if (f) w.surface = { g: f.g, eta: f.eta };
+  return f !== null;
 }
 
 /** Grid-frame point (m) under the cursor, or null when the ray misses the basin. */
@@ -51,7 +54,7 @@ export function attachBrush(w: Scene): () => void {
     start(e) {
       if (!e.ctrlKey) return false;
       brushing = true;
-      void refreshSurface(w).then(() => brushing && dab(w, e));
+      void refreshSurface(w).then((ok) => ok && brushing && dab(w, e));
       return true;
     },
     move: (e) => dab(w, e),

@@ -5,6 +5,7 @@
 // automation actions (actions.ts).
 import type { DemoContext, DemoInstance, DemoState, ParamValue } from '../../app/types';
 import { loadCore } from '../../app/wasm';
+import { unlessLost } from '../../gpu';
 import { waterActions } from './actions';
 import { attachBrush } from './brush';
 import { createCompare } from './compare';
@@ -56,7 +57,7 @@ function setState(w: Scene, setup: Setup, st: Parameters<DemoInstance['setState'
   }
   w.sim.upload(fields);
   w.surface = null;
-  void setup.pollStats();
+  setup.poll();
 }
 
 export async function create(ctx: DemoContext): Promise<DemoInstance> {
@@ -90,11 +91,12 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
       readouts.table();
     },
     frame() {
-      if (++frames % 2 === 0) void setup.pollStats();
+      if (++frames % 2 === 0) setup.poll();
       if (frames % 15 === 0) {
         readouts.table();
-        void compare.update();
+        void unlessLost(w.device, compare.update());
       }
+      setup.keepSnapshot();
     },
     render() {
       if (w.field && w.drawField) ctx.renderer.heightField(w.field);
@@ -114,6 +116,16 @@ export async function create(ctx: DemoContext): Promise<DemoInstance> {
         else if (source !== undefined) throw new Error(`pacing: ${String(source)} is not timestamps or completions`);
         return pacer(w).info();
       },
+    },
+    gpuRestored() {
+      const t = setup.restore();
+      compare.clear();
+      readouts.table();
+      if (t > 0)
+        ctx.notice({
+          en: `The water carries on from its last read-back, at t = ${t.toFixed(2)} s.`,
+          fr: `L’eau reprend de sa dernière relecture, à t = ${t.toFixed(2)} s.`,
+        });
     },
     dispose() {
       stopDrag();

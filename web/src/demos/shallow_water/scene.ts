@@ -3,7 +3,7 @@ import type { DemoContext, ParamValues } from '../../app/types';
 import type { HeightField } from '../../gpu';
 import { Pacer } from './pacing';
 import { SCHEME_NAMES } from './schemes';
-import { maxGrid, type SimParams, type Stats, type WaterSim } from './sim';
+import { maxGrid, type Fields, type SimParams, type Stats, type WaterSim } from './sim';
 
 /** A state is "runaway" past these: |v| (m/s) and depth (m) far beyond any preset. */
 export const V_RUNAWAY = 200;
@@ -29,6 +29,21 @@ export interface Scene {
   drawField: boolean;
   /** CPU copy of the surface h = g + η for picking, refreshed while brushing. */
   surface: { g: Float32Array; eta: Float32Array } | null;
+  /** The last read-back of the whole state (about once a second while it changes): what a
+   * restart after a device loss carries on from. */
+  snapshot: Snapshot | null;
+}
+
+/** The fields and the clock as read back, with the solver they came from. */
+export interface Snapshot {
+  sim: WaterSim;
+  fields: Fields;
+  time: number;
+  steps: number;
+  /** The solver's edits (WaterSim.edits) when it was read. */
+  edits: number;
+  /** performance.now() when it was asked for. */
+  at: number;
 }
 
 /** The scene before its first build (sim is set by setup.ts's build()). */
@@ -49,6 +64,7 @@ export function createScene(ctx: DemoContext): Scene {
     scenarioMode: false,
     drawField: true,
     surface: null,
+    snapshot: null,
   };
 }
 

@@ -1,8 +1,13 @@
 // Building the solver and its height field, loading presets, polling and checking the GPU statistics.
 import { PRESETS, SIDE, presetFields, type Preset } from './presets';
 import type { Readouts } from './readouts';
+import { unlessLost } from '../../gpu';
+import { Pacer } from './pacing';
 import { dtUsed, H_RUNAWAY, simParams, V_RUNAWAY, type Scene } from './scene';
-import { WaterSim, type Fields, type SimParams, type Stats } from './sim';
+import { maxGrid, WaterSim, type Fields, type SimParams, type Stats } from './sim';
+
+/** A read-back of the whole state for a restart is taken at most this often (ms). */
+const SNAPSHOT_MS = 1000;
 
 /** The grid side the page asks for, cut to the adapter's limit with a notice. */
 function gridSize(w: Scene): number {
@@ -42,6 +47,15 @@ export interface Setup {
   pollStats(): Promise<Stats | null>;
   /** Runs the reductions now and reads them (and the kernels' clock into the page's time). */
   readStats(): Promise<Stats>;
+  /** Statistics polled in the background: a device lost meanwhile is no error of its own. */
+  poll(): void;
+  /** Reads the whole state back when the last read-back is a second old and out of date
+   * (Scene.snapshot), unless a benchmark switched the drawing off. */
+  keepSnapshot(): void;
+  /** After a device loss, on the device now in ctx.gpu: the solver, its height field and the
+   * pacer made again, the state and the clock from the last read-back (or the preset without
+   * one). Returns the simulated time it carries on from. */
+  restore(): number;
 }
 
 export function createSetup(w: Scene, readouts: Readouts): Setup {
@@ -76,7 +90,29 @@ export function createSetup(w: Scene, readouts: Readouts): Setup {
     return s;
   }
 
-  function build(nx: number, ny: number, dx: number, fields: Partial<Fields>, params: SimParams) {
+  const poll = () => void unlessLost(w.device, pollStats());
+
+  let snapshotPending = false;
+  function keepSnapshot() {
+    const snap = w.snapshot;
+    const sim = w.sim;
+    const now = performance.now();
+    if (snapshotPending || !w.drawField || (snap && now - snap.at < SNAPSHOT_MS)) return;
+    if (snap && snap.sim === sim && snap.edits === sim.edits && snap.steps === w.steps) return; // nothing new
+    const steps = w.steps;
+    const edits = sim.edits;
+    snapshotPending = true;
+    void unlessLost(w.device, sim.readSnapshot())
+      .then((r) => {
+        if (r && sim === w.sim) w.snapshot = { sim, fields: r.fields, time: r.time, steps, edits, at: now };
+      })
+      .finally(() => {
+        snapshotPending = false;
+      });
+  }
+
+  /** A new solver of `nx`×`ny` cells of side `dx` with these fields, and its height field. */
+  function newSolver(nx: number, ny: number, dx: number, fields: Partial<Fields>, params: SimParams): WaterSim {
     w.field?.destroy();
     (w.sim as WaterSim | undefined)?.destroy();
     const sim = new WaterSim(w.device, nx, ny, dx, params);
@@ -92,10 +128,42 @@ export function createSetup(w: Scene, readouts: Readouts): Setup {
       heightRange: [0, 1.6],
       deepDepth: 1.2,
     });
+    w.surface = null;
+    return sim;
+  }
+
+  function restore(): number {
+    const device = ctx.gpu.device;
+    w.device = device;
+    w.limit = maxGrid(device.limits);
+    w.pacer.destroy();
+    w.pacer = new Pacer(device);
+    const snap = w.snapshot;
+    const old = w.sim;
+    if (!snap || snap.sim !== old) {
+      // no read-back of this solver yet (lost within its first second)
+      ctx.notice({
+        en: 'The GPU was lost before the water had been read back: the preset starts again.',
+        fr: 'Le GPU a été perdu avant toute relecture de l’eau : le préréglage recommence.',
+      });
+      loadPreset();
+      return 0;
+    }
+    const sim = newSolver(old.nx, old.ny, old.dx, snap.fields, old.simParams);
+    sim.setClock(snap.time);
+    w.time = snap.time;
+    w.steps = snap.steps;
+    w.lastStats = null;
+    w.snapshot = { ...snap, sim, edits: sim.edits };
+    poll();
+    return snap.time;
+  }
+
+  function build(nx: number, ny: number, dx: number, fields: Partial<Fields>, params: SimParams) {
+    newSolver(nx, ny, dx, fields, params);
     w.time = 0;
     w.steps = 0;
     w.lastStats = null;
-    w.surface = null;
     readouts.clear();
     let v0 = 0;
     for (let k = 0; k < nx * ny; k++) v0 += fields.eta ? fields.eta[k]! : 0;
@@ -105,7 +173,7 @@ export function createSetup(w: Scene, readouts: Readouts): Setup {
     cam.yaw = 0.5;
     cam.fit([0, 0.3, 0], 0.62 * Math.max(nx, ny) * dx); // the whole basin in view
 
-    void pollStats();
+    poll();
   }
 
   function loadPreset() {
@@ -115,5 +183,5 @@ export function createSetup(w: Scene, readouts: Readouts): Setup {
     build(n, n, SIDE / n, presetFields(preset, n), simParams(P));
   }
 
-  return { build, loadPreset, pollStats, readStats };
+  return { build, loadPreset, pollStats, readStats, poll, keepSnapshot, restore };
 }

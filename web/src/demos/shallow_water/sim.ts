@@ -180,6 +180,9 @@ export class WaterSim {
   >();
   private readonly params = new ArrayBuffer(KERNELS.params.bytes);
   private p: SimParams;
+  /** Changes of the state other than steps (uploads, brush strokes): a read-back older than
+   * the last one is out of date. */
+  edits = 0;
 
   constructor(device: GPUDevice, nx: number, ny: number, dx: number, p: SimParams) {
     if (!Number.isInteger(nx) || !Number.isInteger(ny) || nx < 2 || ny < 2)
@@ -301,6 +304,7 @@ export class WaterSim {
       }
       this.device.queue.writeBuffer(this.buffers[name], 0, data);
     }
+    this.edits++;
   }
 
   /** Records one dispatch of entry point `name` (its workgroups as kernels.json's dispatch says). */
@@ -361,6 +365,7 @@ export class WaterSim {
     this.writeParams({ mode, x, y, r, amount });
     this.single('brush');
     this.writeParams();
+    this.edits++;
   }
 
   private single(e: string): void {
@@ -400,6 +405,23 @@ export class WaterSim {
     const [eta, g, v1, v2] = await this.readBuffers([b.eta, b.g, b.v1, b.v2]);
     const cut = (a: Float32Array, name: FieldName) => a.slice(0, fieldLength(name, this.nx, this.ny));
     return { eta: cut(eta!, 'eta'), g: cut(g!, 'g'), v1: cut(v1!, 'v1'), v2: cut(v2!, 'v2') };
+  }
+
+  /** The four fields and the kernels' clock (s), read back together (the page's copy for a
+   * restart after a device loss). */
+  async readSnapshot(): Promise<{ fields: Fields; time: number }> {
+    const b = this.buffers;
+    const [eta, g, v1, v2, stats] = await this.readBuffers([b.eta, b.g, b.v1, b.v2, this.stats]);
+    const cut = (a: Float32Array, name: FieldName) => a.slice(0, fieldLength(name, this.nx, this.ny));
+    return {
+      fields: { eta: cut(eta!, 'eta'), g: cut(g!, 'g'), v1: cut(v1!, 'v1'), v2: cut(v2!, 'v2') },
+      time: stats![statIndex('time')]!,
+    };
+  }
+
+  /** Sets the kernels' clock (s): a state restored at the time it was read. */
+  setClock(t: number): void {
+    this.device.queue.writeBuffer(this.stats, 4 * statIndex('time'), new Float32Array([t]));
   }
 
   /** Row j of η (nx values along x) and the kernels' clock (s), read back together: the
