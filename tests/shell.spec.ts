@@ -1,6 +1,6 @@
 // The app shell: index, URL state, clamping, keyboard, language, errors, offline.
 import { spawn } from 'node:child_process';
-import { readdirSync } from 'node:fs';
+import { readdirSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import AxeBuilder from '@axe-core/playwright';
@@ -363,6 +363,114 @@ test('hostile links are clamped or refused with short notices, never thrown, in 
   noErrors(watch);
 });
 
+/** A seeded mutation of BVH text, and what it did (for the failure message). `line` is the
+ * 1-based line of a number made bad, when that is what it did: the message must name it. */
+function mutateBvh(text: string, rand: () => number): { text: string; what: string; line?: number } {
+  const lines = text.split('\n');
+  const at = (n: number) => Math.floor(rand() * n);
+  const frame0 = lines.findIndex((l) => l.startsWith('Frame Time')) + 1;
+  switch (at(10)) {
+    case 0: {
+      const cut = at(text.length);
+      return { text: text.slice(0, cut), what: `cut at byte ${cut}` };
+    }
+    case 1: {
+      // a bad number in a frame: the message must name the line
+      const k = frame0 + at(lines.length - frame0 - 1);
+      const vals = lines[k]!.trim().split(/\s+/);
+      vals[at(vals.length)] = ['NaN', '1e309', '1.5x', '-', '0x10', '∞'][at(6)]!;
+      lines[k] = vals.join(' ');
+      return { text: lines.join('\n'), what: `bad number on line ${k + 1}`, line: k + 1 };
+    }
+    case 2: {
+      const k = at(frame0);
+      lines.splice(k, 1);
+      return { text: lines.join('\n'), what: `line ${k + 1} of the hierarchy deleted` };
+    }
+    case 3: {
+      const k = at(lines.length);
+      lines.splice(k, 0, lines[k] ?? '');
+      return { text: lines.join('\n'), what: `line ${k + 1} doubled` };
+    }
+    case 4: {
+      const k = at(text.length);
+      const junk = ['\0\0\0', '\u{1F600}', '{', '}', 'JOINT', '\r', '\uFFFD'.repeat(50)][at(7)]!;
+      return { text: text.slice(0, k) + junk + text.slice(k), what: `junk at byte ${k}` };
+    }
+    case 5: {
+      const v = ['0', '-3', '1e12', 'many', '99999999999999999999'][at(5)]!;
+      return { text: text.replace(/^Frames:.*$/m, `Frames: ${v}`), what: `Frames: ${v}` };
+    }
+    case 6: {
+      const v = ['0', '-0.03', 'NaN', '1e-300', ''][at(5)]!;
+      return { text: text.replace(/^Frame Time:.*$/m, `Frame Time: ${v}`), what: `Frame Time: ${v}` };
+    }
+    case 7: {
+      // a skeleton thousands of joints deep (a recursive reader would overflow its stack)
+      const depth = 3000;
+      const open = Array.from(
+        { length: depth },
+        (_, i) => `JOINT j${i}\n{\nOFFSET 0 1 0\nCHANNELS 3 Zrotation Xrotation Yrotation\n`,
+      );
+      const body = `HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n${open.join('')}${'}\n'.repeat(depth)}}\nMOTION\nFrames: 1\nFrame Time: 0.03\n${'0 '.repeat(6 + 3 * depth)}\n`;
+      return { text: body, what: `${depth} joints deep` };
+    }
+    case 8:
+      return { text: ['', ' ', '\n\n', '{"frames": []}', 'MOTION\nFrames: 1'][at(5)]!, what: 'not a BVH at all' };
+    default: {
+      const bytes = Array.from({ length: 2000 }, () => String.fromCharCode(at(256))).join('');
+      return { text: bytes, what: 'random bytes' };
+    }
+  }
+}
+
+test('files dropped on the canvas are loaded or refused with a message, in every chapter that takes one', async ({
+  page,
+  watch,
+}) => {
+  const seed = Number(process.env.PANTIN_FUZZ_SEED ?? 20261220);
+  const rounds = Number(process.env.PANTIN_FUZZ_DROPS ?? 6);
+  test.setTimeout(60_000 + rounds * 30_000);
+  const rand = rng(seed);
+  const good = readFileSync(
+    join(process.env.PANTIN_SHARED ?? join(ROOT, '..', 'shared'), 'data', 'mocap', 'games105_run_forward.bvh'),
+    'utf8',
+  );
+  await load(page, './');
+  const ready = (await page.evaluate(() => window.pantin.demos())).filter((d) => d.status === 'ready').map((d) => d.id);
+  const takers: string[] = [];
+  for (const id of ready) {
+    await openPaused(page, id);
+    if ((await page.locator('input[type=file]').count()) === 0) continue;
+    takers.push(id);
+    for (let i = 0; i < rounds; i++) {
+      const m = mutateBvh(good, rand);
+      const name = `fuzz-${i}.bvh`;
+      const what = `${id}, seed ${seed}, drop ${i}: ${m.what}`;
+      await page.evaluate(
+        ([text, name]) => {
+          const dt = new DataTransfer();
+          dt.items.add(new File([text!], name!, { type: 'text/plain' }));
+          const canvas = document.querySelector('#pantin-canvas')!;
+          canvas.dispatchEvent(new DragEvent('drop', { dataTransfer: dt, bubbles: true, cancelable: true }));
+        },
+        [m.text, name],
+      );
+      // handled either way: the page names the file (the clip now shown, or why it was refused)
+      await expect(page.locator('body'), what).toContainText(name, { timeout: 20_000 });
+      await expect(page.locator('progress:not([hidden])'), what).toHaveCount(0, { timeout: 20_000 });
+      if (m.line !== undefined) await expect(page.locator('body'), what).toContainText(`line ${m.line}`);
+      expect(watch.pageErrors, what).toEqual([]);
+      expect(await page.evaluate(() => window.pantin.errors()), what).toEqual([]);
+      // and the chapter still steps (or has paused itself and says why)
+      const [n, why] = await page.evaluate(() => [window.pantin.step(3), window.pantin.exploded()] as const);
+      if (n !== 3) expect(why, `${what}: stepped ${n} of 3 without a reason`).toBeTruthy();
+    }
+  }
+  expect(takers.length, 'chapters with a file input').toBeGreaterThanOrEqual(3);
+  noErrors(watch);
+});
+
 test('the index and every chapter pass axe-core in both languages; the view answers the keyboard', async ({
   page,
   watch,
@@ -524,6 +632,12 @@ test('identical errors collapse into one banner with a count', async ({ page, wa
   await expect(page.locator('.banner-error', { hasText: 'another failure' })).toHaveCount(1);
   expect((await page.evaluate(() => window.pantin.errors())).length).toBe(6);
   expect(watch.pageErrors.length).toBe(6);
+  // and the same notice twice (a value past a slider's end, twice) is one notice, counted
+  const key = await page.evaluate(() => window.pantin.paramSpecs().find((p) => p.kind === 'float' && !p.resets)!.key);
+  await page.evaluate((k) => [window.pantin.set(k, 1e30), window.pantin.set(k, 1e30)], key);
+  const clamped = page.locator('#pantin-notices .notice', { hasText: '1e+30' });
+  await expect(clamped).toHaveCount(1);
+  await expect(clamped).toContainText('(×2)');
 });
 
 test('uncaught errors and GPU validation errors show a banner and go to console.error', async ({ page, watch }) => {

@@ -275,11 +275,22 @@ export class DemoPage {
 
   notice(msg: string, record = false): void {
     if (record) this.notices.push(msg);
-    const n = el('div', 'notice');
-    n.textContent = msg;
-    n.setAttribute('role', 'status');
-    this.noticeEl.appendChild(n);
-    setTimeout(() => n.remove(), 9000);
+    // the same notice again (a slider dragged past its end) counts on the one shown
+    const same = [...this.noticeEl.children].find((c) => (c as HTMLElement).dataset.msg === msg) as
+      HTMLElement | undefined;
+    const n = same ?? el('div', 'notice');
+    if (same) {
+      const count = Number(same.dataset.count ?? '1') + 1;
+      same.dataset.count = String(count);
+      same.textContent = `${msg} (×${count})`;
+      clearTimeout(Number(same.dataset.timer));
+    } else {
+      n.dataset.msg = msg;
+      n.textContent = msg;
+      n.setAttribute('role', 'status');
+      this.noticeEl.appendChild(n);
+    }
+    n.dataset.timer = String(setTimeout(() => n.remove(), 9000));
   }
 
   explode(reason: Text, title?: Text): void {
