@@ -368,6 +368,11 @@ pub struct Walker3d {
     pub bw: Vec<BodyWorld>,
     /// Tangential anchors (x, z) of each foot's corners in contact (`None`: off the ground).
     pub anchor: [[Option<[f64; 2]>; 4]; 2],
+    /// The ground's force on each sole corner at the last contact pass (world, N; zero off
+    /// the ground), and where the corner was (world, m): the balance chapter's support
+    /// polygon and centre of pressure read them.
+    pub corner_force: [[DVec3; 4]; 2],
+    pub corner_point: [[DVec3; 4]; 2],
     pub steps: u64,
     pub state: usize,
     steps_in_state: u64,
@@ -401,17 +406,20 @@ pub fn log_rot(r: DQuat) -> DVec3 {
     v * (2.0 * libm::atan2(s, r.w) / s)
 }
 
-fn rot_y(a: f64) -> DMat3 {
+/// Rotation by `a` rad about y.
+pub fn rot_y(a: f64) -> DMat3 {
     let (s, c) = (libm::sin(a), libm::cos(a));
     DMat3::from_cols(DVec3::new(c, 0.0, -s), DVec3::Y, DVec3::new(s, 0.0, c))
 }
 
-fn rot_z(a: f64) -> DMat3 {
+/// Rotation by `a` rad about z.
+pub fn rot_z(a: f64) -> DMat3 {
     let (s, c) = (libm::sin(a), libm::cos(a));
     DMat3::from_cols(DVec3::new(c, s, 0.0), DVec3::new(-s, c, 0.0), DVec3::Z)
 }
 
-fn rot_x(a: f64) -> DMat3 {
+/// Rotation by `a` rad about x.
+pub fn rot_x(a: f64) -> DMat3 {
     let (s, c) = (libm::sin(a), libm::cos(a));
     DMat3::from_cols(DVec3::X, DVec3::new(0.0, c, s), DVec3::new(0.0, -s, c))
 }
@@ -446,6 +454,8 @@ impl Walker3d {
             fext: vec![Force::ZERO; m.bodies.len()],
             bw: Vec::with_capacity(N_BODIES),
             anchor: [[None; 4]; 2],
+            corner_force: [[DVec3::ZERO; 4]; 2],
+            corner_point: [[DVec3::ZERO; 4]; 2],
             steps: 0,
             state: 0,
             steps_in_state: 0,
@@ -528,7 +538,11 @@ impl Walker3d {
         libm::atan2(-f.z, f.x)
     }
 
-    fn contacts(&mut self) {
+    /// The ground's penalty forces on the sole corners (see the module documentation), into
+    /// the feet's external forces; [`Walker3d::contact`], [`Walker3d::corner_force`] and
+    /// [`Walker3d::corner_point`] say what touches. Reads the bodies of the last
+    /// [`Walker3d::kinematics`].
+    pub fn contacts(&mut self) {
         let g = self.config.ground;
         let corners = self.body.foot.corners();
         for l in 0..2 {
@@ -540,6 +554,8 @@ impl Walker3d {
                 let r = w.rot * corner;
                 let p = w.origin + r;
                 let depth = -p.y;
+                self.corner_point[l][c] = p;
+                self.corner_force[l][c] = DVec3::ZERO;
                 if depth <= 0.0 {
                     self.anchor[l][c] = None;
                     continue;
@@ -562,6 +578,7 @@ impl Walker3d {
                         Some([p.x + ft[0] / g.stiffness, p.z + ft[1] / g.stiffness]);
                 }
                 let f = DVec3::new(ft[0], fnorm, ft[1]);
+                self.corner_force[l][c] = f;
                 f_sum += f;
                 m_sum += r.cross(f);
             }
@@ -825,22 +842,7 @@ impl Walker3d {
         } else {
             Force::ZERO
         };
-        let m = &self.body.model;
-        aba(
-            m,
-            &self.q,
-            &self.qd,
-            &self.tau,
-            &self.fext,
-            &mut self.ws,
-            &mut self.qdd,
-        );
-        let h = self.config.dt;
-        for (v, a) in self.qd.iter_mut().zip(&self.qdd) {
-            *v += h * a;
-        }
-        advance(m, &mut self.q, &self.qd, h);
-        self.steps += 1;
+        self.integrate();
         self.steps_in_state += 1;
         for &x in self.q.iter().chain(&self.qd) {
             self.hash.write_f64(x);
@@ -858,6 +860,39 @@ impl Walker3d {
                 self.time()
             ));
         }
+    }
+
+    /// The dynamics of one step from the generalized forces [`Walker3d::tau`] and the
+    /// external forces [`Walker3d::set_external`] (and the contacts') : ABA, then symplectic
+    /// Euler, `q̇ += h q̈; q ← q ⊕ h q̇`; counts the step.
+    pub fn integrate(&mut self) {
+        let m = &self.body.model;
+        aba(
+            m,
+            &self.q,
+            &self.qd,
+            &self.tau,
+            &self.fext,
+            &mut self.ws,
+            &mut self.qdd,
+        );
+        let h = self.config.dt;
+        for (v, a) in self.qd.iter_mut().zip(&self.qdd) {
+            *v += h * a;
+        }
+        advance(m, &mut self.q, &self.qd, h);
+        self.steps += 1;
+    }
+
+    /// The external force on body `b` (body frame, about its origin) for the next
+    /// [`Walker3d::integrate`]; the feet's are the contacts'.
+    pub fn set_external(&mut self, b: usize, f: Force) {
+        self.fext[b] = f;
+    }
+
+    /// The external force on body `b` now (body frame).
+    pub fn external(&self, b: usize) -> Force {
+        self.fext[b]
     }
 
     /// Steps until `seconds` more of simulated time or the end of the run.
