@@ -7,6 +7,7 @@ pub mod chapters;
 pub mod common;
 
 pub mod articulated;
+pub mod balance;
 pub mod cloth;
 pub mod collisions;
 pub mod integrators;

@@ -10,8 +10,8 @@ use std::process::ExitCode;
 
 use pantin_core::common::cli::{usage, usage_error, CliResult, USAGE};
 use pantin_core::{
-    articulated, cloth, collisions, integrators, mocap, pd_tracking, ragdoll, shallow_water,
-    simbicon,
+    articulated, balance, cloth, collisions, integrators, mocap, pd_tracking, ragdoll,
+    shallow_water, simbicon,
 };
 
 /// A chapter's subcommand: its id, its help text and its entry point.
@@ -22,7 +22,7 @@ struct Chapter {
 }
 
 /// Every chapter with a command line, in course order.
-const CHAPTERS: [Chapter; 9] = [
+const CHAPTERS: [Chapter; 10] = [
     Chapter {
         id: "integrators",
         help: integrators::cli::HELP,
@@ -62,6 +62,11 @@ const CHAPTERS: [Chapter; 9] = [
         id: "pd_tracking",
         help: pd_tracking::cli::HELP,
         run: pd_tracking::cli::run,
+    },
+    Chapter {
+        id: "balance",
+        help: balance::cli::HELP,
+        run: balance::cli::run,
     },
     Chapter {
         id: "simbicon",

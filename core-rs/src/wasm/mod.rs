@@ -39,6 +39,7 @@ pub(crate) fn js_err(msg: String) -> JsError {
 }
 
 mod articulated;
+mod balance;
 mod cloth;
 mod collisions;
 mod integrators;
@@ -49,6 +50,7 @@ mod shallow_water;
 mod simbicon;
 
 pub use articulated::*;
+pub use balance::*;
 pub use cloth::*;
 pub use collisions::*;
 pub use integrators::*;
