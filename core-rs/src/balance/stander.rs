@@ -461,8 +461,8 @@ impl Stander {
             } else {
                 0.25 * c.shift_rate
             };
-            for k in 0..2 {
-                self.lean[k] = (self.lean[k] - rate * e[k] * tc).clamp(-0.15, 0.15);
+            for (l, ek) in self.lean.iter_mut().zip(e) {
+                *l = (*l - rate * ek * tc).clamp(-0.15, 0.15);
             }
         }
         // 3. the standing pose with the lean, the legs held after a step
@@ -513,7 +513,7 @@ impl Stander {
             for l in 0..2 {
                 if self.planted(l) {
                     let a = pose::hip(l) + 2;
-                    target[a] = target[a] * fb;
+                    target[a] *= fb;
                 }
             }
         }
@@ -783,7 +783,7 @@ impl Stander {
         self.w.kinematics();
         self.w.contacts();
         let every = u64::from(self.config.control_every.max(1));
-        if self.w.steps % every == 0 {
+        if self.w.steps.is_multiple_of(every) {
             self.indicators();
             self.check_fall();
             if self.fall.is_some() {
