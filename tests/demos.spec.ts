@@ -153,7 +153,7 @@ test('every WGSL compute kernel has its OpenCL port', async () => {
 });
 
 test('planned chapters show their state instead of a demo', async ({ page, watch }) => {
-  await load(page, './?demo=balance');
+  await load(page, './?demo=motion_graph');
   await expect(page.locator('.planned-notice')).toContainText('planned');
   noErrors(watch);
 });

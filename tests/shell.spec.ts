@@ -26,7 +26,8 @@ test('the index lists every chapter in course order with its state', async ({ pa
   await expect(page.locator('li[data-demo=articulated] .badge')).toHaveText(/ready/i);
   await expect(page.locator('li[data-demo=integrators] .badge')).toHaveText(/ready/i);
   await expect(page.locator('li[data-demo=simbicon] .badge')).toHaveText(/ready/i);
-  await expect(page.locator('li[data-demo=balance] .badge')).toHaveText(/planned/i);
+  await expect(page.locator('li[data-demo=balance] .badge')).toHaveText(/ready/i);
+  await expect(page.locator('li[data-demo=motion_graph] .badge')).toHaveText(/planned/i);
   // French
   await page.locator('[data-act=lang]').click();
   await expect(page.locator('li[data-demo=integrators] .title')).toHaveText('Intégrateurs de particules');

@@ -38,3 +38,6 @@ mod controllers;
 
 #[path = "balance/cli.rs"]
 mod cli;
+
+#[path = "balance/sliced.rs"]
+mod sliced;

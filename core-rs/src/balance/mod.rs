@@ -17,6 +17,7 @@ pub mod lab;
 mod params;
 pub mod pose;
 pub mod report;
+pub mod sliced;
 pub mod stander;
 
 pub use params::{Config, Controller, Push, CONTROLLERS, PARAMS, PUSH_BODIES};

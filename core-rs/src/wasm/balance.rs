@@ -197,4 +197,100 @@ impl BalanceLabJs {
     pub fn hash(&self) -> String {
         self.lab.stander.hash.hex()
     }
+
+    /// The names of the drawn bodies, in the order of `capsules()` and `body_centres()`.
+    pub fn body_names(&self) -> Vec<String> {
+        let m = &self.lab.stander.w.body.model;
+        m.bodies
+            .iter()
+            .filter(|b| b.shape.2 > 0.0)
+            .map(|b| b.name.clone())
+            .collect()
+    }
+
+    /// The drawn bodies' centres (xyz each, world, m): the middle of each capsule (picking).
+    pub fn body_centres(&self) -> Vec<f64> {
+        self.lab
+            .capsules()
+            .chunks_exact(7)
+            .flat_map(|c| {
+                [
+                    0.5 * (c[0] + c[3]),
+                    0.5 * (c[1] + c[4]),
+                    0.5 * (c[2] + c[5]),
+                ]
+            })
+            .collect()
+    }
+
+    /// The centre of the body named `name` (a push's point, drawn); empty when there is none.
+    pub fn body_point(&self, name: &str) -> Vec<f64> {
+        let s = &self.lab.stander;
+        match crate::balance::stander::body_index(&s.w.body, name) {
+            Some(i) => {
+                let b = &s.w.body.model.bodies[i];
+                let w = &s.w.bw[i];
+                let c = w.origin + w.rot * (0.5 * (b.shape.0 + b.shape.1));
+                vec![c.x, c.y, c.z]
+            }
+            None => vec![],
+        }
+    }
+}
+
+/// The push test of the page, run in slices: 8 directions, the largest push recovered in each
+/// by bisection (`pantin balance push-test` with the same parameters gives the same numbers).
+#[wasm_bindgen]
+pub struct BalancePushTestJs {
+    run: crate::balance::sliced::PushTestRun,
+}
+
+#[wasm_bindgen]
+impl BalancePushTestJs {
+    /// A push test of `duration` s pushes on `body`, on characters of these parameters (the
+    /// page's, as for `BalanceLabJs`).
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        params_json: &str,
+        name: &str,
+        bvh_text: &str,
+        duration: f64,
+        body: &str,
+    ) -> Result<BalancePushTestJs, JsError> {
+        let lab = Lab::from_json(params_json, name, bvh_text).map_err(js_err)?;
+        let s = lab.stander;
+        if crate::balance::stander::body_index(&s.w.body, body).is_none() {
+            return Err(js_err(format!("balance: no body '{body}' to push")));
+        }
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(js_err(format!(
+                "balance: a push test needs a duration > 0 s, got {duration}"
+            )));
+        }
+        let mut config = s.config.clone();
+        config.pushes.clear();
+        let test = crate::balance::report::PushTest::eight(duration, body);
+        Ok(BalancePushTestJs {
+            run: crate::balance::sliced::PushTestRun::new(config, s.w.body.clone(), test),
+        })
+    }
+
+    /// Runs up to `steps` simulation steps of trials; true once the test is done.
+    pub fn run(&mut self, steps: u32) -> Result<bool, JsError> {
+        self.run.run(u64::from(steps)).map_err(js_err)
+    }
+
+    pub fn done(&self) -> bool {
+        self.run.done()
+    }
+
+    /// The share of the trials run (0–1).
+    pub fn progress(&self) -> f64 {
+        self.run.progress()
+    }
+
+    /// The result as JSON text: the fields of `pantin balance push-test`.
+    pub fn result_json(&self) -> String {
+        self.run.result().to_string()
+    }
 }
