@@ -173,8 +173,14 @@ pub fn emit(value: &Value, out: Option<&str>) -> CliResult<()> {
         .map_err(|e| run_error(format!("cannot serialise JSON: {e}")))?;
     match out {
         None => {
-            println!("{text}");
-            Ok(())
+            use std::io::Write;
+            // a reader that stops early (`| head`) is no error of ours: stop quietly
+            match writeln!(std::io::stdout(), "{text}") {
+                Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+                    Err(run_error(format!("cannot write the JSON to stdout: {e}")))
+                }
+                _ => Ok(()),
+            }
         }
         Some(path) => std::fs::write(path, text + "\n")
             .map_err(|e| run_error(format!("cannot write {path}: {e}"))),
