@@ -5,7 +5,7 @@
 use crate::common::params::ParamDef;
 
 /// (chapter id, its parameter table), in course order.
-pub const CHAPTERS: [(&str, &[ParamDef]); 10] = [
+pub const CHAPTERS: [(&str, &[ParamDef]); 11] = [
     ("integrators", crate::integrators::PARAMS),
     ("collisions", crate::collisions::PARAMS),
     ("cloth", crate::cloth::PARAMS),
@@ -14,6 +14,7 @@ pub const CHAPTERS: [(&str, &[ParamDef]); 10] = [
     ("ragdoll", crate::ragdoll::PARAMS),
     ("articulated", crate::articulated::PARAMS),
     ("pd_tracking", crate::pd_tracking::PARAMS),
+    ("motion_graph", crate::motion_graph::PARAMS),
     ("balance", crate::balance::PARAMS),
     ("simbicon", crate::simbicon::PARAMS),
 ];

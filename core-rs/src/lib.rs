@@ -12,6 +12,7 @@ pub mod cloth;
 pub mod collisions;
 pub mod integrators;
 pub mod mocap;
+pub mod motion_graph;
 pub mod pd_tracking;
 pub mod ragdoll;
 pub mod shallow_water;

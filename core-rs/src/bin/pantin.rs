@@ -10,7 +10,8 @@ use std::process::ExitCode;
 
 use pantin_core::common::cli::{usage, usage_error, CliResult, USAGE};
 use pantin_core::{
-    articulated, balance, cloth, collisions, integrators, mocap, pd_tracking, ragdoll,
+    articulated, balance, cloth, collisions, integrators, mocap, motion_graph, pd_tracking,
+    ragdoll,
     shallow_water, simbicon,
 };
 
@@ -22,7 +23,7 @@ struct Chapter {
 }
 
 /// Every chapter with a command line, in course order.
-const CHAPTERS: [Chapter; 10] = [
+const CHAPTERS: [Chapter; 11] = [
     Chapter {
         id: "integrators",
         help: integrators::cli::HELP,
@@ -62,6 +63,11 @@ const CHAPTERS: [Chapter; 10] = [
         id: "pd_tracking",
         help: pd_tracking::cli::HELP,
         run: pd_tracking::cli::run,
+    },
+    Chapter {
+        id: "motion_graph",
+        help: motion_graph::cli::HELP,
+        run: motion_graph::cli::run,
     },
     Chapter {
         id: "balance",
