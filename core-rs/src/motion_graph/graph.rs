@@ -71,7 +71,8 @@ pub struct Graph {
 }
 
 impl Graph {
-    fn build(nodes: Vec<Node>, edges: Vec<Edge>) -> Graph {
+    /// The graph of `nodes` and `edges` (edges name nodes by index).
+    pub fn new(nodes: Vec<Node>, edges: Vec<Edge>) -> Graph {
         let mut out = vec![Vec::new(); nodes.len()];
         for (i, e) in edges.iter().enumerate() {
             out[e.from].push(i);
@@ -172,7 +173,7 @@ impl Graph {
                 ..*e
             })
             .collect();
-        Graph::build(nodes, edges)
+        Graph::new(nodes, edges)
     }
 
     /// Nodes reachable from `start` (breadth first).
@@ -295,7 +296,7 @@ pub fn build_graph(db: &Database, k: usize, transitions: &[Transition]) -> Graph
             frames: k,
         });
     }
-    Graph::build(nodes, edges)
+    Graph::new(nodes, edges)
 }
 
 /// Keeps the largest strongly connected component (ties: the first closed by Tarjan).
