@@ -425,3 +425,39 @@ fn no_transition_message(db: &Database, matrix: &Matrix, threshold: f64) -> Stri
         ),
     }
 }
+
+impl MotionGraph {
+    /// The database of `sources` and its graph, windows from `config.window` (s).
+    pub fn from_sources(
+        sources: &[super::db::Source],
+        config: &Config,
+    ) -> Result<MotionGraph, String> {
+        let db = Database::new(sources, config.fps, &config.weights)?;
+        let k = config.window_frames(db.frame_time);
+        MotionGraph::build(db, config, k)
+    }
+
+    /// The pruned graph as JSON: `{k, clips: [{name, frames}], nodes: [[clip, frame]],
+    /// edges: [{from, to, frames, kind, transition?}], component_sizes, pruning: {...}}`.
+    pub fn graph_json(&self) -> serde_json::Value {
+        let g = &self.graph;
+        let p = &self.pruning;
+        serde_json::json!({
+            "k": self.k,
+            "frame_time": self.db.frame_time,
+            "clips": (0..self.db.clips.len()).map(|c| serde_json::json!({"name": self.db.names[c], "frames": self.db.clip_frames(c)})).collect::<Vec<_>>(),
+            "nodes": g.nodes.iter().map(|n| serde_json::json!([n.clip, n.frame])).collect::<Vec<_>>(),
+            "edges": g.edges.iter().map(|e| match e.kind {
+                EdgeKind::Clip => serde_json::json!({"from": e.from, "to": e.to, "frames": e.frames, "kind": "clip"}),
+                EdgeKind::Transition(i) => serde_json::json!({"from": e.from, "to": e.to, "frames": e.frames, "kind": "transition", "transition": i}),
+            }).collect::<Vec<_>>(),
+            "component_sizes": p.sizes,
+            "pruning": {
+                "nodes_before": p.nodes_before, "edges_before": p.edges_before,
+                "transitions_before": p.transitions_before, "dead_ends_before": p.dead_ends_before,
+                "components": p.components, "nodes_after": p.nodes_after,
+                "edges_after": p.edges_after, "transitions_after": p.transitions_after,
+            },
+        })
+    }
+}
