@@ -380,7 +380,7 @@ impl Database {
         let frame_time = if fps == 0 {
             let ft = raw[0].frame_time;
             for (i, c) in raw.iter().enumerate() {
-                if (c.frame_time - ft).abs() > 1e-6 * ft {
+                if (c.frame_time - ft).abs() > 1e-3 * ft {
                     return Err(format!(
                         "{} runs at {:.3} Hz but {} at {:.3} Hz: give a common frame rate (fps > 0)",
                         sources[0].name,
@@ -411,7 +411,8 @@ impl Database {
                     s.name
                 ));
             }
-            if (c.frame_time - frame_time).abs() > 1e-9 * frame_time {
+            // fps 0: rates within 0.1 % are one rate written with fewer digits, kept as they are
+            if fps != 0 && (c.frame_time - frame_time).abs() > 1e-9 * frame_time {
                 c = c
                     .retime(frame_time)
                     .map_err(|e| format!("{}: {e}", s.name))?;

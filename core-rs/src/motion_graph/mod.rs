@@ -44,7 +44,7 @@ pub const WEIGHTS: [&str; 3] = ["uniform", "depth", "legs"];
 
 /// The chapter's parameters (the only definition of their names, units, ranges, defaults).
 pub const PARAMS: &[ParamDef] = &[
-    ParamDef::int("fps", "Hz", 0, 240, 30, "Frame rate every clip is resampled to (slerp); 0: the files' own rate (they must agree)").resetting(),
+    ParamDef::int("fps", "Hz", 0, 240, 30, "Frame rate every clip is resampled to (slerp); 0: the files' own rate (they must agree within 0.1 %)").resetting(),
     ParamDef::float("window", "s", 0.05, 2.0, 0.01, 0.333, "Window of the frame distance: k frames compared after one rigid alignment (Kovar: about 1/3 s)").resetting(),
     ParamDef::float("threshold", "m", 0.001, 1.0, 0.001, 0.15, "Largest aligned RMS joint distance of a transition (local minima of the distance matrix under it)").resetting(),
     ParamDef::choice("weights", &WEIGHTS, "uniform", "Per-joint weights of the distance: uniform, 1/(1 + depth in the hierarchy), or the legs doubled").resetting(),
