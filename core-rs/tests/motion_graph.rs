@@ -10,6 +10,8 @@ mod data;
 mod distance;
 #[path = "motion_graph/graph.rs"]
 mod graph;
+#[path = "common/pantin_cli.rs"]
+mod pantin_cli;
 #[path = "motion_graph/walk.rs"]
 mod walk;
 #[path = "common/xorshift.rs"]

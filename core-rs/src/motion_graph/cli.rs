@@ -199,10 +199,16 @@ fn config_json(c: &Config) -> Value {
 }
 
 fn transition_json(t: &Transition, k: usize, db: &Database) -> Value {
+    let bits: Vec<String> = [t.align.theta, t.align.x0, t.align.z0]
+        .iter()
+        .map(|x| format!("{:016x}", x.to_bits()))
+        .collect();
     json!({
         "from_clip": t.from_clip, "from": t.from, "to_clip": t.to_clip, "to": t.to,
         "landing": t.landing(k), "distance": t.distance,
         "theta": t.align.theta, "x0": t.align.x0, "z0": t.align.z0,
+        // the exact bits, for `walk` (JSON decimals need not round-trip in every parser)
+        "align_bits": bits,
         "from_name": db.names[t.from_clip], "to_name": db.names[t.to_clip],
     })
 }
@@ -386,13 +392,21 @@ pub fn load_graph(dir: &Path, config: &mut Config) -> R<MotionGraph> {
     for v in t["transitions"].as_array().ok_or_else(bad)? {
         let u = |n: &str| v[n].as_u64().map(|x| x as usize).ok_or_else(bad);
         let f = |n: &str| v[n].as_f64().ok_or_else(bad);
+        let exact = |i: usize, n: &str| -> R<f64> {
+            match v["align_bits"][i].as_str() {
+                Some(h) => u64::from_str_radix(h, 16)
+                    .map(f64::from_bits)
+                    .map_err(|_| bad()),
+                None => f(n),
+            }
+        };
         let tr = Transition {
             from_clip: u("from_clip")?,
             from: u("from")?,
             to_clip: u("to_clip")?,
             to: u("to")?,
             distance: f("distance")?,
-            align: Planar::new(f("theta")?, f("x0")?, f("z0")?),
+            align: Planar::new(exact(0, "theta")?, exact(1, "x0")?, exact(2, "z0")?),
         };
         let ok = |c: usize, f: usize| c < db.clips.len() && f + k <= db.clip_frames(c);
         if !ok(tr.from_clip, tr.from) || !ok(tr.to_clip, tr.landing(k)) {

@@ -5,6 +5,7 @@ use pantin_core::motion_graph::blend;
 use pantin_core::motion_graph::{MotionGraph, Walker};
 
 use super::data::walk_graph;
+use super::pantin_cli::json_of;
 
 fn walker(g: &MotionGraph, f: impl FnOnce(&mut MotionGraph)) -> (MotionGraph, Walker) {
     let mut g = g.clone();
@@ -101,4 +102,55 @@ fn foot_locking_reduces_the_skate() {
         skate[0], skate[1]
     );
     assert!(skate[1] < 0.5 * skate[0], "{skate:?}");
+}
+
+#[test]
+fn the_cli_walk_of_a_written_graph_gives_the_same_frames() {
+    let dir = std::env::temp_dir().join(format!("pantin_mg_cli_{}", std::process::id()));
+    let corpus = super::data::corpus_dir();
+    let (a, b) = (
+        corpus.join("cmu_02_01_walk.bvh"),
+        corpus.join("cmu_12_01_walk.bvh"),
+    );
+    let built = json_of(&[
+        "motion_graph",
+        "build",
+        "--bvh",
+        a.to_str().unwrap(),
+        "--bvh",
+        b.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let g = walk_graph();
+    assert_eq!(built["transitions"], g.transitions.len());
+    for args in [
+        vec!["--seed", "5"],
+        vec!["--target", "3,-4"],
+        vec!["--seed", "9", "--foot-lock", "false"],
+    ] {
+        let mut all = vec![
+            "motion_graph",
+            "walk",
+            "--graph",
+            dir.to_str().unwrap(),
+            "--seconds",
+            "10",
+        ];
+        all.extend(&args);
+        let out = json_of(&all);
+        let (gw, mut w) = walker(g, |g| match args[0] {
+            "--seed" => {
+                g.config.seed = args[1].parse().unwrap();
+                g.config.foot_lock = args.len() < 3;
+            }
+            _ => {
+                g.config.random = false;
+                g.config.target = [3.0, -4.0];
+            }
+        });
+        run(&gw, &mut w, 10.0);
+        assert_eq!(out["hash"], w.hash(), "pantin motion_graph walk {args:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
 }
