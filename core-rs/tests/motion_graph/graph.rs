@@ -124,8 +124,10 @@ fn different_skeletons_are_refused_naming_both_files_and_the_joint() {
 
 #[test]
 fn no_transition_at_the_threshold_says_so_and_suggests_one() {
-    let mut c = Config::default();
-    c.threshold = 0.001;
+    let mut c = Config {
+        threshold: 0.001,
+        ..Config::default()
+    };
     let d = db(&walks(), 30);
     let e = MotionGraph::build(d, &c, 10).unwrap_err();
     println!("{e}");
@@ -247,4 +249,30 @@ fn ten_thousand_frames_timing() {
     );
     assert!(d.frames() > 10_000 && m.full.is_none() && m.tiles <= 512);
     assert!(s < 120.0);
+}
+
+#[test]
+fn the_parameter_table_is_consistent_and_registered() {
+    use pantin_core::common::params;
+    use pantin_core::motion_graph::PARAMS;
+    params::validate("motion_graph", PARAMS).unwrap();
+    let ids: Vec<&str> = pantin_core::chapters::CHAPTERS
+        .iter()
+        .map(|c| c.0)
+        .collect();
+    let at = ids.iter().position(|&i| i == "motion_graph").unwrap();
+    assert_eq!(ids[at - 1], "pd_tracking");
+    // every default reads back through Config
+    let c = Config::default();
+    assert_eq!(
+        (c.fps, c.threshold, c.weights.as_str()),
+        (30, 0.15, "uniform")
+    );
+    assert_eq!(c.window_frames(1.0 / 30.0), 10);
+    assert!(Config::from_json(r#"{"threshold": 5}"#)
+        .unwrap_err()
+        .contains("threshold must be in [0.001, 1]"));
+    assert!(Config::from_json(r#"{"nope": 1}"#)
+        .unwrap_err()
+        .contains("nope"));
 }
