@@ -273,6 +273,7 @@ fn build(args: &[String]) -> R<()> {
     let t0 = Instant::now();
     let db = load_db(&files, &config)?;
     let k = window_frames(o.get("window"), &config, db.frame_time)?;
+    super::distance::check_size(&db, k).map_err(run_error)?;
     let t1 = Instant::now();
     let m = Matrix::compute(&db, k);
     let t2 = Instant::now();
@@ -548,6 +549,15 @@ fn matrix(args: &[String]) -> R<()> {
     let files: Vec<(PathBuf, bool)> = bvh.iter().map(|f| (PathBuf::from(f), false)).collect();
     let db = load_db(&files, &config)?;
     let k = window_frames(o.get("window"), &config, db.frame_time)?;
+    let size: usize = (0..db.clips.len())
+        .map(|c| super::distance::windows(db.clip_frames(c), k))
+        .sum();
+    if size > super::distance::FULL_LIMIT {
+        return Err(run_error(format!(
+            "{size} windows: more than the {} a whole matrix is written for",
+            super::distance::FULL_LIMIT
+        )));
+    }
     let t0 = Instant::now();
     let m = Matrix::compute(&db, k);
     let s = t0.elapsed().as_secs_f64();

@@ -338,6 +338,24 @@ pub struct Matrix {
     pub minima: Vec<Minimum>,
 }
 
+/// Most windows one clip may have: a block of the matrix (two clips' windows) is held whole
+/// while its minima are found (6000² entries: 288 MB).
+pub const MAX_CLIP_WINDOWS: usize = 6000;
+
+/// Refuses a database whose clips have more than [`MAX_CLIP_WINDOWS`] windows of k frames.
+pub fn check_size(db: &Database, k: usize) -> Result<(), String> {
+    for c in 0..db.clips.len() {
+        let m = windows(db.clip_frames(c), k);
+        if m > MAX_CLIP_WINDOWS {
+            return Err(format!(
+                "{}: {m} windows of {k} frames, more than the {MAX_CLIP_WINDOWS} one clip may have: lower the frame rate (fps) or cut the file",
+                db.names[c]
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Largest matrix kept whole (windows); above it only the display tiles and the minima.
 pub const FULL_LIMIT: usize = 3000;
 /// Largest side of the display matrix.

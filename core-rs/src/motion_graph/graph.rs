@@ -341,6 +341,7 @@ impl MotionGraph {
     /// under the threshold (with a threshold that gives some), nothing left after pruning.
     pub fn build(mut db: Database, config: &Config, k: usize) -> Result<MotionGraph, String> {
         let k = k.max(2);
+        super::distance::check_size(&db, k)?;
         let matrix = Matrix::compute(&db, k);
         if matrix.size == 0 {
             return Err(format!(

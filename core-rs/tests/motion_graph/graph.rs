@@ -276,3 +276,73 @@ fn the_parameter_table_is_consistent_and_registered() {
         .unwrap_err()
         .contains("nope"));
 }
+
+/// A mutated copy of a BVH text: motion numbers replaced by extreme or non-finite ones,
+/// lines deleted or duplicated, the file cut short.
+fn mutate(r: &mut super::xorshift::Rng, text: &str) -> String {
+    const VALUES: [&str; 7] = ["nan", "inf", "-inf", "1e300", "-1e300", "0", "1e-320"];
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let motion = lines
+        .iter()
+        .position(|l| l.starts_with("MOTION"))
+        .unwrap_or(0);
+    for _ in 0..1 + r.below(4) {
+        let n = lines.len();
+        match r.below(5) {
+            0 | 1 => {
+                let i = motion + 3 + r.below(n.saturating_sub(motion + 3).max(1));
+                if let Some(l) = lines.get_mut(i) {
+                    let mut t: Vec<&str> = l.split_whitespace().collect();
+                    if !t.is_empty() {
+                        let j = r.below(t.len());
+                        t[j] = VALUES[r.below(VALUES.len())];
+                    }
+                    *l = t.join(" ");
+                }
+            }
+            2 => {
+                let i = r.below(n);
+                lines.remove(i);
+            }
+            3 => {
+                let i = r.below(n);
+                let l = lines[i].clone();
+                lines.insert(i, l);
+            }
+            _ => lines.truncate(r.below(n)),
+        }
+    }
+    lines.join("\n")
+}
+
+#[test]
+fn mutated_files_never_panic() {
+    let base = corpus("cmu_02_01_walk.bvh");
+    let other = corpus("cmu_12_01_walk.bvh");
+    let mut r = super::xorshift::Rng(0x6d67_2014);
+    let (mut ok, mut refused) = (0, 0);
+    for case in 0..60 {
+        let mut s = base.clone();
+        s.text = mutate(&mut r, &base.text);
+        let sources = vec![s, other.clone()];
+        let result = std::panic::catch_unwind(|| {
+            let c = Config::default();
+            let g = MotionGraph::from_sources(&sources, &c)?;
+            let mut w = pantin_core::motion_graph::Walker::new(&g);
+            for _ in 0..60 {
+                w.advance(&g);
+            }
+            let _ = pantin_core::motion_graph::blend::pops(&g);
+            Ok::<String, String>(w.hash())
+        });
+        match result {
+            Ok(Ok(_)) => ok += 1,
+            Ok(Err(e)) => {
+                assert!(!e.is_empty());
+                refused += 1
+            }
+            Err(_) => panic!("case {case} panicked"),
+        }
+    }
+    println!("mutated files: {ok} built and walked, {refused} refused with a message");
+}
