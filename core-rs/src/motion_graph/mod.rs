@@ -32,6 +32,9 @@ pub mod graph;
 pub mod params;
 pub mod walk;
 
+/// The point type of the clouds (glam's, re-exported so that callers name the same crate).
+pub use glam::DVec3;
+
 pub use db::{Database, Source};
 pub use graph::{Graph, MotionGraph};
 pub use params::{Config, PARAMS, WEIGHTS};

@@ -67,3 +67,9 @@ pub fn walk_graph() -> &'static MotionGraph {
         MotionGraph::build(db, &c, k).unwrap()
     })
 }
+
+/// The graph of the motion library at the default parameters (built once).
+pub fn library_graph() -> &'static MotionGraph {
+    static G: OnceLock<MotionGraph> = OnceLock::new();
+    G.get_or_init(|| MotionGraph::from_sources(&library(), &Config::default()).unwrap())
+}

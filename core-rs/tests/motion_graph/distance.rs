@@ -3,12 +3,11 @@
 //! plane, the running-sum matrix equals the window-by-window one, a walk's minima sit at its
 //! gait period.
 
-use glam::DVec3;
 use pantin_core::common::bvh;
 use pantin_core::common::skeleton::Clip;
 use pantin_core::motion_graph::db::Planar;
 use pantin_core::motion_graph::distance::{align, naive_block, windows, Frames, Matrix};
-use pantin_core::motion_graph::{Database, Source};
+use pantin_core::motion_graph::{DVec3, Database, Source};
 
 use super::data::{corpus, db, walks};
 use super::xorshift::Rng;

@@ -154,3 +154,37 @@ fn the_cli_walk_of_a_written_graph_gives_the_same_frames() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn on_the_library_graph_steering_arrives_and_locking_holds_the_feet() {
+    let g = super::data::library_graph();
+    let p = blend::pops(g);
+    println!(
+        "library pops: worst ratio to the clips around {:.2} blended, {:.2} cut",
+        p.ratio_blended, p.ratio_cut
+    );
+    assert!(p.ratio_cut > p.ratio_blended && p.ratio_blended < 2.0);
+    for target in [[3.0, -4.0], [-4.0, 2.0]] {
+        let mut skate = Vec::new();
+        for lock in [false, true] {
+            let (gs, mut w) = walker(g, |g| {
+                g.config.random = false;
+                g.config.target = target;
+                g.config.foot_lock = lock;
+            });
+            run(&gs, &mut w, 12.0);
+            assert!(
+                w.distance_min < 0.5,
+                "{target:?}: closest {}",
+                w.distance_min
+            );
+            assert!(w.distance() < 0.5 * w.distance_start);
+            skate.push(w.skate_cm());
+        }
+        println!(
+            "library, target {target:?}: skate {:.2} cm per contact unlocked, {:.2} locked",
+            skate[0], skate[1]
+        );
+        assert!(skate[1] < 0.2 * skate[0], "{skate:?}");
+    }
+}
