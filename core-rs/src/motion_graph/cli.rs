@@ -195,6 +195,7 @@ fn config_json(c: &Config) -> Value {
     json!({
         "fps": c.fps, "window": c.window, "threshold": c.threshold, "weights": c.weights,
         "blend": c.blend, "contact_height": c.contact_height, "contact_speed": c.contact_speed,
+        "lock_release": c.lock_release,
     })
 }
 
@@ -291,9 +292,7 @@ fn build(args: &[String]) -> R<()> {
     let (size, tiles, tile, minima) = (m.size, m.tiles, m.tile, m.minima.len());
     let frames = db.frames();
     let clips = db.clips.len();
-    let mut db_for_graph = db;
-    db_for_graph.contact = db_for_graph.contacts(config.contact_height, config.contact_speed);
-    let mg = MotionGraph::from_matrix(db_for_graph, &config, m).map_err(run_error)?;
+    let mg = MotionGraph::from_matrix(db, &config, m).map_err(run_error)?;
     let t3 = Instant::now();
     let pops = blend::pops(&mg);
     let db = &mg.db;

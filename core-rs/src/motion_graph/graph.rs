@@ -339,7 +339,7 @@ pub fn prune(g: &Graph) -> (Graph, Pruning) {
 impl MotionGraph {
     /// Builds the graph of `db` with `config`, windows of `k` frames. Errors: no transition
     /// under the threshold (with a threshold that gives some), nothing left after pruning.
-    pub fn build(mut db: Database, config: &Config, k: usize) -> Result<MotionGraph, String> {
+    pub fn build(db: Database, config: &Config, k: usize) -> Result<MotionGraph, String> {
         let k = k.max(2);
         super::distance::check_size(&db, k)?;
         let matrix = Matrix::compute(&db, k);
@@ -349,16 +349,17 @@ impl MotionGraph {
                 k as f64 * db.frame_time
             ));
         }
-        db.contact = db.contacts(config.contact_height, config.contact_speed);
         Self::from_matrix(db, config, matrix)
     }
 
-    /// The graph from an already computed matrix (a new threshold needs no new matrix).
+    /// The graph from an already computed matrix (a new threshold needs no new matrix); the
+    /// foot contacts are labelled again with `config`'s thresholds.
     pub fn from_matrix(
-        db: Database,
+        mut db: Database,
         config: &Config,
         matrix: Matrix,
     ) -> Result<MotionGraph, String> {
+        db.contact = db.contacts(config.contact_height, config.contact_speed);
         let k = matrix.k;
         let transitions = select(&db, k, &matrix.minima, config.threshold);
         if transitions.is_empty() {

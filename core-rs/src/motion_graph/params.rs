@@ -24,9 +24,9 @@ pub const PARAMS: &[ParamDef] = &[
     ParamDef::int("search_budget", "", 10, 200_000, 20_000, "Most edges the steering search expands per decision"),
     ParamDef::float("curvature", "1/m", 0.0, 2.0, 0.01, 0.5, "Path editing: largest curvature added to the root path while steering (0: off)"),
     ParamDef::flag("foot_lock", true, "Foot locking during contact (two-bone IK on each leg)"),
-    ParamDef::float("contact_height", "m", 0.005, 0.3, 0.005, 0.05, "A foot is in contact below this height above the clip's lowest ankle"),
-    ParamDef::float("contact_speed", "m/s", 0.01, 3.0, 0.01, 0.4, "... and slower than this (horizontal)"),
-    ParamDef::float("lock_release", "s", 0.0, 0.5, 0.01, 0.1, "Foot locking: time to ease the IK out after a contact ends"),
+    ParamDef::float("contact_height", "m", 0.005, 0.3, 0.005, 0.05, "A foot is in contact below this height above the clip's lowest ankle").resetting(),
+    ParamDef::float("contact_speed", "m/s", 0.01, 3.0, 0.01, 0.4, "... and slower than this (horizontal)").resetting(),
+    ParamDef::float("lock_release", "s", 0.0, 0.5, 0.01, 0.1, "Foot locking: time to ease the IK out after a contact ends").resetting(),
 ];
 
 /// The chapter's parameters as values.
