@@ -128,3 +128,38 @@ pub fn capture_point(com: P2, vel: P2, g: f64, h: f64) -> P2 {
     let w = lip_omega(g, h);
     [com[0] + vel[0] / w, com[1] + vel[1] / w]
 }
+
+/// The point of the convex polygon `hull` (counter-clockwise) nearest to `p`: `p` itself
+/// inside, else its projection on the nearest edge; `p` for no polygon.
+pub fn closest_in(hull: &[P2], p: P2) -> P2 {
+    let proj = |a: P2, b: P2| -> P2 {
+        let d = [b[0] - a[0], b[1] - a[1]];
+        let l2 = d[0] * d[0] + d[1] * d[1];
+        let t = if l2 > 0.0 {
+            (((p[0] - a[0]) * d[0] + (p[1] - a[1]) * d[1]) / l2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        [a[0] + t * d[0], a[1] + t * d[1]]
+    };
+    match hull.len() {
+        0 => p,
+        1 => hull[0],
+        n => {
+            if n >= 3 && (0..n).all(|i| cross(hull[i], hull[(i + 1) % n], p) >= 0.0) {
+                return p;
+            }
+            let mut best = hull[0];
+            let mut bd = f64::INFINITY;
+            for i in 0..n {
+                let q = proj(hull[i], hull[(i + 1) % n]);
+                let d = (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
+                if d < bd {
+                    bd = d;
+                    best = q;
+                }
+            }
+            best
+        }
+    }
+}

@@ -6,10 +6,15 @@
 //! simulation step:
 //!
 //! 1. at every control step (`control_every` steps): the indicators ([`Indicators`]), the fall
-//!    test, the state machine and the balance layer, which sets the PD targets and the extra
-//!    joint torques (the virtual COM force of the hip strategy);
+//!    test, the state machine and the balance layer, which sets the PD targets, the desired
+//!    centre of pressure of the ankle strategy and the hip strategy's trunk torque;
 //! 2. every step: the PD of every joint toward its target with pd_tracking's gains
-//!    ([`Gains`]), the pushes, then the dynamics.
+//!    ([`Gains`]); a planted ankle (every controller but `none`) then gets the torque that
+//!    puts its sole's COP at the desired one, or keeps it `cop_margin` inside the sole (the
+//!    foot does not tip); the pushes, then the dynamics.
+//!
+//! The quiet stance leans forward about the ankles so that the COM is over the middle of
+//! the soles (the ankle is 6 cm from the heel, 17 cm from the toe).
 
 use glam::{DMat3, DQuat, DVec3};
 
@@ -23,6 +28,13 @@ use crate::common::hash::Fnv64;
 use crate::common::physics::build::RagdollDesc;
 use crate::simbicon::body3d::{self, Body3d, JOINT_BODIES, JOINT_NAMES};
 use crate::simbicon::walker3d::{rot_x, rot_z, Config3d, Walker3d, RUNAWAY};
+
+/// The hip strategy's trunk bend straightens over this long (s) once it is not needed.
+pub const HIP_RECOVER: f64 = 1.0;
+
+/// The one-foot sequence lifts the foot once the COM's projection is this far inside the
+/// stance sole (m; the sole is 2 × 4.5 cm wide).
+pub const LIFT_MARGIN: f64 = 0.025;
 
 /// The slide's states.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -129,6 +141,18 @@ pub struct Stander {
     pub hash: Fnv64,
     pub stand_com_height: f64,
     pub notes: Vec<String>,
+    /// The ankle strategy's desired centre of pressure (x, z): the LIP's COP for the COM
+    /// acceleration `−ankle_kp·e − ankle_kd·v`; None: the ankles hold their PD targets only.
+    pub cop_goal: Option<P2>,
+    /// Whether the planted ankles' roll (too) follows the COP goal (one foot planted).
+    pub cop_roll: bool,
+    /// The hip strategy's trunk torque (world, N·m; on the thighs, the pelvis gets minus it):
+    /// the angular momentum rate that moves the centroidal moment pivot beyond the soles.
+    pub hip_torque: DVec3,
+    /// The hip strategy's trunk bend toward the fall (rad; sagittal, lateral).
+    pub hip_bend: P2,
+    /// The standing pose's ankles (the quiet stance's forward lean).
+    pub stand_ankle: DQuat,
     tmp: Vec<BodyWorld>,
 }
 
@@ -233,6 +257,30 @@ impl Stander {
             notes.push("balance: --one-foot needs a time ≥ 0 s: ignored".into());
             config.one_foot = None;
         }
+        // quiet stance: the whole body turned about the ankles (feet flat) so that the COM is
+        // over the middle of the soles, not over the ankles (6 cm from the heels)
+        w.kinematics();
+        let stand_ankle = {
+            let a = w.ankle(0);
+            let (rx, ry) = (w.com.x - a.x, w.com.y - a.y);
+            let dx = 0.5 * (w.body.foot.toe - w.body.foot.heel);
+            let rho = (rx * rx + ry * ry).sqrt();
+            let phi = libm::acos((dx / rho).clamp(-1.0, 1.0)) - libm::atan2(ry, rx);
+            let r = DQuat::from_rotation_z(phi);
+            let p = DVec3::new(w.q[0], w.q[1], w.q[2]);
+            let p = a + r * (p - a);
+            w.q[0..3].copy_from_slice(&p.to_array());
+            let m = &w.body.model;
+            let k = m.bodies[body3d::PELVIS].q_index;
+            w.q[k..k + 4].copy_from_slice(&[r.x, r.y, r.z, r.w]);
+            let ankle = r.conjugate();
+            for l in 0..2 {
+                let b = body3d::foot(l);
+                let k = m.bodies[b].q_index;
+                w.q[k..k + 4].copy_from_slice(&[ankle.x, ankle.y, ankle.z, ankle.w]);
+            }
+            ankle
+        };
         w.kinematics();
         let stand_com_height = w.com.y;
         let mut s = Stander {
@@ -262,6 +310,11 @@ impl Stander {
             hash: Fnv64::new(),
             stand_com_height,
             notes,
+            cop_goal: None,
+            cop_roll: false,
+            hip_torque: DVec3::ZERO,
+            hip_bend: [0.0; 2],
+            stand_ankle,
             tmp: Vec::new(),
         };
         s.w.contacts();
@@ -345,6 +398,25 @@ impl Stander {
         [x / 4.0, z / 4.0]
     }
 
+    /// The hull of the soles of legs `legs`, each shrunk by `margin` (x, z; world).
+    pub fn sole_polygon(&self, legs: &[usize], margin: f64) -> Vec<P2> {
+        let f = self.w.body.foot;
+        let (hx, tx, hw) = (
+            (f.heel - margin).max(0.0),
+            (f.toe - margin).max(0.0),
+            (f.half_width - margin).max(0.0),
+        );
+        let mut pts = vec![];
+        for &l in legs {
+            let w = &self.w.bw[body3d::foot(l)];
+            for (x, z) in [(-hx, hw), (-hx, -hw), (tx, hw), (tx, -hw)] {
+                let p = w.origin + w.rot * DVec3::new(x, -f.height, z);
+                pts.push([p.x, p.z]);
+            }
+        }
+        indicators::convex_hull(&pts)
+    }
+
     fn check_fall(&mut self) {
         let t = self.time();
         let h = self.ind.com.y;
@@ -417,10 +489,11 @@ impl Stander {
         };
         match self.state {
             State::ShiftWeight => {
-                let g = self.goal.unwrap_or(ind.ground);
-                let e = ((ind.ground[0] - g[0]).powi(2) + (ind.ground[1] - g[1]).powi(2)).sqrt();
+                // lift once the COM is well inside the stance sole and slow
+                let sole = self.sole_polygon(&[st], 0.0);
+                let inside = indicators::signed_distance(&sole, ind.ground).unwrap_or(-1.0);
                 let sp = (v[0] * v[0] + v[1] * v[1]).sqrt();
-                if (e < 0.01 && sp < 0.03 && since > 0.3) || since > 4.0 {
+                if (inside > LIFT_MARGIN && sp < 0.03 && since > 0.3) || since > 4.0 {
                     self.enter(State::LiftFoot);
                 }
             }
@@ -438,31 +511,33 @@ impl Stander {
         let centre = self.goal.or(self.support_centre()).unwrap_or(ind.ground);
         let e = [ind.ground[0] - centre[0], ind.ground[1] - centre[1]];
         self.optimises = match (self.state, c.controller) {
-            (State::ShiftWeight, _) => "COM projection → the stance foot's centre (lean)",
-            (State::LiftFoot | State::SingleSupport | State::PutDown, _) => {
-                "COM projection → the stance foot's centre (lean, ankle)"
+            (State::ShiftWeight, _) => {
+                "COM projection → the stance foot's centre (lateral lean, sagittal COP)"
             }
-            (State::Step, _) => "swing foot → under the capture point",
+            (State::LiftFoot | State::SingleSupport | State::PutDown, _) => {
+                "COM projection → the stance foot's centre (the stance sole's COP)"
+            }
+            (State::Step, _) => "swing foot → the capture point + step_offset",
             (_, Controller::None) => "joint angles → the standing pose",
-            (_, Controller::Ankle) => "COM → polygon centre (ankle targets)",
+            (_, Controller::Ankle) => "COM → polygon centre (COP inside the soles)",
             (_, Controller::Hip | Controller::Step) => {
-                "COM → polygon centre (ankle targets + virtual force Jᵀ F)"
+                "COM → polygon centre (COP inside the soles + trunk torque W·Δp)"
             }
             (_, Controller::Optimise) if c.opt_capture => {
                 "‖capture point − polygon centre‖² + λ‖Δθ‖² (Gauss–Newton)"
             }
             (_, Controller::Optimise) => "‖COM − polygon centre‖² + λ‖Δθ‖² (Gauss–Newton)",
         };
-        // 2. the lean integrates the COM error in the sequence (and after it, while the
-        // controller balances)
-        if fsm || (c.controller.ankle() && self.state == State::DoubleSupport) {
-            let rate = if fsm {
-                c.shift_rate
-            } else {
-                0.25 * c.shift_rate
-            };
-            for (l, ek) in self.lean.iter_mut().zip(e) {
-                *l = (*l - rate * ek * tc).clamp(-0.15, 0.15);
+        // 2. the lean integrates the lateral COM error in the sequence: the legs tilt
+        // sideways (a parallelogram with the pelvis) and carry the COM over the stance foot;
+        // the sagittal plane is the ankles' (the COP goal below)
+        if fsm {
+            self.lean[0] = 0.0;
+            self.lean[1] = (self.lean[1] - c.shift_rate * e[1] * tc).clamp(-0.15, 0.15);
+        } else {
+            // back on both feet: the lean returns to the standing pose over about 1 s
+            for l in self.lean.iter_mut() {
+                *l *= (1.0 - tc).max(0.0);
             }
         }
         // 3. the standing pose with the lean, the legs held after a step
@@ -479,7 +554,7 @@ impl Stander {
                 }
                 None => {
                     target[h] = tilt;
-                    target[h + 2] = tilt.conjugate();
+                    target[h + 2] = self.stand_ankle * tilt.conjugate();
                 }
             }
         }
@@ -500,53 +575,69 @@ impl Stander {
             target[h + 1] = DQuat::from_rotation_z(k);
             target[h + 2] = DQuat::from_rotation_z(-(a + k));
         }
-        // 4. ankle feedback: COM offset and velocity onto the planted ankles' targets
+        // 4. the ankle strategy: the COP the linear inverted pendulum needs for the COM
+        // acceleration −kp·e − kd·v (ẍ = ω²(x − p)); pd() puts each planted sole's COP there,
+        // inside the sole (cop_margin from its edges)
+        let lip = |kp: f64, kd: f64| -> P2 {
+            let w2 = ind.omega * ind.omega;
+            [
+                ind.ground[0] + (kp * e[0] + kd * v[0]) / w2,
+                ind.ground[1] + (kp * e[1] + kd * v[1]) / w2,
+            ]
+        };
+        let planted: Vec<usize> = (0..2).filter(|&l| self.planted(l)).collect();
         if c.controller.ankle() || fsm {
-            let (kp, kd) = if c.controller.ankle() {
-                (c.ankle_kp, c.ankle_kd)
-            } else {
-                (0.0, 0.0)
-            };
-            let pitch = (-(kp * e[0] + kd * v[0])).clamp(-0.15, 0.15);
-            let roll = (kp * e[1] + kd * v[1]).clamp(-0.15, 0.15);
-            let fb = DQuat::from_mat3(&(rot_z(pitch) * rot_x(roll)));
-            for l in 0..2 {
-                if self.planted(l) {
-                    let a = pose::hip(l) + 2;
-                    target[a] *= fb;
-                }
-            }
+            self.cop_goal = Some(lip(c.ankle_kp, c.ankle_kd));
+            self.cop_roll = planted.len() == 1;
+        } else {
+            self.cop_goal = None;
+            self.cop_roll = false;
         }
         // 5. step
         self.extra = [DVec3::ZERO; 12];
         if c.controller == Controller::Step {
             self.step_layer(&mut target, &ind);
         }
-        // 6. hip: the virtual force on the COM through the COM Jacobian's transpose
-        if c.controller.hip() {
-            let f = -self.w.body.mass
-                * (c.hip_kp * DVec3::new(e[0], 0.0, e[1]) + c.hip_kd * DVec3::new(v[0], 0.0, v[1]));
-            let m = &self.w.body.model;
-            let bw = &self.w.bw;
-            let planted: Vec<usize> = (0..2).filter(|&l| self.planted(l)).collect();
-            let mut joints = vec![
-                (pose::WAIST, false),
-                (pose::shoulder(0), false),
-                (pose::shoulder(1), false),
-            ];
-            for &l in &planted {
-                joints.push((pose::hip(l), true));
-            }
-            let share = 1.0 / planted.len().max(1) as f64;
-            for (k, planted_leg) in joints {
-                let b = JOINT_BODIES[k];
-                let mut tq = DVec3::ZERO;
-                for (ax, a) in pose::joint_axes(m, bw, b) {
-                    let col = pose::com_column(m, bw, b, a, planted_leg);
-                    tq[ax] = col.dot(f) * if planted_leg { share } else { 1.0 };
+        // 6. hip: where the ankles saturate, the rest of the COM force comes from the
+        // trunk's angular momentum. The COP the hip gains ask for, less the nearest COP the
+        // planted soles can give, is Δp; while Δp ≠ 0 the planted hips bend the trunk toward
+        // the fall (hip_bend rad) with, on top of the PD, the torque W·Δp (×(ẑ, −x̂)) that
+        // moves the centroidal moment pivot by Δp (L̇ = h·ΔF, ΔF = M·ω²·Δp); the bend is held
+        // while Δp ≠ 0, then straightens over HIP_RECOVER s.
+        self.hip_torque = DVec3::ZERO;
+        // (not while the sequence moves the COM on purpose: only on one foot)
+        let quiet = !fsm || self.state == State::SingleSupport;
+        if c.controller.hip() && !planted.is_empty() && quiet {
+            let want = lip(c.hip_kp, c.hip_kd);
+            let sole = self.sole_polygon(&planted, c.cop_margin);
+            let got = indicators::closest_in(&sole, want);
+            let d = [want[0] - got[0], want[1] - got[1]];
+            let dn = (d[0] * d[0] + d[1] * d[1]).sqrt();
+            if dn > 1e-4 {
+                let up = self.w.bw[body3d::PELVIS].rot.y_axis;
+                let tilt = (up.x * d[0] + up.z * d[1]) / dn;
+                self.hip_bend = [c.hip_bend * d[0] / dn, c.hip_bend * d[1] / dn];
+                if tilt < libm::sin(c.hip_bend) {
+                    let wt = self.w.body.mass * c.gravity;
+                    self.hip_torque = wt * DVec3::new(-d[1], 0.0, d[0]);
                 }
-                self.extra[k] = tq;
+            } else {
+                let b = (self.hip_bend[0].powi(2) + self.hip_bend[1].powi(2)).sqrt();
+                if b > 0.0 {
+                    let k = (b - c.hip_bend.max(0.05) * tc / HIP_RECOVER).max(0.0) / b;
+                    self.hip_bend = [self.hip_bend[0] * k, self.hip_bend[1] * k];
+                }
             }
+            let share = 1.0 / planted.len() as f64;
+            let bend = DQuat::from_mat3(&(rot_z(self.hip_bend[0]) * rot_x(-self.hip_bend[1])));
+            for &l in &planted {
+                let k = pose::hip(l);
+                target[k] = bend * target[k];
+                let r = self.w.bw[JOINT_BODIES[k]].rot;
+                self.extra[k] = r.transpose() * (self.hip_torque * share);
+            }
+        } else {
+            self.hip_bend = [0.0; 2];
         }
         // 7. optimise: Gauss–Newton on the upper body's (and a free leg's) targets
         if c.controller == Controller::Optimise {
@@ -595,8 +686,6 @@ impl Stander {
                 for (k, r) in h.iter_mut().enumerate() {
                     *r = pose::joint_rot(m, &self.w.q, JOINT_BODIES[pose::hip(l) + k]);
                 }
-                // the foot flat again
-                h[2] = DQuat::IDENTITY;
             }
             self.leg_hold = Some(hold);
             self.lean = [0.0; 2];
@@ -609,7 +698,14 @@ impl Stander {
         let body = &self.w.body;
         let st = 1 - s.leg;
         let sa = self.w.ankle(st);
-        let mut g = DVec3::new(ind.capture[0] - fwd_off, 0.0, ind.capture[1]);
+        // the sole's centre at the capture point plus step_offset along the COM's velocity
+        let vel = [ind.com_v.x, ind.com_v.z];
+        let vn = (vel[0] * vel[0] + vel[1] * vel[1]).sqrt().max(1e-9);
+        let mut g = DVec3::new(
+            ind.capture[0] + c.step_offset * vel[0] / vn - fwd_off,
+            0.0,
+            ind.capture[1] + c.step_offset * vel[1] / vn,
+        );
         let side = if s.leg == 0 { 1.0 } else { -1.0 };
         if side * (g.z - sa.z) < 0.12 {
             g.z = sa.z + side * 0.12;
@@ -735,19 +831,26 @@ impl Stander {
             } else {
                 None
             };
-            let g = match leg {
-                Some(l) if self.planted(l) => &self.gains.planted[k],
-                _ => &self.gains.free[k],
+            let planted = leg.is_some_and(|l| self.planted(l));
+            let g = if planted {
+                self.gains.planted[k]
+            } else {
+                self.gains.free[k]
             };
-            let t = pose::pd(
+            let mut t = pose::pd(
                 m,
                 &self.w.q,
                 &self.w.qd,
                 b,
                 self.target[k],
-                g,
+                &g,
                 self.extra[k],
             );
+            if let Some(l) = leg {
+                if planted && k == pose::hip(l) + 2 && self.cop_goal.is_some() {
+                    t = self.cop_torque(l, t).clamp_length_max(g.limit);
+                }
+            }
             let v = m.bodies[b].v_index;
             let nv = m.bodies[b].joint.nv();
             if nv == 3 {
@@ -756,6 +859,41 @@ impl Stander {
                 self.w.tau[v] = t.z;
             }
         }
+    }
+
+    /// The planted ankle `l`'s torque (foot frame) with its centre of pressure inside the
+    /// sole, `cop_margin` from the edges: on the sagittal axis (and the lateral one when
+    /// [`Stander::cop_roll`]) the COP goes to [`Stander::cop_goal`]; otherwise the PD torque
+    /// `t` keeps its COP if that is inside, else the nearest inside. Quasi-static foot: the
+    /// joint's torque on the foot balances the ground's, `τ = −r × F` about the ankle, with
+    /// `F` the sole's force now and `r` from the ankle to the COP on the sole.
+    fn cop_torque(&self, l: usize, t: DVec3) -> DVec3 {
+        let w = &self.w.bw[body3d::foot(l)];
+        let rt = w.rot.transpose();
+        let fw: DVec3 = self.w.corner_force[l].iter().copied().sum();
+        let f = rt * fw;
+        if f.y < 1.0 {
+            return t;
+        }
+        let foot = self.w.body.foot;
+        let h = foot.height;
+        let m = self.config.cop_margin;
+        // the COP the torque gives now, in the foot frame (x forward, z right)
+        let mut rx = -(t.z + h * f.x) / f.y;
+        let mut rz = (t.x - h * f.z) / f.y;
+        if let Some(p) = self.cop_goal {
+            let r = rt * (DVec3::new(p[0], 0.0, p[1]) - w.origin);
+            rx = r.x;
+            if self.cop_roll {
+                rz = r.z;
+            }
+        }
+        let lo = (m - foot.heel).min(0.0);
+        let hi = (foot.toe - m).max(0.0);
+        let side = (foot.half_width - m).max(0.0);
+        let rx = rx.clamp(lo, hi);
+        let rz = rz.clamp(-side, side);
+        DVec3::new(h * f.z + rz * f.y, t.y, -rx * f.y - h * f.x)
     }
 
     /// The pushes under way at `t`: (body, world force) summed per body.

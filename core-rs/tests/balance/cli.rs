@@ -66,12 +66,12 @@ fn out_of_range_values_are_clamped_with_a_note_and_a_malformed_push_is_refused_n
         "--seconds",
         "0.1",
         "--set",
-        "ankle_kp=5,control_every=0",
+        "ankle_kp=500,control_every=0",
     ]);
     assert!(out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("ankle_kp") && err.contains("clamped to 0.2"),
+        err.contains("ankle_kp") && err.contains("clamped to 200"),
         "{err}"
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();

@@ -1,8 +1,9 @@
 //! The controllers under 0.2 s chest pushes, the one-foot sequence, a non-finite state.
 //!
 //! The push numbers are medians over 3 seeds of a small noise (±0.002 rad/s on the initial
-//! joint rates, ±4 % ground stiffness), by bisection on [0, 400] N in 4 halvings (25 N
-//! resolution). They are computed once and shared by the tests below.
+//! joint rates, ±4 % ground stiffness), by bisection on [0, 200] N in 6 halvings (3.125 N
+//! resolution), forward (+x) and backward. They are computed once and shared by the tests
+//! below. "Sagittal" is the weaker of the two directions.
 
 use std::sync::OnceLock;
 
@@ -19,14 +20,18 @@ const CONTROLLERS: [Controller; 5] = [
     Controller::Optimise,
 ];
 
+const MAX: f64 = 200.0;
+const ITERS: u32 = 6;
+const RES: f64 = MAX / (1u32 << ITERS) as f64;
+
 /// Per controller: the largest recovered forward (+x) and backward push (N), medians.
 fn pushes() -> &'static Vec<(Controller, f64, f64)> {
     static R: OnceLock<Vec<(Controller, f64, f64)>> = OnceLock::new();
     R.get_or_init(|| {
         let b = body();
         let mut t = PushTest::eight(0.2, "chest");
-        t.max = 400.0;
-        t.iters = 4;
+        t.max = MAX;
+        t.iters = ITERS;
         t.seeds = vec![1, 2, 3];
         let mut out = vec![];
         for c in CONTROLLERS {
@@ -46,49 +51,55 @@ fn pushes() -> &'static Vec<(Controller, f64, f64)> {
             }
             out.push((c, row[0], row[1]));
         }
+        for r in &out {
+            eprintln!(
+                "push test (0.2 s, chest): {:>8} forward {} N, backward {} N",
+                r.0.name(),
+                r.1,
+                r.2
+            );
+        }
         out
     })
 }
 
-fn forward(c: Controller) -> f64 {
-    pushes().iter().find(|r| r.0 == c).unwrap().1
+fn row(c: Controller) -> (f64, f64) {
+    let r = pushes().iter().find(|r| r.0 == c).unwrap();
+    (r.1, r.2)
+}
+
+/// The weaker sagittal direction's largest recovered push.
+fn sagittal(c: Controller) -> f64 {
+    let (f, b) = row(c);
+    f.min(b)
 }
 
 #[test]
 fn the_pd_hold_topples_at_a_finite_sagittal_push_and_the_ankle_strategy_survives_it_and_50_n() {
-    let none = forward(Controller::None);
-    let ankle = forward(Controller::Ankle);
-    eprintln!(
-        "smallest toppling forward push, none: ({none}, {}] N",
-        none + 25.0
+    let none = sagittal(Controller::None);
+    let (af, ab) = row(Controller::Ankle);
+    // the smallest sagittal push that topples the PD hold: the bisection's upper end
+    let topples = none + RES;
+    eprintln!("smallest toppling sagittal push, none: ({none}, {topples}] N; ankle {af} / {ab} N");
+    assert!(none < MAX, "the PD hold recovers every push up to {MAX} N");
+    assert!(
+        af >= topples && ab >= topples,
+        "ankle {af} / {ab} N vs none topples at {topples} N"
     );
-    assert!(none < 400.0, "the PD hold recovers every push up to 400 N");
-    assert!(ankle > none, "ankle {ankle} N vs none {none} N");
-    assert!(ankle >= 50.0, "ankle {ankle} N");
+    assert!(af.min(ab) >= 50.0, "ankle {af} / {ab} N");
 }
 
-/// Not reached: the issue asks hip > ankle and step > hip. Here the virtual COM force of
-/// the hip strategy (Jᵀ F on the waist, shoulders and planted hips, fought by the stiff PD
-/// hold) adds nothing measurable at 25 N resolution, and the recovery step (IK swing under
-/// the capture point, legs then held where they landed) falls at pushes the ankle strategy
-/// survives: its swing unloads one foot while the push is still on, the single-foot polygon
-/// is too small, and the landing pose is not re-balanced. The test asserts what happens.
 #[test]
-fn hip_does_not_beat_ankle_and_step_falls_earlier_the_issues_ordering_is_not_reached() {
-    let (a, h, s) = (
-        forward(Controller::Ankle),
-        forward(Controller::Hip),
-        forward(Controller::Step),
-    );
-    for r in pushes() {
-        eprintln!(
-            "push test (0.2 s, chest): {:>8} forward {} N, backward {} N",
-            r.0.name(),
-            r.1,
-            r.2
-        );
-    }
-    assert!(h >= a - 25.0, "hip {h} vs ankle {a}");
+fn the_hip_strategy_survives_larger_sagittal_pushes_than_the_ankle_strategy() {
+    let (a, h) = (sagittal(Controller::Ankle), sagittal(Controller::Hip));
+    assert!(h > a, "hip {h} N vs ankle {a} N");
+}
+
+/// Not reached: the issue asks step > hip. The recovery step (IK swing toward the capture
+/// point, legs then held where they landed) falls at pushes the hip strategy survives.
+#[test]
+fn step_does_not_beat_hip_the_issues_ordering_is_not_reached() {
+    let (h, s) = (sagittal(Controller::Hip), sagittal(Controller::Step));
     assert!(
         s <= h,
         "step {s} vs hip {h}: if step now beats hip, rename this test"
@@ -97,10 +108,12 @@ fn hip_does_not_beat_ankle_and_step_falls_earlier_the_issues_ordering_is_not_rea
 
 #[test]
 fn optimise_is_reported_and_recovers_small_pushes() {
-    let o = forward(Controller::Optimise);
+    let (of, ob) = row(Controller::Optimise);
+    let o = of.min(ob);
     eprintln!(
-        "optimise: forward {o} N (none {})",
-        forward(Controller::None)
+        "optimise: forward {of} N, backward {ob} N (none {:?}, ankle {:?})",
+        row(Controller::None),
+        row(Controller::Ankle)
     );
     assert!(o > 0.0);
     // its objective per iteration does not grow in a quiet stance
@@ -111,20 +124,17 @@ fn optimise_is_reported_and_recovers_small_pushes() {
     assert!(obj.last().unwrap() <= &(obj[0] + 1e-12), "{obj:?}");
 }
 
-/// Not reached: the issue asks for 10 s on one foot. The sequence runs (double support →
-/// shift weight → lift foot → single support), but the weight shift never settles within
-/// 1 cm (it moves on at its 4 s time-out) and the body falls 3.4 s into single support: the
-/// stance ankle's roll gain is capped at the explicit-PD stability limit of the light foot
-/// on its ground springs (kp 5.3e3 N·m/rad about x against 4.3e4 about z), too soft to hold
-/// the lateral sway on one 9 cm wide sole. The test asserts what happens.
+/// The sequence double support → shift weight (the legs tilt sideways until the COM is
+/// 2.5 cm inside the stance sole) → lift foot → 10 s of single support (the stance sole's
+/// COP on both axes where the inverted pendulum needs it) → put down → double support.
 #[test]
-fn one_foot_reaches_single_support_but_falls_before_10_s_not_reached() {
+fn one_foot_stands_10_s_on_the_stance_foot_through_the_state_machine() {
     let mut c = config(Controller::Ankle);
     c.one_foot = Some(0.5);
     c.one_foot_hold = 10.0;
     let mut s = stander(c);
     let mut single = 0.0;
-    while s.time() < 18.0 && !s.ended() {
+    while s.time() < 16.0 && !s.ended() {
         s.run_for(0.1);
         if s.state == State::SingleSupport && !s.w.contact[1] {
             single += 0.1;
@@ -136,19 +146,18 @@ fn one_foot_reaches_single_support_but_falls_before_10_s_not_reached() {
         s.states, s.fall
     );
     assert_eq!(
-        names[..4],
+        names,
         [
             "double_support",
             "shift_weight",
             "lift_foot",
-            "single_support"
+            "single_support",
+            "put_down",
+            "double_support"
         ]
     );
-    assert!(single >= 2.0, "{single} s");
-    assert!(
-        s.fall.is_some() && single < 10.0,
-        "it now stands 10 s on one foot: rename this test ({single} s)"
-    );
+    assert!(single >= 9.9, "{single} s");
+    assert!(s.fall.is_none() && s.stopped.is_none(), "{:?}", s.fall);
 }
 
 #[test]

@@ -5,6 +5,7 @@ use pantin_core::balance::indicators::{
     capture_point, centre_of_pressure, convex_hull, lip_omega, signed_distance, P2,
 };
 use pantin_core::balance::Controller;
+use pantin_core::simbicon::body3d;
 
 use super::{config, stander};
 
@@ -87,15 +88,18 @@ fn on_the_standing_pose_the_com_is_the_mass_weighted_body_centres_and_the_polygo
 ) {
     let s = stander(config(Controller::None));
     let m = &s.w.body.model;
-    // at the rest pose every frame is the world's: a body's centre is the pelvis position
-    // plus the joint offsets down its chain plus its own centre offset
+    // the quiet stance is the rest pose turned as a whole about the ankles by r (the feet
+    // flat): a body's centre is the pelvis position plus r times the joint offsets down its
+    // chain, plus its own centre offset (turned by r except on the feet)
+    let r = s.stand_ankle.conjugate();
     let pelvis = DVec3::new(s.w.q[0], s.w.q[1], s.w.q[2]);
+    let foot = |i: usize| i == body3d::foot(0) || i == body3d::foot(1);
     let (mut sum, mut mass) = (DVec3::ZERO, 0.0);
     for (i, b) in m.bodies.iter().enumerate() {
-        let mut p = b.com;
+        let mut p = if foot(i) { b.com } else { r * b.com };
         let mut k = i;
         while k > 3 {
-            p += m.bodies[k].origin;
+            p += r * m.bodies[k].origin;
             k = m.bodies[k].parent.unwrap();
         }
         sum += b.mass * (pelvis + p);
@@ -107,6 +111,11 @@ fn on_the_standing_pose_the_com_is_the_mass_weighted_body_centres_and_the_polygo
         "{:?} vs {com:?}",
         s.ind.com
     );
+    // ... over the middle of the soles (to 0.1 mm: the stance is set by turning the COM of
+    // the rest pose rigidly, and the feet, kept flat, do not turn)
+    let f = s.w.body.foot;
+    let mid = s.w.ankle(0).x + 0.5 * (f.toe - f.heel);
+    assert!((com.x - mid).abs() < 1e-4, "COM x {} vs {mid}", com.x);
     // after a while standing: the polygon is the hull of the contact points, the COP inside
     let mut s = stander(config(Controller::Ankle));
     let mut checked = 0;
