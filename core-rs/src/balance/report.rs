@@ -39,6 +39,16 @@ pub fn summary(s: &Stander) -> Value {
         "objective": s.objective,
         "steps_taken": s.steps_taken,
         "com": s.ind.com.to_array(),
+        "com_velocity": s.ind.com_v.to_array(),
+        "gravity": s.config.gravity,
+        "omega": s.ind.omega,
+        "margin_com": opt(s.ind.margin_com),
+        "margin_capture": opt(s.ind.margin_capture),
+        // the bodies' centres of mass at the last kinematics and the whole body's then (the
+        // oracle recomputes the latter from the former)
+        "bodies": s.w.body.model.bodies.iter().zip(&s.w.bw).filter(|(b, _)| b.mass > 0.0)
+            .map(|(b, w)| json!({"name": b.name, "mass": b.mass, "com": w.com.to_array()})).collect::<Vec<_>>(),
+        "bodies_com": s.w.com.to_array(),
         "capture_point": s.ind.capture,
         "polygon": s.ind.polygon,
         "centre_of_pressure": s.ind.cop,

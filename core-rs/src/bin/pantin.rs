@@ -11,8 +11,7 @@ use std::process::ExitCode;
 use pantin_core::common::cli::{usage, usage_error, CliResult, USAGE};
 use pantin_core::{
     articulated, balance, cloth, collisions, integrators, mocap, motion_graph, pd_tracking,
-    ragdoll,
-    shallow_water, simbicon,
+    ragdoll, shallow_water, simbicon,
 };
 
 /// A chapter's subcommand: its id, its help text and its entry point.
