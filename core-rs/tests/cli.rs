@@ -277,8 +277,8 @@ fn bad_usage_exits_with_code_2_and_a_message() {
 }
 
 /// The chapters with a command line, by id (the layout test of tests/demos.spec.ts checks
-/// the same list against the ready demos).
-const CHAPTERS: [&str; 9] = [
+/// that every ready demo has one).
+const CHAPTERS: [&str; 11] = [
     "integrators",
     "collisions",
     "cloth",
@@ -287,6 +287,8 @@ const CHAPTERS: [&str; 9] = [
     "ragdoll",
     "articulated",
     "pd_tracking",
+    "motion_graph",
+    "balance",
     "simbicon",
 ];
 
