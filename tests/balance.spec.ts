@@ -1,7 +1,7 @@
 // Chapter balance in the browser: the ragdoll stands under the ankle strategy and the page
 // shows the indicators (the polygon holds the COM projection and the centre of pressure, the
 // plots fill, the top view draws); WASM runs the native CLI's character bit for bit; a push
-// topples the PD hold alone (the page pauses and explains) and not the ankle strategy; the page's
+// topples the PD hold alone (the page pauses and explains) and not the hip strategy; the page's
 // push test, run in slices, gives the CLI's numbers; the one-foot state machine runs its states;
 // URL values are clamped.
 import type { Page } from '@playwright/test';
@@ -85,12 +85,14 @@ test('WASM runs the native CLI’s character bit for bit', async ({ page, watch 
   noErrors(watch);
 });
 
-test('a push topples the PD hold alone, which pauses and explains, and not the ankle strategy', async ({
+test('a push topples the PD hold alone, which pauses and explains, and not the hip strategy', async ({
   page,
   watch,
 }) => {
   await load(page, './?demo=balance');
-  const push = { push_force: 60, push_direction: 0, push_duration: 0.2, push_body: 'chest' };
+  // 95 N for 0.2 s on the chest, forward: `pantin balance run --push 0.5:95,0,0:0.2:chest` falls
+  // under none and recovers under hip (the push test's numbers are in README)
+  const push = { push_force: 95, push_direction: 0, push_duration: 0.2, push_body: 'chest' };
   await openPaused(page, 'balance', { controller: 'none', ...push });
   await simulate(page, 0.5);
   await page.evaluate(() => window.pantin.call('push'));
@@ -98,15 +100,15 @@ test('a push topples the PD hold alone, which pauses and explains, and not the a
   const r = await readout(page);
   expect(r.fallTime, 'the PD hold falls').toBeGreaterThan(0.5);
   const why = await page.evaluate(() => window.pantin.exploded());
-  expect(why).toContain('after the push of 60 N');
+  expect(why).toContain('after the push of 95 N');
   await expect(page.locator('#pantin-explosion')).toContainText('fell');
   await page.locator('#pantin-explosion button').click();
   expect(await page.evaluate(() => window.pantin.exploded())).toBeNull();
-  await openPaused(page, 'balance', { controller: 'ankle', ...push });
+  await openPaused(page, 'balance', { controller: 'hip', ...push });
   await simulate(page, 0.5);
   await page.evaluate(() => window.pantin.call('push'));
   await simulate(page, 4);
-  expect((await readout(page)).fallTime, 'the ankle strategy recovers').toBe(-1);
+  expect((await readout(page)).fallTime, 'the hip strategy recovers').toBe(-1);
   noErrors(watch);
 });
 

@@ -41,10 +41,24 @@ export const meta: DemoMeta = {
       group: ctrl,
       help: l('the PD runs every step', 'le PD tourne à chaque pas'),
     },
-    { key: 'ankle_kp', label: l('ankle gain on COM offset', 'gain de cheville sur l’écart du CdM'), group: ankle },
-    { key: 'ankle_kd', label: l('ankle gain on COM velocity', 'gain de cheville sur la vitesse du CdM'), group: ankle },
+    {
+      key: 'ankle_kp',
+      label: l('COM acceleration per metre of offset', 'accélération du CdM par mètre d’écart'),
+      group: ankle,
+      help: l(
+        'the COP the ankles make: p = pG + (kp·e + kd·v)/ω²',
+        'le CdP que font les chevilles : p = pG + (kp·e + kd·v)/ω²',
+      ),
+    },
+    { key: 'ankle_kd', label: l('… per m/s of COM velocity', '… par m/s de vitesse du CdM'), group: ankle },
+    {
+      key: 'cop_margin',
+      label: l('keep the COP this far inside the sole', 'garder le CdP à cette distance du bord'),
+      group: ankle,
+    },
     { key: 'hip_kp', label: l('virtual force kp', 'force virtuelle kp'), group: hip },
     { key: 'hip_kd', label: l('virtual force kd', 'force virtuelle kd'), group: hip },
+    { key: 'hip_bend', label: l('largest trunk bend', 'flexion du tronc maximale'), group: hip },
     {
       key: 'step_threshold',
       label: l('step when capture margin <', 'pas quand la marge de capture <'),
@@ -53,6 +67,11 @@ export const meta: DemoMeta = {
     { key: 'step_duration', label: l('swing time', 'durée du balancement'), group: step },
     { key: 'step_height', label: l('foot clearance', 'hauteur du pied'), group: step },
     { key: 'step_max', label: l('longest step', 'pas le plus long'), group: step },
+    {
+      key: 'step_offset',
+      label: l('land beyond the capture point by', 'se poser au-delà du point de capture de'),
+      group: step,
+    },
     { key: 'opt_iters', label: l('Gauss–Newton iterations', 'itérations de Gauss–Newton'), group: optG },
     { key: 'opt_lambda', label: l('weight λ of the pose deviation', 'poids λ de l’écart de pose'), group: optG },
     {
@@ -112,8 +131,8 @@ export const meta: DemoMeta = {
 <p>The <b>centre of pressure</b> $p_{CoP} = \\sum_k f_k\\,p_k / \\sum_k f_k$ (the contact forces $f_k$ at the contact points $p_k$) always lies inside the polygon: the feet can only push. Moving, the body needs more than the projection: the <b>capture point</b> of the linear inverted pendulum, $$p_C = p_G + \\frac{\\dot p_G}{\\omega}, \\qquad \\omega = \\sqrt{g/h},$$ is where the centre of pressure must go for the body to come to rest over it. Inside the polygon, the feet can get it there; outside, only a step can.</p>
 <p><b>Controllers</b> (each adds to the one before, except optimisation):</p>
 <ul><li><b>none</b>: PD towards the standing pose, $\\tau = k_p(\\theta_d - \\theta) - k_d\\dot\\theta$, with chapter 8’s gains $k_p = \\omega^2 I$, $k_d = 2\\zeta\\omega I$;</li>
-<li><b>ankle</b>: the ankles’ targets lean with the error, $\\Delta\\theta_{ankle} = k_a\\,(p_G - c) + k_{a,v}\\,\\dot p_G$, $c$ the polygon’s centre;</li>
-<li><b>hip</b>: a virtual force on the centre of mass, $F = -M\\,(k_p\\,e + k_d\\,\\dot p_G)$, made by the joints above the planted feet through the transposed Jacobian of the centre of mass: $\\tau = J_G^T F$;</li>
+<li><b>ankle</b>: the planted ankles put the centre of pressure where the inverted pendulum $\\ddot p_G = \\omega^2 (p_G - p_{CoP})$ needs it to bring the centre of mass back, $$p_{CoP} = p_G + \\frac{k_p\\,e + k_d\\,\\dot p_G}{\\omega^2},$$ $e$ the offset from the feet’s centre, kept a margin inside the sole (past its edge the foot would tip);</li>
+<li><b>hip</b>: a virtual force on the centre of mass, $F = -M\\,(k_p\\,e + k_d\\,\\dot p_G)$, made by the joints above the planted feet through the transposed Jacobian of the centre of mass, $\\tau = J_G^T F$, and what the soles cannot hold bends the trunk at the hips toward the fall;</li>
 <li><b>step</b>: when the capture point leaves the polygon, the freer foot swings to land under it;</li>
 <li><b>optimisation</b> (the slides’ approach): at each control step a few Gauss–Newton iterations choose the trunk, arm and free-leg targets $\\theta$ that minimise $$\\|c - p(\\theta)\\|^2 + \\lambda\\,\\|\\theta - \\theta_{stand}\\|^2,$$ $p$ the capture point (or the projection), linearised through the Jacobian; its objective per iteration is plotted.</li></ul>
 <p><b>The state machine</b> of the slide stands on one foot: double support (trunk and arms keep balance) → shift the weight over the stance foot → lift the other → single support (arms, trunk and the free leg keep balance) → put it down → double support. The panel shows the state and what it minimises.</p>
@@ -122,8 +141,8 @@ export const meta: DemoMeta = {
 <p>Le <b>centre de pression</b> $p_{CdP} = \\sum_k f_k\\,p_k / \\sum_k f_k$ (les forces de contact $f_k$ aux points $p_k$) est toujours dans le polygone : les pieds ne peuvent que pousser. En mouvement, la projection ne suffit plus : le <b>point de capture</b> du pendule inversé linéaire, $$p_C = p_G + \\frac{\\dot p_G}{\\omega}, \\qquad \\omega = \\sqrt{g/h},$$ est l’endroit où le centre de pression doit aller pour que le corps s’arrête au-dessus. Dans le polygone, les pieds peuvent l’y mettre ; dehors, seul un pas le peut.</p>
 <p><b>Contrôleurs</b> (chacun s’ajoute au précédent, sauf l’optimisation) :</p>
 <ul><li><b>aucun</b> : PD vers la pose debout, $\\tau = k_p(\\theta_d - \\theta) - k_d\\dot\\theta$, avec les gains du chapitre 8, $k_p = \\omega^2 I$, $k_d = 2\\zeta\\omega I$ ;</li>
-<li><b>cheville</b> : les cibles des chevilles penchent avec l’erreur, $\\Delta\\theta_{cheville} = k_a\\,(p_G - c) + k_{a,v}\\,\\dot p_G$, $c$ le centre du polygone ;</li>
-<li><b>hanche</b> : une force virtuelle sur le centre de masse, $F = -M\\,(k_p\\,e + k_d\\,\\dot p_G)$, produite par les articulations au-dessus des pieds posés par la transposée du jacobien du centre de masse : $\\tau = J_G^T F$ ;</li>
+<li><b>cheville</b> : les chevilles posées mettent le centre de pression là où le pendule inversé $\\ddot p_G = \\omega^2 (p_G - p_{CdP})$ en a besoin pour ramener le centre de masse, $$p_{CdP} = p_G + \\frac{k_p\\,e + k_d\\,\\dot p_G}{\\omega^2},$$ $e$ l’écart au centre des pieds, gardé à une marge du bord de la semelle (au-delà, le pied basculerait) ;</li>
+<li><b>hanche</b> : une force virtuelle sur le centre de masse, $F = -M\\,(k_p\\,e + k_d\\,\\dot p_G)$, produite par les articulations au-dessus des pieds posés par la transposée du jacobien du centre de masse, $\\tau = J_G^T F$, et ce que les semelles ne peuvent tenir fléchit le tronc aux hanches vers la chute ;</li>
 <li><b>pas</b> : quand le point de capture sort du polygone, le pied le plus libre part se poser dessous ;</li>
 <li><b>optimisation</b> (l’approche des diapos) : à chaque pas de contrôle, quelques itérations de Gauss–Newton choisissent les cibles du tronc, des bras et de la jambe libre $\\theta$ qui minimisent $$\\|c - p(\\theta)\\|^2 + \\lambda\\,\\|\\theta - \\theta_{debout}\\|^2,$$ $p$ le point de capture (ou la projection), linéarisé par le jacobien ; son objectif par itération est tracé.</li></ul>
 <p><b>La machine à états</b> de la diapo tient sur un pied : double appui (tronc et bras gardent l’équilibre) → transfert du poids sur le pied d’appui → lever l’autre → appui simple (bras, tronc et jambe libre gardent l’équilibre) → le reposer → double appui. Le panneau montre l’état et ce qu’il minimise.</p>
