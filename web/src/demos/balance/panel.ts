@@ -212,7 +212,10 @@ function drawPolar(canvas: HTMLCanvasElement, r: PushTestResult) {
   g.strokeStyle = '#2c3340';
   g.fillStyle = '#8a94a6';
   g.font = '10px sans-serif';
-  const ring = Math.pow(10, Math.floor(Math.log10(max / 2)));
+  // rings at a round step (1, 2 or 5 × 10^k) giving at most five of them
+  const raw = max / 5;
+  const p10 = Math.pow(10, Math.floor(Math.log10(raw)));
+  const ring = ([1, 2, 5, 10].find((m) => m * p10 >= raw) ?? 10) * p10;
   for (let f = ring; f < max; f += ring) {
     g.beginPath();
     g.arc(w / 2, h / 2, (f / max) * R, 0, 2 * Math.PI);
