@@ -3,7 +3,7 @@
 
 use serde_json::{json, Value};
 
-use super::params::{Config, Push};
+use super::params::Config;
 use super::stander::Stander;
 use crate::simbicon::body3d::Body3d;
 
@@ -101,7 +101,8 @@ impl PushTest {
     }
 }
 
-/// Whether the body recovers from a push of `force` N in `direction` degrees.
+/// Whether the body recovers from a push of `force` N in `direction` degrees (the trial of
+/// [`super::sliced::trial`], run whole).
 pub fn recovers(
     base: &Config,
     body: &Body3d,
@@ -110,17 +111,10 @@ pub fn recovers(
     force: f64,
     seed: u64,
 ) -> Result<bool, String> {
-    let mut c = base.clone();
-    c.seed = seed;
-    let a = direction.to_radians();
-    c.pushes = vec![Push {
-        time: t.start,
-        force: [force * libm::cos(a), 0.0, force * libm::sin(a)],
-        duration: t.duration,
-        body: t.body.clone(),
-    }];
-    let mut s = Stander::with_body(c, body.clone())?;
-    s.run_for(t.start + t.duration + t.after);
+    let (mut s, end) = super::sliced::trial(base, body, t, direction, force, seed)?;
+    while s.w.steps < end && !s.ended() {
+        s.step();
+    }
     Ok(!s.ended())
 }
 
