@@ -29,12 +29,17 @@ use crate::common::physics::build::RagdollDesc;
 use crate::simbicon::body3d::{self, Body3d, JOINT_BODIES, JOINT_NAMES};
 use crate::simbicon::walker3d::{rot_x, rot_z, Config3d, Walker3d, RUNAWAY};
 
+/// The hip strategy bends the trunk fully (hip_bend) from this Δp on (m).
+pub const HIP_FULL: f64 = 0.05;
 /// The hip strategy's trunk bend straightens over this long (s) once it is not needed.
 pub const HIP_RECOVER: f64 = 1.0;
 
 /// The one-foot sequence lifts the foot once the COM's projection is this far inside the
 /// stance sole (m; the sole is 2 × 4.5 cm wide).
 pub const LIFT_MARGIN: f64 = 0.025;
+
+/// A recovery step ends at touch-down once this fraction of step_duration has passed.
+pub const STEP_LAND: f64 = 0.8;
 
 /// The slide's states.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -605,18 +610,23 @@ impl Stander {
         // moves the centroidal moment pivot by Δp (L̇ = h·ΔF, ΔF = M·ω²·Δp); the bend is held
         // while Δp ≠ 0, then straightens over HIP_RECOVER s.
         self.hip_torque = DVec3::ZERO;
-        // (not while the sequence moves the COM on purpose: only on one foot)
-        let quiet = !fsm || self.state == State::SingleSupport;
-        if c.controller.hip() && !planted.is_empty() && quiet {
+        // (on both feet only: not while the sequence moves the COM on purpose, nor on one
+        // foot, whose sole cannot hold the trunk's reaction, ...
+        // and not after a recovery step: its split stance is held as it landed)
+        let quiet =
+            self.state == State::DoubleSupport && self.swing.is_none() && self.steps_taken == 0;
+        if c.controller.hip() && !planted.is_empty() {
             let want = lip(c.hip_kp, c.hip_kd);
             let sole = self.sole_polygon(&planted, c.cop_margin);
             let got = indicators::closest_in(&sole, want);
             let d = [want[0] - got[0], want[1] - got[1]];
             let dn = (d[0] * d[0] + d[1] * d[1]).sqrt();
-            if dn > 1e-4 {
+            if dn > 1e-4 && quiet {
                 let up = self.w.bw[body3d::PELVIS].rot.y_axis;
                 let tilt = (up.x * d[0] + up.z * d[1]) / dn;
-                self.hip_bend = [c.hip_bend * d[0] / dn, c.hip_bend * d[1] / dn];
+                // the bend grows with Δp up to HIP_FULL
+                let b = c.hip_bend * (dn / HIP_FULL).min(1.0) / dn;
+                self.hip_bend = [b * d[0], b * d[1]];
                 if tilt < libm::sin(c.hip_bend) {
                     let wt = self.w.body.mass * c.gravity;
                     self.hip_torque = wt * DVec3::new(-d[1], 0.0, d[0]);
@@ -657,10 +667,11 @@ impl Stander {
                 .rev()
                 .find(|s| s.1 == State::Step)
                 .is_some_and(|s| t - s.0 < c.step_duration + 0.3);
-            if !recent
-                && self.steps_taken < 6
-                && ind.margin_capture.is_some_and(|m| m < c.step_threshold)
-            {
+            // the capture point's margin in the whole soles (the contacts' polygon shrinks
+            // to a line when the heels or toes unload, and is no reason to step)
+            let soles: Vec<usize> = (0..2).filter(|&l| self.w.contact[l]).collect();
+            let margin = indicators::signed_distance(&self.sole_polygon(&soles, 0.0), ind.capture);
+            if !recent && self.steps_taken < 6 && margin.is_some_and(|m| m < c.step_threshold) {
                 let cp = ind.capture;
                 let d = |l: usize| {
                     let a = self.w.ankle(l);
@@ -678,7 +689,7 @@ impl Stander {
         }
         let Some(mut s) = self.swing else { return };
         let u = (t - s.t0) / c.step_duration;
-        if (u >= 0.5 && self.w.contact[s.leg]) || u > 2.0 {
+        if (u >= STEP_LAND && self.w.contact[s.leg]) || u > 1.5 {
             // landed: hold the legs where they are
             let m = &self.w.body.model;
             let mut hold = [[DQuat::IDENTITY; 3]; 2];
@@ -695,16 +706,24 @@ impl Stander {
             return;
         }
         // the target under the capture point, within reach and on its side
-        let body = &self.w.body;
         let st = 1 - s.leg;
         let sa = self.w.ankle(st);
-        // the sole's centre at the capture point plus step_offset along the COM's velocity
+        // the sole's centre at the capture point expected at touch-down, plus step_offset
+        // along the COM's velocity: with the stance sole's COP p (the capture point's nearest
+        // in the sole), ξ(T) = p + (ξ − p)·e^{ωT} for the swing's remaining time T
+        let stance = self.sole_polygon(&[st], c.cop_margin);
+        let p = indicators::closest_in(&stance, ind.capture);
+        let grow = libm::exp(ind.omega * (1.0 - u).max(0.0) * c.step_duration);
+        let xi = [
+            p[0] + (ind.capture[0] - p[0]) * grow,
+            p[1] + (ind.capture[1] - p[1]) * grow,
+        ];
         let vel = [ind.com_v.x, ind.com_v.z];
         let vn = (vel[0] * vel[0] + vel[1] * vel[1]).sqrt().max(1e-9);
         let mut g = DVec3::new(
-            ind.capture[0] + c.step_offset * vel[0] / vn - fwd_off,
+            xi[0] + c.step_offset * vel[0] / vn - fwd_off,
             0.0,
-            ind.capture[1] + c.step_offset * vel[1] / vn,
+            xi[1] + c.step_offset * vel[1] / vn,
         );
         let side = if s.leg == 0 { 1.0 } else { -1.0 };
         if side * (g.z - sa.z) < 0.12 {
@@ -714,6 +733,7 @@ impl Stander {
         if d.length() > c.step_max {
             d *= c.step_max / d.length();
         }
+        let body = &self.w.body;
         s.target = DVec3::new(sa.x + d.x, body.foot.height, sa.z + d.z);
         self.swing = Some(s);
         let uu = u.min(1.0);

@@ -95,13 +95,19 @@ fn the_hip_strategy_survives_larger_sagittal_pushes_than_the_ankle_strategy() {
     assert!(h > a, "hip {h} N vs ankle {a} N");
 }
 
-/// Not reached: the issue asks step > hip. The recovery step (IK swing toward the capture
-/// point, legs then held where they landed) falls at pushes the hip strategy survives.
+/// Not reached: the issue asks step > hip. The recovery step is taken once the capture
+/// point leaves the whole soles (the contacts' polygon would trigger it whenever the heels
+/// unload), i.e. only where the hip strategy is already failing: up to that push step and
+/// hip are the same controller. Beyond it the step (IK swing to the capture point expected
+/// at touch-down, legs then held where they landed) recovers only some pushes and not
+/// monotonically in the force (measured with hip_bend = 0.2: forward 90 N and 110–160 N
+/// recovered, 100 N not; backward steps fall from 90 N), so the bisection finds hip's
+/// limit. The test asserts that: step within one resolution step of hip.
 #[test]
 fn step_does_not_beat_hip_the_issues_ordering_is_not_reached() {
     let (h, s) = (sagittal(Controller::Hip), sagittal(Controller::Step));
     assert!(
-        s <= h,
+        s <= h + RES,
         "step {s} vs hip {h}: if step now beats hip, rename this test"
     );
 }
