@@ -203,8 +203,8 @@ pub const PARAMS: &[ParamDef] = &[
         0.1,
         20.0,
         0.1,
-        0.5,
-        "weight shift: rate at which the lean integrates the COM error",
+        1.0,
+        "weight shift: rate at which the lean integrates the capture point's lateral error to the stance foot",
     ),
     ParamDef::float(
         "fall_fraction",

@@ -537,8 +537,11 @@ impl Stander {
         // sideways (a parallelogram with the pelvis) and carry the COM over the stance foot;
         // the sagittal plane is the ankles' (the COP goal below)
         if fsm {
+            // (the capture point's error: the COM's with a lead of 1/ω on its velocity, so
+            // that the lean does not overshoot the stance foot)
             self.lean[0] = 0.0;
-            self.lean[1] = (self.lean[1] - c.shift_rate * e[1] * tc).clamp(-0.15, 0.15);
+            let ex = e[1] + v[1] / ind.omega;
+            self.lean[1] = (self.lean[1] - c.shift_rate * ex * tc).clamp(-0.15, 0.15);
         } else {
             // back on both feet: the lean returns to the standing pose over about 1 s
             for l in self.lean.iter_mut() {
@@ -612,9 +615,18 @@ impl Stander {
         self.hip_torque = DVec3::ZERO;
         // (on both feet only: not while the sequence moves the COM on purpose, nor on one
         // foot, whose sole cannot hold the trunk's reaction, ...
-        // and not after a recovery step: its split stance is held as it landed)
-        let quiet =
-            self.state == State::DoubleSupport && self.swing.is_none() && self.steps_taken == 0;
+        // and not after a recovery step: its split stance is held as it landed; nor while
+        // the lean returns after the one-foot sequence)
+        let after_put_down = self
+            .states
+            .iter()
+            .rev()
+            .find(|s| s.1 == State::PutDown)
+            .is_some_and(|s| t - s.0 < 1.6);
+        let quiet = self.state == State::DoubleSupport
+            && self.swing.is_none()
+            && self.steps_taken == 0
+            && !after_put_down;
         if c.controller.hip() && !planted.is_empty() {
             let want = lip(c.hip_kp, c.hip_kd);
             let sole = self.sole_polygon(&planted, c.cop_margin);
@@ -661,12 +673,17 @@ impl Stander {
         let t = self.time();
         let fwd_off = 0.5 * (self.w.body.foot.toe - self.w.body.foot.heel);
         if self.state == State::DoubleSupport && self.swing.is_none() {
-            let recent = self
-                .states
-                .iter()
-                .rev()
-                .find(|s| s.1 == State::Step)
-                .is_some_and(|s| t - s.0 < c.step_duration + 0.3);
+            // not again right after a step, nor while the one-foot sequence's lean returns
+            // (the second after it puts the foot down)
+            let since = |st: State| {
+                self.states
+                    .iter()
+                    .rev()
+                    .find(|s| s.1 == st)
+                    .map(|s| t - s.0)
+            };
+            let recent = since(State::Step).is_some_and(|d| d < c.step_duration + 0.3)
+                || since(State::PutDown).is_some_and(|d| d < 1.6);
             // the capture point's margin in the whole soles (the contacts' polygon shrinks
             // to a line when the heels or toes unload, and is no reason to step)
             let soles: Vec<usize> = (0..2).filter(|&l| self.w.contact[l]).collect();

@@ -132,38 +132,53 @@ fn optimise_is_reported_and_recovers_small_pushes() {
 
 /// The sequence double support → shift weight (the legs tilt sideways until the COM is
 /// 2.5 cm inside the stance sole) → lift foot → 10 s of single support (the stance sole's
-/// COP on both axes where the inverted pendulum needs it) → put down → double support.
+/// COP on both axes where the inverted pendulum needs it) → put down → double support,
+/// with every controller, without noise and with 3 seeds of it, and no fall to the end.
 #[test]
 fn one_foot_stands_10_s_on_the_stance_foot_through_the_state_machine() {
-    let mut c = config(Controller::Ankle);
-    c.one_foot = Some(0.5);
-    c.one_foot_hold = 10.0;
-    let mut s = stander(c);
-    let mut single = 0.0;
-    while s.time() < 16.0 && !s.ended() {
-        s.run_for(0.1);
-        if s.state == State::SingleSupport && !s.w.contact[1] {
-            single += 0.1;
+    for c in CONTROLLERS {
+        for seed in [None, Some(1), Some(2), Some(3)] {
+            let mut cfg = config(c);
+            if let Some(k) = seed {
+                cfg.noise = 0.002;
+                cfg.seed = k;
+            }
+            cfg.one_foot = Some(0.5);
+            cfg.one_foot_hold = 10.0;
+            let mut s = stander(cfg);
+            let mut single = 0.0;
+            while s.time() < 16.0 && !s.ended() {
+                s.run_for(0.1);
+                if s.state == State::SingleSupport && !s.w.contact[1] {
+                    single += 0.1;
+                }
+            }
+            let names: Vec<&str> = s.states.iter().map(|x| x.1.name()).collect();
+            let what = format!(
+                "{} seed {seed:?}: states {:?}, {single:.1} s on the right foot, fall {:?}",
+                c.name(),
+                s.states,
+                s.fall
+            );
+            eprintln!("one foot: {what}");
+            // (the step controller may then take a recovery step while the lean returns:
+            // seed 1 steps once 1.7 s after the put-down, and stands)
+            assert_eq!(
+                names[..names.len().min(6)],
+                [
+                    "double_support",
+                    "shift_weight",
+                    "lift_foot",
+                    "single_support",
+                    "put_down",
+                    "double_support"
+                ],
+                "{what}"
+            );
+            assert!(single >= 9.9, "{what}");
+            assert!(s.fall.is_none() && s.stopped.is_none(), "{what}");
         }
     }
-    let names: Vec<&str> = s.states.iter().map(|x| x.1.name()).collect();
-    eprintln!(
-        "one foot: states {:?}, {single:.1} s on the right foot, fall {:?}",
-        s.states, s.fall
-    );
-    assert_eq!(
-        names,
-        [
-            "double_support",
-            "shift_weight",
-            "lift_foot",
-            "single_support",
-            "put_down",
-            "double_support"
-        ]
-    );
-    assert!(single >= 9.9, "{single} s");
-    assert!(s.fall.is_none() && s.stopped.is_none(), "{:?}", s.fall);
 }
 
 #[test]
