@@ -156,19 +156,17 @@ pub fn median(x: &[f64]) -> f64 {
     }
 }
 
-/// The push test: per direction, the largest push recovered (median over the seeds) and
-/// each seed's.
-pub fn push_test(base: &Config, body: &Body3d, t: &PushTest) -> Result<Value, String> {
-    let mut rows = vec![];
-    for &d in &t.directions {
-        let per: Vec<f64> = t
-            .seeds
-            .iter()
-            .map(|&s| largest(base, body, t, d, s))
-            .collect::<Result<_, _>>()?;
-        rows.push(json!({"direction": d, "largest": median(&per), "per_seed": per}));
-    }
-    Ok(json!({
+/// A push test's result, as `pantin balance push-test` prints it: per direction the largest
+/// push recovered, the median of `per_seed` (the per-seed results of each direction, in the
+/// order of `t.directions`; directions without them are left out).
+pub fn push_test_json(base: &Config, t: &PushTest, per_seed: &[Vec<f64>]) -> Value {
+    let rows: Vec<Value> = t
+        .directions
+        .iter()
+        .zip(per_seed)
+        .map(|(d, per)| json!({"direction": d, "largest": median(per), "per_seed": per}))
+        .collect();
+    json!({
         "chapter": "balance",
         "controller": base.controller.name(),
         "duration": t.duration,
@@ -179,5 +177,21 @@ pub fn push_test(base: &Config, body: &Body3d, t: &PushTest) -> Result<Value, St
         "resolution": t.max / f64::from(1u32 << t.iters.min(30)),
         "seeds": t.seeds,
         "directions": rows,
-    }))
+    })
+}
+
+/// The push test: per direction, the largest push recovered (median over the seeds) and
+/// each seed's.
+pub fn push_test(base: &Config, body: &Body3d, t: &PushTest) -> Result<Value, String> {
+    let per_seed: Vec<Vec<f64>> = t
+        .directions
+        .iter()
+        .map(|&d| {
+            t.seeds
+                .iter()
+                .map(|&s| largest(base, body, t, d, s))
+                .collect()
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(push_test_json(base, t, &per_seed))
 }

@@ -2,7 +2,7 @@
 //! freezes): the trials and the bisection of [`report::largest`] and [`report::push_test`], one
 //! trial at a time, with the same result — the tests compare the two.
 
-use serde_json::{json, Value};
+use serde_json::Value;
 
 use super::params::{Config, Push};
 use super::report::{self, PushTest};
@@ -163,25 +163,10 @@ impl PushTestRun {
     pub fn result(&self) -> Value {
         let nd = self.test.directions.len();
         let ns = self.test.seeds.len();
-        let rows: Vec<Value> = (0..nd)
-            .filter(|&d| (0..ns).all(|s| s * nd + d < self.found.len()))
-            .map(|d| {
-                let per: Vec<f64> = (0..ns).map(|s| self.found[s * nd + d]).collect();
-                json!({"direction": self.test.directions[d], "largest": report::median(&per), "per_seed": per})
-            })
+        let per_seed: Vec<Vec<f64>> = (0..nd)
+            .take_while(|&d| (0..ns).all(|s| s * nd + d < self.found.len()))
+            .map(|d| (0..ns).map(|s| self.found[s * nd + d]).collect())
             .collect();
-        let t = &self.test;
-        json!({
-            "chapter": "balance",
-            "controller": self.base.controller.name(),
-            "duration": t.duration,
-            "body": t.body,
-            "start": t.start,
-            "after": t.after,
-            "max": t.max,
-            "resolution": t.max / f64::from(1u32 << t.iters.min(30)),
-            "seeds": t.seeds,
-            "directions": rows,
-        })
+        report::push_test_json(&self.base, &self.test, &per_seed)
     }
 }
